@@ -1,0 +1,25 @@
+# Set-up and the two everyday jobs, on a fresh machine with Python 3.11 and no ROS:
+#   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
+#   make test   builds .venv and runs the whole test suite
+# DDS stays on this machine, on a domain of its own (override ROS_DOMAIN_ID if it is taken).
+
+VENV ?= .venv
+PYTHON ?= python3
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+export ROS_DOMAIN_ID ?= 61
+
+.PHONY: demo test venv
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.txt setup.py
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $@
+
+demo: venv
+	$(VENV)/bin/steer_tyre_demo
+
+test: venv
+	$(VENV)/bin/python -m pytest test

@@ -1,0 +1,20 @@
+# Front-left wheel: the node's defaults.
+# Written by: python -m steer_tyre_kinematics.parameters config
+/**:
+  ros__parameters:
+    # Caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
+    caster_angle: -0.08726646259971647
+    # Lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta
+    lean_angle: 0.22689280275926285
+    # x_c of the point P where the kingpin axis meets the ground; positive is ahead of the wheel centre [m], paper symbol s_a
+    kingpin_offset_x: 0.03
+    # y_c of the point P where the kingpin axis meets the ground; negative is to the right, inboard of a left wheel [m], paper symbol s_b
+    kingpin_offset_y: -0.02
+    # Radius of the rigid wheel disc; the ground is at z_c = -R_w [m], paper symbol R_w
+    wheel_radius: 0.3
+    # Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel centre
+    frame_id: 'wheel_body'
+    # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead
+    steering_joint: ''
+    # Reliability of the input subscription, reliable or best_effort; read-only
+    input_qos: 'reliable'

@@ -1,0 +1,41 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Test-wide settings: DDS stays on this machine, on a domain private to this test run."""
+
+import fcntl
+import os
+import tempfile
+
+
+def _claim_private_domain():
+    """Lock and return a ROS domain id no other test run on this machine holds."""
+    for domain_id in range(1, 101):
+        lock = open(os.path.join(tempfile.gettempdir(), f'steer_tyre_ros_domain_{domain_id}.lock'),
+                    'w')
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock.close()
+            continue
+        return domain_id, lock
+    raise RuntimeError('every ROS domain id from 1 to 100 is held by another test run')
+
+
+# Set before any test imports rclpy, and inherited by every process a test starts; the lock is
+# held for the life of this pytest process.
+DOMAIN_ID, _DOMAIN_LOCK = _claim_private_domain()
+os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+os.environ.pop('ROS_LOCALHOST_ONLY', None)
+os.environ['ROS_DOMAIN_ID'] = str(DOMAIN_ID)
