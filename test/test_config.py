@@ -1,0 +1,115 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""config/*.yaml come from the parameter table; the params-file loader reads them as ros2 does."""
+
+import math
+from pathlib import Path
+
+import pytest
+
+from steer_tyre_kinematics import parameters
+from steer_tyre_kinematics.parameters import (
+    DEFAULTS, load_parameters_file, mirrored, ParameterError)
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
+
+
+def test_front_left_holds_exactly_the_defaults():
+    assert load_parameters_file(CONFIG / 'front_left.yaml') == DEFAULTS
+
+
+def test_front_right_is_the_mirror_image():
+    right = load_parameters_file(CONFIG / 'front_right.yaml')
+    assert right == mirrored(DEFAULTS)
+    assert right['lean_angle'] == -DEFAULTS['lean_angle'] != 0.0
+    assert right['kingpin_offset_y'] == -DEFAULTS['kingpin_offset_y'] != 0.0
+    assert right['caster_angle'] == DEFAULTS['caster_angle']
+
+
+@pytest.mark.parametrize('file_name', sorted(parameters.CONFIG_FILES))
+def test_config_files_are_as_written_by_the_parameter_table(file_name):
+    comment, values = parameters.CONFIG_FILES[file_name]
+    assert (CONFIG / file_name).read_text(encoding='utf-8') == \
+        parameters.render_parameters_yaml(values, comment)
+
+
+def test_defaults_are_the_papers_example_for_a_front_left_wheel():
+    assert math.degrees(DEFAULTS['caster_angle']) == pytest.approx(-5.0)
+    assert math.degrees(DEFAULTS['lean_angle']) == pytest.approx(13.0)
+    assert parameters.geometry_from_parameters(DEFAULTS).kingpin_axis[1] < 0.0
+
+
+def write(tmp_path, text):
+    path = tmp_path / 'params.yaml'
+    path.write_text(text, encoding='utf-8')
+    return path
+
+
+@pytest.mark.parametrize('key, namespace', [
+    ('steer_tyre_kinematics', '/'), ('/steer_tyre_kinematics', '/'), ('/**', '/'),
+    ('/**', '/front_left'), ('/front_left/steer_tyre_kinematics', '/front_left'),
+    ('front_left/steer_tyre_kinematics', 'front_left'), ('/**/steer_tyre_kinematics', '/a/b'),
+    ('/front_left/*', '/front_left')])
+def test_node_keys_select_the_node(tmp_path, key, namespace):
+    path = write(tmp_path, f'{key}:\n  ros__parameters:\n    wheel_radius: 0.35\n')
+    assert load_parameters_file(path, namespace=namespace)['wheel_radius'] == 0.35
+
+
+@pytest.mark.parametrize('key, namespace', [
+    ('other_node', '/'), ('steer_tyre_kinematics', '/front_left'),
+    ('/rear_left/steer_tyre_kinematics', '/front_left'), ('/*', '/front_left')])
+def test_other_keys_are_ignored(tmp_path, key, namespace):
+    path = write(tmp_path, f'{key}:\n  ros__parameters:\n    wheel_radius: 0.35\n')
+    assert load_parameters_file(path, namespace=namespace) == DEFAULTS
+
+
+def test_later_entries_win_and_unknown_parameters_are_ignored(tmp_path):
+    path = write(tmp_path, '/**:\n  ros__parameters:\n    wheel_radius: 0.35\n'
+                           '    use_sim_time: true\n'
+                           'steer_tyre_kinematics:\n  ros__parameters:\n    wheel_radius: 0.4\n')
+    values = load_parameters_file(path)
+    assert values == dict(DEFAULTS, wheel_radius=0.4)
+
+
+@pytest.mark.parametrize('text, words', [
+    ('/**:\n  ros__parameters:\n    wheel_radius: 7.0\n', ['wheel_radius', '[0.01, 5.0] m']),
+    ('/**:\n  ros__parameters:\n    wheel_radius: 1\n', ['wheel_radius', 'int']),
+    ('/**:\n  ros__parameters:\n    lean_angle: .nan\n', ['lean_angle', '[-1.5, 1.5] rad']),
+    ('/**:\n  ros__parameters:\n    input_qos: fast\n', ['input_qos', "'best_effort'"]),
+    ('/**:\n  ros__parameters:\n    frame_id: 3\n', ['frame_id', 'string']),
+    ('/**:\n  wheel_radius: 0.3\n', ['ros__parameters']),
+    ('- just a list\n', ['must map node names']),
+    ('/**: [unclosed\n', ['not valid YAML']),
+])
+def test_bad_files_give_one_line_naming_the_problem(tmp_path, text, words):
+    with pytest.raises(ParameterError) as error:
+        load_parameters_file(write(tmp_path, text))
+    message = str(error.value)
+    assert '\n' not in message
+    for word in words:
+        assert word in message
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(ParameterError, match='cannot read params file'):
+        load_parameters_file(tmp_path / 'absent.yaml')
+
+
+def test_geometry_from_parameters_checks_ranges():
+    geometry = parameters.geometry_from_parameters({'wheel_radius': 0.5})
+    assert geometry.wheel_radius == 0.5
+    assert geometry.caster_angle == DEFAULTS['caster_angle']
+    with pytest.raises(ParameterError, match=r'caster_angle must be a double in \[-1.5, 1.5\]'):
+        parameters.geometry_from_parameters({'caster_angle': 2.0})

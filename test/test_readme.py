@@ -1,0 +1,59 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The README's tables agree with the code."""
+
+import math
+from pathlib import Path
+import re
+
+import pytest
+
+from steer_tyre_kinematics import kinematics
+from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
+
+README = (Path(__file__).resolve().parents[1] / 'README.md').read_text(encoding='utf-8')
+
+
+def table_row(first_cell):
+    rows = [line for line in README.splitlines() if line.startswith(f'| {first_cell} |')]
+    assert len(rows) == 1, f'expected one README table row for {first_cell}'
+    return [cell.strip() for cell in rows[0].strip('|').split('|')]
+
+
+@pytest.mark.parametrize('spec', PARAMETERS, ids=lambda spec: spec.name)
+def test_parameter_table(spec):
+    cells = table_row(f'`{spec.name}`')
+    if spec.minimum is not None:
+        assert cells[2] == spec.unit
+        assert cells[3].split()[0] == repr(spec.default)
+        assert cells[4] == f'[{spec.minimum}, {spec.maximum}]'
+    elif spec.default:
+        assert f'`{spec.default}`' in cells[3]
+    else:
+        assert cells[3] == 'empty'
+
+
+def test_eq21_table():
+    geometry = geometry_from_parameters(DEFAULTS)
+    rows = re.findall(r'^\| ([+-]\d+) \| (\S+) \| (\S+) \| (\S+) \|$', README, re.MULTILINE)
+    assert len(rows) >= 4
+    for delta_deg, camber_deg, drift_deg, eq21_deg in rows:
+        delta = math.radians(float(delta_deg))
+        state = kinematics.solve(geometry, delta)
+        cos_eq21 = kinematics.paper_cos_contact_drift_eq21(
+            geometry.caster_angle, geometry.lean_angle, delta)
+        assert camber_deg == f'{math.degrees(state.camber):+.3f}'
+        assert drift_deg == f'{math.degrees(state.contact_drift):+.3f}'
+        assert eq21_deg == f'{math.degrees(math.acos(min(cos_eq21, 1.0))):.3f}'
