@@ -1,0 +1,80 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""colcon builds the package and installs it where ros2 run and ros2 launch look for it."""
+
+import os
+from pathlib import Path
+import subprocess
+import sys
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = 'steer_tyre_kinematics'
+EXECUTABLES = ('steer_tyre_node', 'steer_tyre_bag', 'steer_tyre_sweep', 'steer_tyre_demo')
+
+
+@pytest.fixture(scope='module')
+def install(tmp_path_factory):
+    """Return (install base, environment of a shell that sourced its setup.bash)."""
+    work = tmp_path_factory.mktemp('colcon')
+    build = subprocess.run(
+        [sys.executable, '-m', 'colcon', '--log-base', str(work / 'log'), 'build',
+         '--paths', str(ROOT), '--build-base', str(work / 'build'),
+         '--install-base', str(work / 'install')],
+        cwd=work, capture_output=True, text=True, timeout=300)
+    assert build.returncode == 0, build.stdout + build.stderr
+    sourced = subprocess.run(
+        ['bash', '-c', f'source {work / "install" / "setup.bash"} && env -0'],
+        capture_output=True, text=True, check=True, timeout=60)
+    environment = dict(line.split('=', 1) for line in sourced.stdout.split('\0') if '=' in line)
+    return work / 'install', environment
+
+
+def test_executables_and_config_are_installed(install):
+    base, _ = install
+    prefix = base / PACKAGE
+    for executable in EXECUTABLES:
+        path = prefix / 'lib' / PACKAGE / executable
+        assert path.is_file() and os.access(path, os.X_OK), path
+    for config in sorted((ROOT / 'config').glob('*.yaml')):
+        installed = prefix / 'share' / PACKAGE / 'config' / config.name
+        assert installed.read_bytes() == config.read_bytes()
+    assert (prefix / 'share' / PACKAGE / 'package.xml').is_file()
+    assert (prefix / 'share' / 'ament_index' / 'resource_index' / 'packages' / PACKAGE).is_file()
+
+
+def test_ament_index_resolves_the_executables_as_ros2_run_does(install):
+    base, environment = install
+    # ros2run: get_package_prefix(), then the executable files in <prefix>/lib/<package>.
+    script = (
+        'import os, sys\n'
+        'from ament_index_python.packages import get_package_prefix\n'
+        'from ament_index_python.packages import get_package_share_directory\n'
+        f'prefix = get_package_prefix({PACKAGE!r})\n'
+        f'lib = os.path.join(prefix, "lib", {PACKAGE!r})\n'
+        'print(prefix)\n'
+        'print(get_package_share_directory(%r))\n'
+        'print(" ".join(sorted(name for name in os.listdir(lib)\n'
+        '                      if os.access(os.path.join(lib, name), os.X_OK))))\n'
+        'import steer_tyre_kinematics\n'
+        'print(steer_tyre_kinematics.__file__)\n' % PACKAGE)
+    result = subprocess.run([sys.executable, '-c', script], env=environment, cwd=base,
+                            capture_output=True, text=True, check=True, timeout=60)
+    prefix, share, executables, module = result.stdout.split('\n')[:4]
+    assert Path(prefix) == base / PACKAGE
+    assert Path(share) == base / PACKAGE / 'share' / PACKAGE
+    assert executables.split() == sorted(EXECUTABLES)
+    assert Path(module).is_relative_to(base / PACKAGE)
