@@ -1,0 +1,352 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The kinematics core against a brute-force rim search, invariants and the paper's formulas."""
+
+import itertools
+import math
+
+from brute_force import kingpin_direction
+from brute_force import rotation_exponential
+from brute_force import steered_wheel
+import numpy as np
+import pytest
+from steer_tyre_kinematics.kinematics import contact_drift
+from steer_tyre_kinematics.kinematics import KingpinGeometry
+from steer_tyre_kinematics.kinematics import paper_camber_eq15
+from steer_tyre_kinematics.kinematics import paper_cos_contact_drift_eq21
+from steer_tyre_kinematics.kinematics import paper_original_contact_height_eq18
+from steer_tyre_kinematics.kinematics import solve
+
+TOLERANCE = 1e-9
+"""m and rad: agreement required between the core and the brute-force reference."""
+
+PAPER_GEOMETRY = KingpinGeometry(math.radians(-5.0), math.radians(13.0), 0.03, -0.02, 0.3)
+
+# Left wheels lean their kingpin top towards -y (theta > 0) with P inboard (s_b < 0); right
+# wheels are the mirror image. The grid also has the opposite signs, and P at the wheel centre.
+GRID_ANGLES_DEG = (-30.0, -13.0, 0.0, 5.0, 30.0)
+GRID_OFFSETS = ((0.03, -0.02), (-0.06, 0.05), (0.0, 0.0))
+GRID_GEOMETRIES = [
+    KingpinGeometry(math.radians(phi), math.radians(theta), s_a, s_b, radius)
+    for (phi, theta), (s_a, s_b), radius in itertools.product(
+        itertools.product(GRID_ANGLES_DEG, GRID_ANGLES_DEG), GRID_OFFSETS, (0.3, 0.45))]
+# A full turn each way, through 0, +-pi and +-2 pi.
+FULL_TURNS = np.radians(np.concatenate([np.arange(-360.0, 360.1, 7.5), [-0.01, 0.01, 179.99]]))
+MIRROR = np.diag([1.0, -1.0, 1.0])
+
+
+def geometry_id(geometry):
+    return (f'phi{math.degrees(geometry.caster_angle):+.0f}'
+            f'_theta{math.degrees(geometry.lean_angle):+.0f}'
+            f'_sa{geometry.kingpin_offset_x:+.2f}_sb{geometry.kingpin_offset_y:+.2f}'
+            f'_R{geometry.wheel_radius}')
+
+
+def angle_difference(first, second):
+    """Return first - second wrapped into [-pi, pi], rad."""
+    return np.angle(np.exp(1j * (np.asarray(first) - np.asarray(second))))
+
+
+def rim_points(state, radius, samples=3600):
+    """Return (n, samples, 3) points of the rim of each state, from its pose."""
+    rim_angles = np.linspace(0.0, 2.0 * np.pi, samples, endpoint=False)
+    in_wheel_frame = radius * np.stack(
+        [np.cos(rim_angles), np.zeros(samples), np.sin(rim_angles)], axis=-1)
+    return state.wheel_center[:, None, :] + np.einsum('nij,sj->nsi', state.rotation,
+                                                      in_wheel_frame)
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES, ids=geometry_id)
+def test_solve_matches_brute_force(geometry):
+    reference = steered_wheel(geometry, FULL_TURNS)
+    state = solve(geometry, FULL_TURNS)
+    np.testing.assert_allclose(geometry.kingpin_axis,
+                               kingpin_direction(geometry.caster_angle, geometry.lean_angle),
+                               rtol=0, atol=1e-15)
+    for field in ('wheel_center', 'rotation', 'contact_point', 'original_contact_point'):
+        np.testing.assert_allclose(getattr(state, field), getattr(reference, field),
+                                   rtol=0, atol=TOLERANCE, err_msg=field)
+    np.testing.assert_allclose(state.camber, reference.camber, rtol=0, atol=TOLERANCE)
+    np.testing.assert_allclose(angle_difference(state.contact_drift, reference.contact_drift),
+                               0.0, rtol=0, atol=TOLERANCE)
+
+
+@pytest.mark.parametrize(('delta_deg', 'drift_deg', 'camber_deg'), [
+    (-30.0, 7.07, 0.763),
+    (30.0, -5.81, -4.107),
+])
+def test_paper_example(delta_deg, drift_deg, camber_deg):
+    """Paper example phi = -5 deg, theta = 13 deg; values rounded to the digits given."""
+    state = solve(PAPER_GEOMETRY, math.radians(delta_deg))
+    assert round(math.degrees(state.contact_drift), 2) == drift_deg
+    assert round(math.degrees(state.camber), 3) == camber_deg
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::7], ids=geometry_id)
+def test_invariants(geometry):
+    state = solve(geometry, FULL_TURNS)
+    radius = geometry.wheel_radius
+    axis_x, spin_axis, axis_z = (state.rotation[..., column] for column in range(3))
+
+    np.testing.assert_allclose(state.rotation @ state.rotation.transpose(0, 2, 1),
+                               np.broadcast_to(np.eye(3), state.rotation.shape), atol=1e-15)
+    np.testing.assert_allclose(np.linalg.det(state.rotation), 1.0, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(state.rotation @ geometry.kingpin_axis,
+                               np.broadcast_to(geometry.kingpin_axis, state.wheel_center.shape),
+                               rtol=0, atol=1e-15)
+    # P is on the axis, so it does not move: R P + W = P.
+    np.testing.assert_allclose(state.rotation @ geometry.ground_point + state.wheel_center,
+                               np.broadcast_to(geometry.ground_point, state.wheel_center.shape),
+                               rtol=0, atol=1e-15)
+
+    rim_vector = state.contact_point - state.wheel_center
+    np.testing.assert_allclose(np.linalg.norm(rim_vector, axis=-1), radius, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(np.sum(rim_vector * spin_axis, axis=-1), 0.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.original_contact_point,
+                               state.wheel_center - radius * axis_z, rtol=0, atol=1e-15)
+    # T is the lowest rim point, and lies R_w cos(gamma) below W (eq. 19).
+    lowest_sample = rim_points(state, radius)[..., 2].min(axis=1)
+    assert np.all(lowest_sample >= state.contact_point[:, 2] - 1e-15)
+    assert np.all(lowest_sample - state.contact_point[:, 2] < radius * (np.pi / 3600) ** 2)
+    np.testing.assert_allclose(state.wheel_center[:, 2] - state.contact_point[:, 2],
+                               radius * np.cos(state.camber), rtol=0, atol=1e-15)
+    # beta is measured from T0 towards +x_w, in the wheel plane.
+    np.testing.assert_allclose(
+        np.arctan2(np.sum(rim_vector * axis_x, axis=-1), -np.sum(rim_vector * axis_z, axis=-1)),
+        state.contact_drift, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::5], ids=geometry_id)
+def test_quaternion_is_unit_nonnegative_and_equals_rotation(geometry):
+    state = solve(geometry, FULL_TURNS)
+    x, y, z, w = np.moveaxis(state.quaternion, -1, 0)
+    np.testing.assert_allclose(np.linalg.norm(state.quaternion, axis=-1), 1.0, rtol=0,
+                               atol=1e-15)
+    assert np.all(w >= 0.0)
+    from_quaternion = np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=-1),
+        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=-1),
+        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=-1),
+    ], axis=-2)
+    np.testing.assert_allclose(from_quaternion, state.rotation, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::9], ids=geometry_id)
+def test_a_full_turn_gives_the_same_state(geometry):
+    # Away from delta = pi (mod 2 pi), where w = 0 and the quaternion's sign is arbitrary.
+    deltas = np.radians(np.arange(-358.0, 360.0, 11.0))
+    state, turned = solve(geometry, deltas), solve(geometry, deltas + 2.0 * np.pi)
+    for field in state._fields:
+        first, second = getattr(state, field), getattr(turned, field)
+        if field in ('camber', 'contact_drift'):
+            second = first + angle_difference(second, first)
+        np.testing.assert_allclose(second, first, rtol=0, atol=1e-12, err_msg=field)
+
+
+def test_mirror_image_wheel_steered_the_other_way_is_the_mirror_image():
+    """Left and right wheels: y -> -y maps R(u, delta) to R(M u, -delta)."""
+    for geometry in GRID_GEOMETRIES[::4]:
+        mirrored = KingpinGeometry(geometry.caster_angle, -geometry.lean_angle,
+                                   geometry.kingpin_offset_x, -geometry.kingpin_offset_y,
+                                   geometry.wheel_radius)
+        state, image = solve(geometry, FULL_TURNS), solve(mirrored, -FULL_TURNS)
+        for field in ('wheel_center', 'contact_point', 'original_contact_point'):
+            np.testing.assert_allclose(getattr(image, field), getattr(state, field) @ MIRROR,
+                                       rtol=0, atol=1e-15, err_msg=field)
+        np.testing.assert_allclose(image.camber, -state.camber, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(image.contact_drift, state.contact_drift, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(('s_a', 's_b'), GRID_OFFSETS)
+def test_vertical_kingpin_keeps_the_wheel_upright(s_a, s_b):
+    radius = 0.3
+    state = solve(KingpinGeometry(0.0, 0.0, s_a, s_b, radius), FULL_TURNS)
+    np.testing.assert_allclose(state.camber, 0.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.contact_drift, 0.0, rtol=0, atol=1e-15)
+    # W stays at z = 0 on the circle about P's footprint through the origin; it only stays at the
+    # origin when P is below it.
+    offset = np.array([s_a, s_b])
+    np.testing.assert_allclose(state.wheel_center[:, 2], 0.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(state.wheel_center[:, :2] - offset, axis=-1),
+                               np.linalg.norm(offset), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(state.wheel_center, axis=-1),
+                               2.0 * np.linalg.norm(offset) * np.abs(np.sin(FULL_TURNS / 2)),
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.contact_point, state.wheel_center - [0.0, 0.0, radius],
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.original_contact_point, state.contact_point, rtol=0,
+                               atol=1e-15)
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::6], ids=geometry_id)
+def test_zero_steering_is_the_identity_pose(geometry):
+    state = solve(geometry, 0.0)
+    np.testing.assert_allclose(state.rotation, np.eye(3), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.quaternion, [0.0, 0.0, 0.0, 1.0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.wheel_center, 0.0, rtol=0, atol=1e-15)
+    bottom = [0.0, 0.0, -geometry.wheel_radius]
+    np.testing.assert_allclose(state.contact_point, bottom, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(state.original_contact_point, bottom, rtol=0, atol=1e-15)
+    assert abs(state.camber) < 1e-15
+    assert abs(state.contact_drift) < 1e-15
+
+
+def test_float_and_array_paths_agree():
+    deltas = np.radians([[-200.0, -30.0, -1e-7], [0.0, 30.0, 400.0]])
+    array_state = solve(PAPER_GEOMETRY, deltas)
+    assert array_state.wheel_center.shape == (2, 3, 3)
+    assert array_state.rotation.shape == (2, 3, 3, 3)
+    assert array_state.quaternion.shape == (2, 3, 4)
+    assert array_state.camber.shape == (2, 3)
+    assert array_state.contact_point.shape == (2, 3, 3)
+    assert array_state.contact_drift.shape == (2, 3)
+    assert array_state.original_contact_point.shape == (2, 3, 3)
+    for index in np.ndindex(deltas.shape):
+        scalar_state = solve(PAPER_GEOMETRY, float(deltas[index]))
+        assert type(scalar_state.camber) is float
+        assert type(scalar_state.contact_drift) is float
+        assert scalar_state.wheel_center.shape == (3,)
+        assert scalar_state.rotation.shape == (3, 3)
+        assert scalar_state.quaternion.shape == (4,)
+        for field in scalar_state._fields:
+            np.testing.assert_allclose(getattr(scalar_state, field),
+                                       getattr(array_state, field)[index], rtol=0, atol=1e-15,
+                                       err_msg=field)
+    zero_dimensional = solve(PAPER_GEOMETRY, np.array(0.5))
+    assert zero_dimensional.rotation.shape == (3, 3)
+    assert np.shape(zero_dimensional.camber) == ()
+    assert solve(PAPER_GEOMETRY, 1).camber == solve(PAPER_GEOMETRY, 1.0).camber
+
+
+@pytest.mark.parametrize('bad_delta', [math.nan, math.inf, -math.inf])
+def test_non_finite_delta_gives_nan(bad_delta):
+    scalar_state = solve(PAPER_GEOMETRY, bad_delta)
+    array_state = solve(PAPER_GEOMETRY, np.array([0.4, bad_delta]))
+    reference = solve(PAPER_GEOMETRY, 0.4)
+    for field in scalar_state._fields:
+        assert np.all(np.isnan(getattr(scalar_state, field))), field
+        assert np.all(np.isnan(getattr(array_state, field)[1])), field
+        np.testing.assert_allclose(getattr(array_state, field)[0], getattr(reference, field),
+                                   rtol=0, atol=1e-15, err_msg=field)
+
+
+VALID_FIELDS = {'caster_angle': -0.1, 'lean_angle': 0.2, 'kingpin_offset_x': 0.03,
+                'kingpin_offset_y': -0.02, 'wheel_radius': 0.3}
+
+
+@pytest.mark.parametrize(('field', 'bad_value'), [
+    *((field, value) for field in VALID_FIELDS
+      for value in (math.nan, math.inf, -math.inf, '0.1', None, True)),
+    ('wheel_radius', 0.0), ('wheel_radius', -0.3),
+    ('caster_angle', math.pi / 2), ('caster_angle', -math.pi / 2), ('caster_angle', 2.0),
+    ('lean_angle', math.pi / 2), ('lean_angle', -math.pi / 2), ('lean_angle', -2.0),
+])
+def test_invalid_geometry_raises_naming_the_field(field, bad_value):
+    with pytest.raises(ValueError, match=field):
+        KingpinGeometry(**{**VALID_FIELDS, field: bad_value})
+
+
+def test_valid_geometry_stores_floats():
+    geometry = KingpinGeometry(0, 1, 0, -1, 1)
+    assert all(type(getattr(geometry, field)) is float for field in VALID_FIELDS)
+    assert geometry.ground_point == (0.0, -1.0, -1.0)
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::3], ids=geometry_id)
+def test_closed_forms_match_the_brute_force(geometry):
+    phi, theta = geometry.caster_angle, geometry.lean_angle
+    reference = steered_wheel(geometry, FULL_TURNS)
+    np.testing.assert_allclose(
+        angle_difference(contact_drift(phi, theta, FULL_TURNS), reference.contact_drift), 0.0,
+        rtol=0, atol=TOLERANCE)
+    np.testing.assert_allclose(paper_camber_eq15(phi, theta, FULL_TURNS), reference.camber,
+                               rtol=0, atol=TOLERANCE)
+    np.testing.assert_allclose(paper_original_contact_height_eq18(geometry, FULL_TURNS),
+                               reference.original_contact_point[:, 2], rtol=0, atol=TOLERANCE)
+    # Eqs. (18)-(20): cos(beta) = 1 - (z_T0 - z_T) / (R_w cos(gamma)), z_T = z_W - R_w cos(gamma).
+    radius = geometry.wheel_radius
+    camber = paper_camber_eq15(phi, theta, FULL_TURNS)
+    contact_height = reference.wheel_center[:, 2] - radius * np.cos(camber)
+    cos_drift = 1.0 - ((paper_original_contact_height_eq18(geometry, FULL_TURNS) - contact_height)
+                       / (radius * np.cos(camber)))
+    np.testing.assert_allclose(cos_drift, np.cos(reference.contact_drift), rtol=0,
+                               atol=TOLERANCE)
+
+
+def test_closed_forms_match_solve():
+    for geometry in GRID_GEOMETRIES[::2]:
+        phi, theta = geometry.caster_angle, geometry.lean_angle
+        state = solve(geometry, FULL_TURNS)
+        np.testing.assert_allclose(contact_drift(phi, theta, FULL_TURNS), state.contact_drift,
+                                   rtol=0, atol=1e-14)
+        np.testing.assert_allclose(paper_camber_eq15(phi, theta, FULL_TURNS), state.camber,
+                                   rtol=0, atol=1e-14)
+        np.testing.assert_allclose(paper_original_contact_height_eq18(geometry, FULL_TURNS),
+                                   state.original_contact_point[:, 2], rtol=0, atol=1e-14)
+
+
+def paper_eq21_drift(deltas):
+    """Return |beta|, rad, from eq. (21) for the paper geometry; cos > 1 clipped to beta = 0."""
+    cos_drift = paper_cos_contact_drift_eq21(PAPER_GEOMETRY.caster_angle,
+                                             PAPER_GEOMETRY.lean_angle, deltas)
+    return np.arccos(np.clip(cos_drift, -1.0, 1.0))
+
+
+def test_paper_eq21_overestimates_the_drift_at_30_deg():
+    delta = math.radians(30.0)
+    assert round(math.degrees(paper_eq21_drift(delta)), 2) == 5.99
+    assert round(math.degrees(abs(steered_wheel(PAPER_GEOMETRY, [delta]).contact_drift[0])),
+                 2) == 5.81
+
+
+def test_paper_eq21_error_grows_with_camber():
+    steering = np.radians(np.arange(0.0, 90.1, 2.5))
+    reference = steered_wheel(PAPER_GEOMETRY, steering)
+    error = paper_eq21_drift(steering) - np.abs(reference.contact_drift)
+    # Left turns here: |gamma| grows with delta, and so does the error, from nothing.
+    assert np.all(np.diff(np.abs(reference.camber)) > 0)
+    assert np.all(np.diff(error) > 0)
+    assert abs(error[0]) < 1e-12
+    assert error[steering <= math.radians(5.0)].max() < math.radians(1e-3)
+    assert error[-1] > math.radians(10.0)
+
+    # Right turns: the camber goes back through zero near -43 deg, and there eq. (21) is exact
+    # although the steering angle is large. Find that angle by bisection on the brute force.
+    low, high = math.radians(-60.0), math.radians(-30.0)
+    assert steered_wheel(PAPER_GEOMETRY, [low]).camber[0] < 0.0
+    assert steered_wheel(PAPER_GEOMETRY, [high]).camber[0] > 0.0
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        if steered_wheel(PAPER_GEOMETRY, [middle]).camber[0] < 0.0:
+            low = middle
+        else:
+            high = middle
+    upright = steered_wheel(PAPER_GEOMETRY, [middle])
+    assert abs(upright.camber[0]) < 1e-12
+    np.testing.assert_allclose(
+        paper_cos_contact_drift_eq21(PAPER_GEOMETRY.caster_angle, PAPER_GEOMETRY.lean_angle,
+                                     middle),
+        math.cos(upright.contact_drift[0]), rtol=0, atol=1e-12)
+    assert abs(upright.contact_drift[0]) > math.radians(5.0)
+
+
+def test_brute_force_rotation_is_an_exponential():
+    """The reference itself: exp(a K) exp(b K) = exp((a + b) K), and exp(a K) u = u."""
+    axis = kingpin_direction(math.radians(20.0), math.radians(-25.0))
+    first, second, total = rotation_exponential(axis, [0.7, 5.9, 6.6])
+    np.testing.assert_allclose(first @ second, total, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(total @ axis, axis, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(rotation_exponential(axis, [2.0 * np.pi])[0], np.eye(3), rtol=0,
+                               atol=1e-14)
