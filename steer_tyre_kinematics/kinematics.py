@@ -153,7 +153,7 @@ def solve(geometry, delta):
     (positive steers left). The state is computed from the homogeneous transformation
     C_T_W = [R(u, delta), d_P - R d_P; 0 1] (eqs. 4-5) and the rigid rim of the wheel disc.
     """
-    if isinstance(delta, (int, float)) and not isinstance(delta, bool):
+    if isinstance(delta, (int, float)):
         return _solve(geometry, float(delta) if math.isfinite(delta) else math.nan, _SCALAR_MATH)
     delta = np.asarray(delta, dtype=float)
     with np.errstate(invalid='ignore'):
