@@ -1,0 +1,199 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Figures of the steered wheel (PNG, matplotlib without pyplot, Agg canvas).
+
+The paper's Fig. 5 (contact drift beta against delta), Fig. 6 (beta over caster and lean), Fig. 7
+(camber over a full turn, against a multibody model) and the steer jacking of the wheel centre
+and contact point. The multibody reference is MuJoCo (mujoco_reference.MujocoWheel). Needs the
+validation extra: pip install steer_tyre_kinematics[validation].
+"""
+
+from dataclasses import replace
+import math
+import os
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+import numpy as np
+
+from .kinematics import contact_drift
+from .kinematics import paper_camber_eq15
+from .kinematics import paper_cos_contact_drift_eq21
+from .kinematics import paper_original_contact_height_eq18
+from .kinematics import solve
+from .mujoco_reference import MujocoWheel
+from .sweep import atomic_output
+
+FIGURE_FILES = ('contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
+                'camber_full_turn.png', 'steer_jacking.png')
+
+MUJOCO_STYLE = {'linestyle': 'none', 'marker': 'o', 'markersize': 5, 'markerfacecolor': 'none',
+                'color': 'black', 'label': 'MuJoCo reference'}
+
+# (phi, theta) in deg of the extra kingpin orientations of the camber figure.
+CAMBER_ORIENTATIONS_DEG = ((-15.0, 0.0), (0.0, 15.0), (-25.0, 25.0))
+
+
+def small_angle_camber(caster_angle, lean_angle, delta):
+    """
+    Return the classical small-angle camber, rad: the caster and lean effects superposed.
+
+    gamma ~= sin(phi) sin(delta) - sin(theta) cos(theta) (1 - cos(delta)); angles in rad.
+    """
+    return (np.sin(caster_angle) * np.sin(delta)
+            - np.sin(lean_angle) * np.cos(lean_angle) * (1.0 - np.cos(delta)))
+
+
+def paper_contact_drift_eq21(caster_angle, lean_angle, delta):
+    """Return |beta| = acos(eq. 21), rad; NaN where the printed cosine exceeds 1 in size."""
+    cosine = paper_cos_contact_drift_eq21(caster_angle, lean_angle, delta)
+    with np.errstate(invalid='ignore'):
+        return np.where(np.abs(cosine) <= 1.0, np.arccos(np.clip(cosine, -1.0, 1.0)), np.nan)
+
+
+def describe(geometry):
+    """Return a one-line description of a KingpinGeometry, angles in deg, lengths in mm."""
+    return (f'phi = {math.degrees(geometry.caster_angle):g} deg, '
+            f'theta = {math.degrees(geometry.lean_angle):g} deg, '
+            f's_a = {1e3 * geometry.kingpin_offset_x:g} mm, '
+            f's_b = {1e3 * geometry.kingpin_offset_y:g} mm, '
+            f'R_w = {1e3 * geometry.wheel_radius:g} mm')
+
+
+def _marker_angles(deltas, count=31):
+    """Return at most count of the steering angles, evenly spread, for the reference markers."""
+    return deltas[np.unique(np.linspace(0, len(deltas) - 1, min(count, len(deltas))).round()
+                            .astype(int))]
+
+
+def save_figure(figure, path):
+    """Write figure to path as PNG, atomically (temporary sibling and rename); return path."""
+    FigureCanvasAgg(figure)
+    with atomic_output(path) as stream:
+        figure.savefig(stream, format='png', dpi=110)
+    return path
+
+
+def contact_drift_vs_steering(geometry, deltas, path):
+    """Plot beta against delta (paper Fig. 5): this model, MuJoCo and eq. (21); return path."""
+    phi, theta = geometry.caster_angle, geometry.lean_angle
+    beta = contact_drift(phi, theta, deltas)
+    marker_deltas = _marker_angles(deltas)
+    reference = MujocoWheel(geometry).solve_many(marker_deltas)
+    figure = Figure(figsize=(8, 5.5))
+    axes = figure.add_subplot()
+    axes.plot(np.degrees(deltas), np.degrees(beta), label='this model (exact)')
+    axes.plot(np.degrees(deltas), np.copysign(np.degrees(
+        paper_contact_drift_eq21(phi, theta, deltas)), beta), linestyle='--',
+        label='paper eq. (21), acos: unsigned, drawn with the sign of this model')
+    axes.plot(np.degrees(marker_deltas), np.degrees(reference.contact_drift), **MUJOCO_STYLE)
+    axes.axhline(0.0, color='grey', linewidth=0.5)
+    axes.set_title(f'Contact drift along the rim (paper Fig. 5)\n{describe(geometry)}',
+                   fontsize=10)
+    axes.set_xlabel('steering angle delta [deg], positive steers left')
+    axes.set_ylabel('contact drift beta [deg], positive: T ahead of T0 (+x_w)')
+    axes.grid(True, alpha=0.3)
+    axes.legend()
+    return save_figure(figure, path)
+
+
+def contact_drift_over_kingpin(geometry, path, delta=math.radians(-45.0), limit_deg=30.0):
+    """Plot beta over (phi, theta) at one delta (paper Fig. 6) as filled contours; return path."""
+    angles = np.radians(np.linspace(-limit_deg, limit_deg, 121))
+    phi, theta = np.meshgrid(angles, angles, indexing='xy')
+    beta = np.degrees(contact_drift(phi, theta, delta))
+    figure = Figure(figsize=(7.5, 6))
+    axes = figure.add_subplot()
+    filled = axes.contourf(np.degrees(phi), np.degrees(theta), beta, levels=20, cmap='coolwarm')
+    lines = axes.contour(np.degrees(phi), np.degrees(theta), beta, levels=filled.levels[::2],
+                         colors='black', linewidths=0.5)
+    axes.clabel(lines, fmt='%.0f', fontsize=8)
+    figure.colorbar(filled, ax=axes, label='contact drift beta [deg]')
+    axes.plot(math.degrees(geometry.caster_angle), math.degrees(geometry.lean_angle), 'k*',
+              markersize=12, linestyle='none', label='the given geometry')
+    axes.set_title(f'Contact drift over the kingpin orientation (paper Fig. 6), '
+                   f'delta = {math.degrees(delta):g} deg', fontsize=10)
+    axes.set_xlabel('caster angle phi [deg], negative: top of the kingpin rearwards')
+    axes.set_ylabel('lean angle theta [deg], positive: top towards -y')
+    axes.legend(loc='upper right')
+    return save_figure(figure, path)
+
+
+def camber_full_turn(geometry, path):
+    """Plot camber over a full turn for several kingpins (paper Fig. 7); return path."""
+    orientations = [(geometry.caster_angle, geometry.lean_angle)] + [
+        (math.radians(phi), math.radians(theta)) for phi, theta in CAMBER_ORIENTATIONS_DEG]
+    deltas = np.radians(np.arange(0.0, 361.0, 1.0))
+    marker_deltas = np.radians(np.arange(0.0, 361.0, 15.0))
+    figure = Figure(figsize=(11, 8))
+    figure.suptitle('Camber over a full turn of the steering (paper Fig. 7)')
+    for index, (phi, theta) in enumerate(orientations):
+        axes = figure.add_subplot(2, 2, index + 1)
+        kingpin = replace(geometry, caster_angle=phi, lean_angle=theta)
+        reference = MujocoWheel(kingpin).solve_many(marker_deltas)
+        axes.plot(np.degrees(deltas), np.degrees(solve(kingpin, deltas).camber), linewidth=2.5,
+                  label='this model')
+        axes.plot(np.degrees(deltas), np.degrees(paper_camber_eq15(phi, theta, deltas)),
+                  linestyle='--', color='gold', label='paper eq. (15)')
+        axes.plot(np.degrees(deltas), np.degrees(small_angle_camber(phi, theta, deltas)),
+                  linestyle=':', color='red', linewidth=2, label='small-angle superposition')
+        axes.plot(np.degrees(marker_deltas), np.degrees(reference.camber), **MUJOCO_STYLE)
+        axes.set_title(f'phi = {math.degrees(phi):g} deg, theta = {math.degrees(theta):g} deg'
+                       + (' (the given geometry)' if index == 0 else ''), fontsize=10)
+        axes.set_xlabel('steering angle delta [deg]')
+        axes.set_ylabel('camber gamma [deg]')
+        axes.set_xticks(np.arange(0, 361, 60))
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8)
+    figure.tight_layout()
+    return save_figure(figure, path)
+
+
+def steer_jacking(geometry, deltas, path):
+    """Plot the height changes of the wheel centre, T0 and contact point T against delta."""
+    state = solve(geometry, deltas)
+    marker_deltas = _marker_angles(deltas)
+    reference = MujocoWheel(geometry).solve_many(marker_deltas)
+    radius = geometry.wheel_radius
+    degrees = np.degrees(deltas)
+    figure = Figure(figsize=(8, 5.5))
+    axes = figure.add_subplot()
+    axes.plot(degrees, 1e3 * state.wheel_center[:, 2], label='wheel centre W: z_W (this model)')
+    axes.plot(degrees, 1e3 * (state.contact_point[:, 2] + radius),
+              label='contact point T: z_T + R_w (this model)')
+    axes.plot(degrees, 1e3 * (paper_original_contact_height_eq18(geometry, deltas) + radius),
+              linestyle='--', label='original contact point T0: z_T0 + R_w (paper eq. 18)')
+    axes.plot(np.degrees(marker_deltas), 1e3 * reference.wheel_center[:, 2], **MUJOCO_STYLE)
+    axes.plot(np.degrees(marker_deltas), 1e3 * (reference.contact_point[:, 2] + radius),
+              **{**MUJOCO_STYLE, 'label': None})
+    axes.axhline(0.0, color='grey', linewidth=0.5)
+    axes.set_title('Steer jacking: heights in frame C relative to delta = 0; the car rises by '
+                   f'-(z_T + R_w)\n{describe(geometry)}', fontsize=10)
+    axes.set_xlabel('steering angle delta [deg], positive steers left')
+    axes.set_ylabel('height change [mm]')
+    axes.grid(True, alpha=0.3)
+    axes.legend()
+    return save_figure(figure, path)
+
+
+def write_sweep_figures(geometry, deltas, directory):
+    """Write the four figures of a sweep (deltas in rad) into directory; return their paths."""
+    paths = [os.path.join(directory, name) for name in FIGURE_FILES]
+    contact_drift_vs_steering(geometry, deltas, paths[0])
+    contact_drift_over_kingpin(geometry, paths[1])
+    camber_full_turn(geometry, paths[2])
+    steer_jacking(geometry, deltas, paths[3])
+    return paths

@@ -1,0 +1,250 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+steer_tyre_sweep: the wheel state over a range of steering angles, as a table, a CSV or figures.
+
+The geometry comes from a ROS 2 params file (the node's own loader), then the flags on top, then
+the node's defaults. Angles on this command line are in degrees and lengths in metres; the CSV is
+in SI units (rad, m) with one row per steering angle.
+"""
+
+import argparse
+from contextlib import contextmanager
+import importlib
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+from .kinematics import solve
+from .parameters import DEFAULTS
+from .parameters import geometry_from_parameters
+from .parameters import load_parameters_file
+from .parameters import ParameterError
+from .parameters import SPECS
+
+CSV_COLUMNS = ('delta_rad', 'camber_rad', 'contact_drift_rad', 'wheel_x_m', 'wheel_y_m',
+               'wheel_z_m', 'qx', 'qy', 'qz', 'qw', 'contact_x_m', 'contact_y_m', 'contact_z_m')
+
+# Flag destination -> (parameter name, factor from the flag's unit to the parameter's SI unit).
+GEOMETRY_FLAGS = {
+    'caster': ('caster_angle', math.pi / 180.0),
+    'lean': ('lean_angle', math.pi / 180.0),
+    'offset_x': ('kingpin_offset_x', 1.0),
+    'offset_y': ('kingpin_offset_y', 1.0),
+    'radius': ('wheel_radius', 1.0),
+}
+
+VALIDATION_EXTRA = 'pip install steer_tyre_kinematics[validation]'
+
+
+class SweepError(Exception):
+    """Input the sweep cannot use; the message is one line for stderr."""
+
+
+class _ArgumentParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are a single line on stderr."""
+
+    def error(self, message):
+        self.exit(2, f'{self.prog}: error: {message}\n')
+
+
+def build_parser():
+    """Return the command-line parser of steer_tyre_sweep."""
+    parser = _ArgumentParser(
+        prog='steer_tyre_sweep',
+        description='Sweep the steering angle and report camber, contact drift, wheel pose and '
+                    'contact point in frame C (REP-103: x forward, y left, z up).')
+    parser.add_argument('--params-file', metavar='YAML',
+                        help='ROS 2 params file of the node; flags override its values')
+    parser.add_argument('--caster', type=float, metavar='DEG', help='caster angle phi, deg')
+    parser.add_argument('--lean', type=float, metavar='DEG', help='lean angle theta, deg')
+    parser.add_argument('--offset-x', type=float, metavar='M', help='kingpin offset s_a, m')
+    parser.add_argument('--offset-y', type=float, metavar='M', help='kingpin offset s_b, m')
+    parser.add_argument('--radius', type=float, metavar='M', help='wheel radius R_w, m')
+    parser.add_argument('--from', dest='start', type=float, default=-45.0, metavar='DEG',
+                        help='first steering angle delta, deg (default: -45)')
+    parser.add_argument('--to', dest='stop', type=float, default=45.0, metavar='DEG',
+                        help='last steering angle, deg, included (default: 45)')
+    parser.add_argument('--step', type=float, default=1.0, metavar='DEG',
+                        help='steering angle step, deg, > 0 (default: 1)')
+    parser.add_argument('--csv', metavar='FILE',
+                        help='write the sweep to FILE as CSV in SI units instead of the table')
+    parser.add_argument('--plot-dir', metavar='DIR',
+                        help='write PNG figures into DIR (needs matplotlib and mujoco)')
+    return parser
+
+
+def steering_angles(start_deg, stop_deg, step_deg):
+    """
+    Return the steering angles start, start + step, ..., stop, in rad, as a numpy array.
+
+    Both ends are included; when stop - start is not a whole number of steps (to 1e-9 of a step),
+    the last angle is the largest start + k step below stop. Raises SweepError on bad input.
+    """
+    for name, value in (('--from', start_deg), ('--to', stop_deg), ('--step', step_deg)):
+        if not math.isfinite(value):
+            raise SweepError(f'{name} must be a finite number of degrees, got {value!r}')
+    if not step_deg > 0.0:
+        raise SweepError(f'--step must be > 0 deg, got {step_deg!r}')
+    if start_deg > stop_deg:
+        raise SweepError(f'--from ({start_deg!r} deg) must not exceed --to ({stop_deg!r} deg)')
+    steps = (stop_deg - start_deg) / step_deg
+    if steps > 1e6:
+        raise SweepError(f'--step {step_deg!r} deg gives more than a million angles')
+    if abs(steps - round(steps)) < 1e-9:
+        count, last_deg = round(steps), stop_deg
+    else:
+        count = math.floor(steps)
+        last_deg = start_deg + count * step_deg
+    if count == 0:
+        return np.radians(np.array([start_deg]))
+    # Interpolating between the ends keeps both exact and symmetric ranges symmetric.
+    fractions = np.arange(count + 1) / count
+    return np.radians(start_deg * (1.0 - fractions) + last_deg * fractions)
+
+
+def geometry_from_arguments(arguments):
+    """Return the KingpinGeometry: params file, then flags, then the node's defaults."""
+    values = (load_parameters_file(arguments.params_file) if arguments.params_file
+              else dict(DEFAULTS))
+    for flag, (name, factor) in GEOMETRY_FLAGS.items():
+        value = getattr(arguments, flag)
+        if value is not None:
+            reason = SPECS[name].reason_to_reject(value * factor)
+            if reason:
+                raise SweepError(f'--{flag.replace("_", "-")} {value!r}: {reason}')
+            values[name] = value * factor
+    return geometry_from_parameters(values)
+
+
+def csv_text(state, deltas):
+    """Return the CSV document (header and one row per angle, floats as repr) of a sweep."""
+    columns = np.column_stack((deltas, state.camber, state.contact_drift, state.wheel_center,
+                               state.quaternion, state.contact_point))
+    lines = [','.join(CSV_COLUMNS)]
+    lines.extend(','.join(repr(float(value)) for value in row) for row in columns)
+    return '\n'.join(lines) + '\n'
+
+
+def table_text(state, deltas):
+    """Return a readable table of a sweep: angles in deg, positions in mm, all in frame C."""
+    header = ('delta[deg]', 'camber[deg]', 'drift[deg]', 'wheel_x[mm]', 'wheel_y[mm]',
+              'wheel_z[mm]', 'contact_x[mm]', 'contact_y[mm]', 'contact_z[mm]')
+    columns = np.column_stack((np.degrees(deltas), np.degrees(state.camber),
+                               np.degrees(state.contact_drift), 1e3 * state.wheel_center,
+                               1e3 * state.contact_point))
+    width = max(len(title) for title in header) + 1
+    lines = [''.join(title.rjust(width) for title in header)]
+    # Adding 0.0 turns -0.0 into 0.0, so that the unsteered row reads 0.000, not -0.000.
+    lines.extend(''.join(f'{value + 0.0:{width}.3f}' for value in row.round(3))
+                 for row in columns)
+    return '\n'.join(lines) + '\n'
+
+
+@contextmanager
+def atomic_output(path):
+    """
+    Yield a binary stream that replaces path with what was written, only if the block succeeds.
+
+    For a regular file (or a new one) the data goes to a temporary sibling, renamed over the file
+    at the end; a symbolic link is followed, and the new file gets the permissions the umask
+    gives. A path that is not a regular file (/dev/stdout, a pipe) is written directly.
+    Raises OSError.
+    """
+    if os.path.exists(path) and not os.path.isfile(path):
+        with open(path, 'wb') as stream:
+            yield stream
+        return
+    target = os.path.realpath(path)
+    descriptor, temporary = tempfile.mkstemp(
+        dir=os.path.dirname(target), prefix='.' + os.path.basename(target) + '.', suffix='.tmp')
+    try:
+        with os.fdopen(descriptor, 'wb') as stream:
+            yield stream
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)
+        os.replace(temporary, target)
+    except BaseException:
+        os.unlink(temporary)
+        raise
+
+
+def write_atomically(path, text):
+    """Write text (UTF-8) to path through atomic_output; raises OSError."""
+    with atomic_output(path) as stream:
+        stream.write(text.encode('utf-8'))
+
+
+def _figures_module():
+    """Return the figures module, raising SweepError when matplotlib or mujoco is missing."""
+    try:
+        from . import figures
+        importlib.import_module('mujoco')
+    except ImportError as error:
+        missing = (error.name or 'a module').split('.')[0]
+        raise SweepError(f'--plot-dir needs the validation extra ({missing} is missing): '
+                         f'{VALIDATION_EXTRA}') from None
+    return figures
+
+
+def _write_figures(figures, geometry, deltas, plot_dir):
+    try:
+        os.makedirs(plot_dir, exist_ok=True)
+        return figures.write_sweep_figures(geometry, deltas, plot_dir)
+    except OSError as error:
+        raise SweepError(f'cannot write figures into --plot-dir {plot_dir}: '
+                         f'{error.strerror or error}') from None
+
+
+def run(arguments):
+    """Run the sweep the parsed arguments describe; raises SweepError, ParameterError, OSError."""
+    deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
+    geometry = geometry_from_arguments(arguments)
+    figures = _figures_module() if arguments.plot_dir else None
+    state = solve(geometry, deltas)
+    if arguments.csv:
+        try:
+            write_atomically(arguments.csv, csv_text(state, deltas))
+        except OSError as error:
+            raise SweepError(f'cannot write --csv {arguments.csv}: '
+                             f'{error.strerror or error}') from None
+    if figures:
+        for path in _write_figures(figures, geometry, deltas, arguments.plot_dir):
+            print(f'wrote {path}')
+    if not arguments.csv:
+        sys.stdout.write(table_text(state, deltas))
+
+
+def main(argv=None):
+    """Entry point of steer_tyre_sweep; returns the process exit status."""
+    parser = build_parser()
+    arguments = parser.parse_args(argv)
+    try:
+        run(arguments)
+    except (SweepError, ParameterError) as error:
+        print(f'{parser.prog}: error: {error}', file=sys.stderr)
+        return 1
+    except OSError as error:
+        print(f'{parser.prog}: error: {error.strerror or error}', file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
