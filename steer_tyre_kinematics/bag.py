@@ -448,13 +448,13 @@ def _open_input(path, topic, expected_type):
     except Exception as error:  # noqa: B902 rosbags raises many kinds on unreadable bags
         raise BagError(f'cannot read input bag {path}: {_one_line(error)}') from None
     connections = [connection for connection in reader.connections if connection.topic == topic]
-    if not connections:
-        reader.close()
-        topics = ', '.join(sorted({c.topic for c in reader.connections})) or 'none'
-        raise BagError(f'input bag {path} has no topic {topic} (its topics: {topics})')
+    topics = ', '.join(sorted({connection.topic for connection in reader.connections})) or 'none'
     wrong = sorted({c.msgtype for c in connections if c.msgtype != expected_type})
-    if wrong:
+    if not connections or wrong:
         reader.close()
+    if not connections:
+        raise BagError(f'input bag {path} has no topic {topic} (its topics: {topics})')
+    if wrong:
         hint = (' (use --joint NAME for JointState input)' if JOINT_STATES_TYPE in wrong
                 else '')
         raise BagError(f'topic {topic} in {path} has type {", ".join(wrong)}, '
@@ -543,8 +543,15 @@ def _seconds(nanoseconds):
     return f'{nanoseconds // NANOSECONDS_PER_SECOND}.{nanoseconds % NANOSECONDS_PER_SECOND:09d}'
 
 
+class _ArgumentParser(argparse.ArgumentParser):
+    """ArgumentParser whose usage errors are one line on stderr (exit status 2)."""
+
+    def error(self, message):
+        self.exit(2, f'{self.prog}: error: {message} (see {self.prog} --help)\n')
+
+
 def _argument_parser():
-    parser = argparse.ArgumentParser(
+    parser = _ArgumentParser(
         prog=PROGRAM,
         description='Compute the steer_tyre_kinematics outputs (wheel_pose, camber, '
                     'contact_drift, contact_point) of every steering message in a rosbag2 and '
