@@ -55,6 +55,9 @@ GRID_RADII_M = (0.2, 0.35)
 GRID_STEERING_DEG = (-360.0, 360.0, 1.0)    # first, last (included), step
 # The second error table keeps the steering angles within this lock, deg.
 PRACTICAL_LOCK_DEG = 45.0
+# Errors below this (m or rad) are round-off, whose digits depend on the CPU's vector math paths:
+# the document shows them as '< 1e-13' so that it reads the same on every machine.
+ROUNDOFF = 1e-13
 # Steering angles of the eq. (21) table, deg, at the paper's example geometry.
 EQ21_TABLE_DEG = (-45.0, -30.0, -15.0, -5.0, 5.0, 15.0, 30.0, 45.0)
 PAPER_EXAMPLE_DELTA_DEG = 30.0
@@ -177,12 +180,16 @@ def _scientific(value):
     return f'{value:.1e}'
 
 
+def _error(value):
+    return f'< {ROUNDOFF:.0e}' if value < ROUNDOFF else _scientific(value)
+
+
 def _error_table(totals):
     titles = [f'{quantity} [{UNITS[quantity]}]' for quantity in QUANTITIES]
     header = '| model | ' + ' | '.join(titles) + ' |'
     lines = [header, '|' + ' --- |' * (len(QUANTITIES) + 1)]
     for model, quantities in totals.items():
-        cells = [_scientific(quantities[quantity]) if quantity in quantities else ''
+        cells = [_error(quantities[quantity]) if quantity in quantities else ''
                  for quantity in QUANTITIES]
         lines.append(f'| {model} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines)
@@ -213,6 +220,7 @@ def render_document():
     fields = {
         'mujoco_version': mujoco.__version__,
         'numpy_version': np.__version__,
+        'roundoff': f'{ROUNDOFF:.0e}',
         'disc_half_thickness': _scientific(DEFAULT_DISC_HALF_THICKNESS),
         'grid_caster': _degrees_list(GRID_CASTER_DEG),
         'grid_lean': _degrees_list(GRID_LEAN_DEG),
@@ -325,7 +333,9 @@ paper, with an independent multibody model built in MuJoCo.
 
 Errors are the largest over the grid: distances between points in m, angles in rad, the
 rotation as the largest element of R - R_MuJoCo, angle differences wrapped to [-pi, pi]. The
-height T0 of MuJoCo is z_W - R_w r33 of its pose. Computed with numpy $numpy_version.
+height T0 of MuJoCo is z_W - R_w r33 of its pose. Errors below $roundoff are round-off (their
+last digits depend on the CPU's vectorised math) and are shown as < $roundoff. Computed with
+numpy $numpy_version.
 
 ## Geometry grid
 

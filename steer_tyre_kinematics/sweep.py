@@ -203,20 +203,26 @@ def _figures_module():
     return figures
 
 
-def _write_figures(figures, geometry, deltas, plot_dir):
-    try:
-        os.makedirs(plot_dir, exist_ok=True)
-        return figures.write_sweep_figures(geometry, deltas, plot_dir)
-    except OSError as error:
-        raise SweepError(f'cannot write figures into --plot-dir {plot_dir}: '
-                         f'{error.strerror or error}') from None
+def _check_outputs(arguments):
+    """Raise SweepError unless the CSV's directory exists and the plot directory can be made."""
+    if arguments.csv:
+        directory = os.path.dirname(os.path.realpath(arguments.csv))
+        if not os.path.isdir(directory):
+            raise SweepError(f'cannot write --csv {arguments.csv}: {directory} is not a directory')
+    if arguments.plot_dir:
+        try:
+            os.makedirs(arguments.plot_dir, exist_ok=True)
+        except OSError as error:
+            raise SweepError(f'cannot create --plot-dir {arguments.plot_dir}: '
+                             f'{error.strerror or error}') from None
 
 
 def run(arguments):
-    """Run the sweep the parsed arguments describe; raises SweepError, ParameterError, OSError."""
+    """Run the sweep the parsed arguments describe; raises SweepError or ParameterError."""
     deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
     geometry = geometry_from_arguments(arguments)
     figures = _figures_module() if arguments.plot_dir else None
+    _check_outputs(arguments)
     state = solve(geometry, deltas)
     if arguments.csv:
         try:
@@ -225,7 +231,12 @@ def run(arguments):
             raise SweepError(f'cannot write --csv {arguments.csv}: '
                              f'{error.strerror or error}') from None
     if figures:
-        for path in _write_figures(figures, geometry, deltas, arguments.plot_dir):
+        try:
+            paths = figures.write_sweep_figures(geometry, deltas, arguments.plot_dir)
+        except OSError as error:
+            raise SweepError(f'cannot write figures into --plot-dir {arguments.plot_dir}: '
+                             f'{error.strerror or error}') from None
+        for path in paths:
             print(f'wrote {path}')
     if not arguments.csv:
         sys.stdout.write(table_text(state, deltas))

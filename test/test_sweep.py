@@ -1,0 +1,230 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""steer_tyre_sweep: CSV and table against kinematics.solve, geometry sources, bad input, plots."""
+
+import csv
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from steer_tyre_kinematics.kinematics import KingpinGeometry
+from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.sweep import main
+
+COLUMNS = ['delta_rad', 'camber_rad', 'contact_drift_rad', 'wheel_x_m', 'wheel_y_m', 'wheel_z_m',
+           'qx', 'qy', 'qz', 'qw', 'contact_x_m', 'contact_y_m', 'contact_z_m']
+DEFAULT_GEOMETRY = {'caster_angle': DEFAULTS['caster_angle'],
+                    'lean_angle': DEFAULTS['lean_angle'],
+                    'kingpin_offset_x': DEFAULTS['kingpin_offset_x'],
+                    'kingpin_offset_y': DEFAULTS['kingpin_offset_y'],
+                    'wheel_radius': DEFAULTS['wheel_radius']}
+
+
+def run_sweep(capsys, *arguments):
+    """Run steer_tyre_sweep in this process; return (exit status, stdout, stderr)."""
+    try:
+        status = main([str(argument) for argument in arguments])
+    except SystemExit as exit_:
+        status = exit_.code
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def read_csv(path):
+    """Return the header and the rows (lists of floats) of a CSV file."""
+    with open(path, newline='', encoding='utf-8') as stream:
+        rows = list(csv.reader(stream))
+    return rows[0], np.array([[float(value) for value in row] for row in rows[1:]])
+
+
+def expected_columns(geometry, deltas):
+    """Return the CSV columns of a sweep computed directly with solve, one row per delta."""
+    state = solve(geometry, deltas)
+    return np.column_stack((deltas, state.camber, state.contact_drift, state.wheel_center,
+                            state.quaternion, state.contact_point))
+
+
+def write_params(path, text):
+    path.write_text(text, encoding='utf-8')
+    return path
+
+
+def test_csv_columns_and_values_equal_solve(capsys, tmp_path):
+    output = tmp_path / 'sweep.csv'
+    status, out, err = run_sweep(capsys, '--caster', -7, '--lean', 11, '--offset-x', 0.04,
+                                 '--offset-y', -0.01, '--radius', 0.33, '--from', -30,
+                                 '--to', 30, '--step', 7.5, '--csv', output)
+    assert (status, out, err) == (0, '', '')
+    header, rows = read_csv(output)
+    assert header == COLUMNS
+    geometry = KingpinGeometry(math.radians(-7), math.radians(11), 0.04, -0.01, 0.33)
+    deltas = np.radians(np.arange(-30.0, 30.0 + 1e-9, 7.5))
+    np.testing.assert_allclose(rows[:, 0], deltas, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rows, expected_columns(geometry, rows[:, 0]), rtol=0, atol=1e-15)
+    # Every float is written in full: the scalar solve of each parsed delta gives the row back.
+    for row in rows:
+        state = solve(geometry, float(row[0]))
+        assert row[1] == pytest.approx(state.camber, abs=1e-15)
+        assert row[10:] == pytest.approx(state.contact_point, abs=1e-15)
+
+
+@pytest.mark.parametrize('start, stop, step, expected', [
+    (-1.0, 1.0, 0.1, np.linspace(-1.0, 1.0, 21)),
+    (0.0, 1.0, 0.3, np.array([0.0, 0.3, 0.6, 0.9])),
+    (5.0, 5.0, 1.0, np.array([5.0])),
+    (-45.0, 45.0, 1.0, np.arange(-45.0, 46.0)),
+])
+def test_steering_range_includes_both_ends(capsys, tmp_path, start, stop, step, expected):
+    output = tmp_path / 'sweep.csv'
+    status, _, err = run_sweep(capsys, '--from', start, '--to', stop, '--step', step,
+                               '--csv', output)
+    assert (status, err) == (0, '')
+    _, rows = read_csv(output)
+    np.testing.assert_allclose(np.degrees(rows[:, 0]), expected, rtol=0, atol=1e-12)
+    assert rows[0, 0] == math.radians(start)
+
+
+def test_table_on_stdout_in_degrees_and_millimetres(capsys):
+    status, out, err = run_sweep(capsys, '--from', -20, '--to', 40, '--step', 20)
+    assert (status, err) == (0, '')
+    lines = out.splitlines()
+    assert lines[0].split() == ['delta[deg]', 'camber[deg]', 'drift[deg]', 'wheel_x[mm]',
+                                'wheel_y[mm]', 'wheel_z[mm]', 'contact_x[mm]', 'contact_y[mm]',
+                                'contact_z[mm]']
+    table = np.array([[float(value) for value in line.split()] for line in lines[1:]])
+    deltas = np.radians([-20.0, 0.0, 20.0, 40.0])
+    state = solve(KingpinGeometry(**DEFAULT_GEOMETRY), deltas)
+    expected = np.column_stack((np.degrees(deltas), np.degrees(state.camber),
+                                np.degrees(state.contact_drift), 1e3 * state.wheel_center,
+                                1e3 * state.contact_point))
+    np.testing.assert_allclose(table, expected, rtol=0, atol=0.0005 + 1e-9)
+    assert '-0.000' not in out
+
+
+def test_params_file_overrides_defaults_and_flags_override_the_file(capsys, tmp_path):
+    params = write_params(tmp_path / 'params.yaml', """\
+/**:
+  ros__parameters:
+    caster_angle: 0.1
+    lean_angle: -0.2
+    wheel_radius: 0.25
+""")
+    from_file = tmp_path / 'from_file.csv'
+    with_flags = tmp_path / 'with_flags.csv'
+    assert run_sweep(capsys, '--params-file', params, '--step', 15, '--csv', from_file)[0] == 0
+    assert run_sweep(capsys, '--params-file', params, '--lean', 4, '--radius', 0.4,
+                     '--step', 15, '--csv', with_flags)[0] == 0
+    _, file_rows = read_csv(from_file)
+    file_geometry = KingpinGeometry(**dict(DEFAULT_GEOMETRY, caster_angle=0.1, lean_angle=-0.2,
+                                           wheel_radius=0.25))
+    np.testing.assert_allclose(file_rows, expected_columns(file_geometry, file_rows[:, 0]),
+                               rtol=0, atol=1e-15)
+    _, flag_rows = read_csv(with_flags)
+    flag_geometry = KingpinGeometry(**dict(DEFAULT_GEOMETRY, caster_angle=0.1,
+                                           lean_angle=math.radians(4), wheel_radius=0.4))
+    np.testing.assert_allclose(flag_rows, expected_columns(flag_geometry, flag_rows[:, 0]),
+                               rtol=0, atol=1e-15)
+
+
+BAD_INPUTS = {
+    'zero step': ['--step', '0'],
+    'negative step': ['--step', '-1'],
+    'step not a number': ['--step', 'abc'],
+    'infinite end': ['--to', 'inf'],
+    'from after to': ['--from', '10', '--to', '-10'],
+    'caster out of range': ['--caster', '100'],
+    'zero radius': ['--radius', '0'],
+    'csv in a missing directory': ['--csv', '{tmp}/missing/sweep.csv'],
+    'csv below a file': ['--csv', '{tmp}/existing.csv/sweep.csv'],
+    'plot dir below a file': ['--plot-dir', '{tmp}/existing.csv/plots'],
+    'missing params file': ['--params-file', '{tmp}/missing.yaml'],
+    'params file not YAML': ['--params-file', '{tmp}/broken.yaml'],
+    'params file out of range': ['--params-file', '{tmp}/out_of_range.yaml'],
+}
+
+
+@pytest.fixture
+def prepared_dir(tmp_path):
+    """Return a directory holding an existing CSV and bad params files, and its listing."""
+    (tmp_path / 'existing.csv').write_text('old contents\n', encoding='utf-8')
+    write_params(tmp_path / 'broken.yaml', '/**: [unclosed\n')
+    write_params(tmp_path / 'out_of_range.yaml',
+                 '/**:\n  ros__parameters:\n    lean_angle: 2.0\n')
+    return tmp_path
+
+
+def _listing(directory):
+    return {path: (directory / path).read_bytes() for path in os.listdir(directory)}
+
+
+@pytest.mark.parametrize('arguments', BAD_INPUTS.values(), ids=BAD_INPUTS.keys())
+def test_bad_input_is_one_line_on_stderr_and_writes_nothing(capsys, prepared_dir, arguments):
+    before = _listing(prepared_dir)
+    arguments = [argument.format(tmp=prepared_dir) for argument in arguments]
+    if '--csv' not in arguments:
+        arguments += ['--csv', str(prepared_dir / 'existing.csv')]
+    status, out, err = run_sweep(capsys, *arguments)
+    assert status not in (0, None)
+    assert err.startswith('steer_tyre_sweep: error: ')
+    assert err.endswith('\n') and err.count('\n') == 1, err
+    assert out == ''
+    assert _listing(prepared_dir) == before
+
+
+def test_bad_input_from_the_command_line_has_no_traceback(prepared_dir):
+    before = _listing(prepared_dir)
+    for arguments in (['--step', '0'], ['--caster', '95'],
+                      ['--csv', str(prepared_dir / 'missing' / 'sweep.csv')]):
+        result = subprocess.run([sys.executable, '-m', 'steer_tyre_kinematics.sweep', *arguments],
+                                capture_output=True, text=True, timeout=60)
+        assert result.returncode != 0
+        assert result.stderr.count('\n') == 1 and 'Traceback' not in result.stderr, result.stderr
+        assert result.stdout == ''
+    assert _listing(prepared_dir) == before
+
+
+def test_missing_validation_extra_is_named(tmp_path):
+    for module in ('matplotlib', 'mujoco'):
+        # A None entry in sys.modules makes the import fail as if the package were missing.
+        program = (f'import sys; sys.modules[{module!r}] = None; '
+                   'from steer_tyre_kinematics.sweep import main; sys.exit(main(sys.argv[1:]))')
+        result = subprocess.run(
+            [sys.executable, '-c', program, '--plot-dir', str(tmp_path / 'plots'),
+             '--csv', str(tmp_path / 'sweep.csv')], capture_output=True, text=True, timeout=60)
+        assert result.returncode != 0
+        assert result.stderr == (f'steer_tyre_sweep: error: --plot-dir needs the validation '
+                                 f'extra ({module} is missing): '
+                                 'pip install steer_tyre_kinematics[validation]\n')
+        assert os.listdir(tmp_path) == []
+
+
+def test_plot_dir_gets_the_four_figures(capsys, tmp_path):
+    pytest.importorskip('matplotlib')
+    pytest.importorskip('mujoco')
+    plots = tmp_path / 'plots'
+    status, out, err = run_sweep(capsys, '--from', -30, '--to', 30, '--step', 5,
+                                 '--plot-dir', plots, '--csv', tmp_path / 'sweep.csv')
+    assert (status, err) == (0, '')
+    names = sorted(os.listdir(plots))
+    assert names == sorted(['contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
+                            'camber_full_turn.png', 'steer_jacking.png'])
+    for name in names:
+        data = (plots / name).read_bytes()
+        assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
+        assert f'wrote {plots / name}' in out

@@ -1,0 +1,95 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""docs/VALIDATION.md is what a fresh run of scripts/validate.py computes, figures included."""
+
+import importlib.util
+import math
+from pathlib import Path
+import re
+
+import pytest
+
+pytest.importorskip('mujoco')
+pytest.importorskip('matplotlib')
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / 'docs'
+
+
+def _load_validate():
+    spec = importlib.util.spec_from_file_location('validate', ROOT / 'scripts' / 'validate.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+validate = _load_validate()
+
+
+@pytest.fixture(scope='module')
+def fresh_document():
+    return validate.render_document()
+
+
+def test_committed_document_matches_a_fresh_run(fresh_document):
+    committed = (DOCS / validate.DOC_NAME).read_text(encoding='utf-8')
+    assert committed == fresh_document, (
+        'docs/VALIDATION.md is out of date; run python scripts/validate.py')
+
+
+def test_check_mode_detects_a_stale_document(fresh_document, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(validate, 'render_document', lambda: fresh_document)
+    (tmp_path / validate.DOC_NAME).write_text(fresh_document, encoding='utf-8')
+    assert validate.main(['--check', '--docs-dir', str(tmp_path)]) == 0
+    stale = fresh_document.replace('5.994', '5.990', 1)
+    assert stale != fresh_document
+    (tmp_path / validate.DOC_NAME).write_text(stale, encoding='utf-8')
+    assert validate.main(['--check', '--docs-dir', str(tmp_path)]) == 1
+    assert '-gives 5.990 deg' in capsys.readouterr().out
+
+
+def test_paper_example_numbers(fresh_document):
+    # The paper's example (phi = -5 deg, theta = 13 deg, delta = +30 deg): eq. (21) gives 5.99 deg
+    # of contact drift where the exact (and MuJoCo) value is 5.81 deg.
+    match = re.search(r'abs\(beta\) = (\S+) deg along the rim \(MuJoCo: (\S+) deg\); eq\. \(21\)'
+                      r' as printed\s+gives (\S+) deg', fresh_document)
+    exact, mujoco, printed = (float(value) for value in match.groups())
+    assert round(exact, 2) == 5.81 and round(mujoco, 2) == 5.81 and round(printed, 2) == 5.99
+
+
+def test_this_model_agrees_with_mujoco_to_rounding(fresh_document):
+    row = re.search(r'^\| this model \(`kinematics.solve`\) \|(.*)\|$', fresh_document, re.M)
+    cells = [cell.strip() for cell in row.group(1).split('|')]
+    assert cells == [f'< {validate.ROUNDOFF:.0e}'] * len(validate.QUANTITIES)
+    assert validate.ROUNDOFF <= 1e-12
+
+
+def test_grid_is_as_documented():
+    sides = [side for side, _ in validate.grid_geometries()]
+    geometries = [geometry for _, geometry in validate.grid_geometries()]
+    assert sides.count('left') == sides.count('right') == len(geometries) // 2
+    limit = math.radians(30.0) + 1e-12
+    assert max(abs(geometry.caster_angle) for geometry in geometries) <= limit
+    assert max(abs(geometry.lean_angle) for geometry in geometries) <= limit
+    deltas = validate.grid_steering_angles()
+    assert deltas[0] == -2 * math.pi and deltas[-1] == 2 * math.pi
+
+
+def test_documented_figures_are_committed(fresh_document):
+    names = re.findall(r'!\[[^\]]*\]\(([^)]+)\)', fresh_document)
+    assert len(names) == 4
+    for name in names:
+        data = (DOCS / name).read_bytes()
+        assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
