@@ -152,6 +152,7 @@ BAD_INPUTS = {
     'zero radius': ['--radius', '0'],
     'csv in a missing directory': ['--csv', '{tmp}/missing/sweep.csv'],
     'csv below a file': ['--csv', '{tmp}/existing.csv/sweep.csv'],
+    'csv is a directory': ['--csv', '{tmp}'],
     'plot dir below a file': ['--plot-dir', '{tmp}/existing.csv/plots'],
     'missing params file': ['--params-file', '{tmp}/missing.yaml'],
     'params file not YAML': ['--params-file', '{tmp}/broken.yaml'],
