@@ -266,7 +266,7 @@ def paper_cos_contact_drift_eq21(caster_angle, lean_angle, delta):
     gamma from eq. (15). Eqs. (18)-(20) give (cos(delta) + u3^2 vers(delta)) / cos(gamma)
     instead; the two agree to first order in gamma. For phi = -5 deg, theta = 13 deg and
     delta = +30 deg, gamma = -4.107 deg and eq. (21) gives |beta| = 5.994 deg against the exact
-    5.813 deg. The value can exceed 1, where acos is undefined.
+    5.813 deg. For steep kingpins the value can leave [-1, 1], where acos is undefined.
     """
     camber = paper_camber_eq15(caster_angle, lean_angle, delta)
     u3 = kingpin_axis(caster_angle, lean_angle)[2]
