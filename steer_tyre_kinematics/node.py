@@ -1,0 +1,241 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+ROS 2 node: the steering angle in, the steered wheel's pose, camber and contact point out.
+
+Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
+
+* ``steering_angle`` (std_msgs/msg/Float64, delta in rad) when ``steering_joint`` is empty,
+* else ``joint_states`` (sensor_msgs/msg/JointState): the position of joint ``steering_joint``.
+
+Outputs, one of each for every valid input, in frame C (header frame_id = ``frame_id``):
+``wheel_pose`` (PoseStamped: wheel centre, m, and orientation of W), ``camber`` (Float64, gamma,
+rad), ``contact_drift`` (Float64, beta, rad), ``contact_point`` (PointStamped: T, m).
+"""
+
+import math
+import sys
+
+from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PoseStamped
+from rcl_interfaces.msg import FloatingPointRange
+from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.exceptions import InvalidParameterTypeException
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+
+from .interface import INPUT_QOS_DEPTH
+from .interface import JOINT_STATES_TOPIC
+from .interface import NODE_NAME
+from .interface import OUTPUT_QOS_DEPTH
+from .interface import STEERING_ANGLE_TOPIC
+from .kinematics import solve
+from .parameters import DEFAULTS
+from .parameters import geometry_from_parameters
+from .parameters import ParameterError
+from .parameters import PARAMETERS
+from .parameters import SPECS
+
+PROGRAM = 'steer_tyre_node'
+# Bad input is reported at most once per cause in this many seconds (wall time).
+WARNING_THROTTLE_S = 2.0
+
+INPUT_RELIABILITY = {
+    'reliable': ReliabilityPolicy.RELIABLE,
+    'best_effort': ReliabilityPolicy.BEST_EFFORT,
+}
+
+
+def parameter_descriptor(spec):
+    """Return the ParameterDescriptor of a parameters.ParameterSpec."""
+    descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only)
+    if spec.minimum is not None:
+        descriptor.floating_point_range = [
+            FloatingPointRange(from_value=spec.minimum, to_value=spec.maximum, step=0.0)]
+    return descriptor
+
+
+class SteerTyreNode(Node):
+    """Solves the steering tyre kinematics for every steering angle it receives."""
+
+    def __init__(self):
+        super().__init__(NODE_NAME)
+        # Accepted parameter values; the callback checks new ones against them and the specs.
+        self._values = dict(DEFAULTS)
+        self._geometry = geometry_from_parameters(self._values)
+        self._input_subscription = None
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        for spec in PARAMETERS:
+            self._declare(spec)
+
+        output_qos = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+        self._wheel_pose = PoseStamped()
+        self._camber = Float64()
+        self._contact_drift = Float64()
+        self._contact_point = PointStamped()
+        self._wheel_pose_publisher = self.create_publisher(PoseStamped, 'wheel_pose', output_qos)
+        self._camber_publisher = self.create_publisher(Float64, 'camber', output_qos)
+        self._contact_drift_publisher = self.create_publisher(
+            Float64, 'contact_drift', output_qos)
+        self._contact_point_publisher = self.create_publisher(
+            PointStamped, 'contact_point', output_qos)
+        self._subscribe_input()
+
+    def _declare(self, spec):
+        """Declare one parameter; raise ParameterError naming it if its value is refused."""
+        try:
+            self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
+        except (InvalidParameterTypeException, InvalidParameterValueException) as error:
+            raise ParameterError(f'invalid parameter {spec.name}, it must be {spec.allowed()}: '
+                                 f"{str(error).removesuffix(': ' + spec.name)}") from None
+
+    def set_parameters_atomically(self, parameter_list):
+        """
+        Set parameters all or none; both parameter services come here.
+
+        A value of the wrong type is refused with a reason that names the parameter, which
+        rclpy's own reason ('Wrong parameter type, ...') does not.
+        """
+        for parameter in parameter_list:
+            spec = SPECS.get(parameter.name)
+            if spec is not None and (
+                    parameter.type_ != Parameter.Type.from_parameter_value(spec.default)):
+                return SetParametersResult(
+                    successful=False, reason=f'{spec.name} must be {spec.allowed()}, got '
+                                             f'{parameter.type_.name} {parameter.value!r}')
+        return super().set_parameters_atomically(parameter_list)
+
+    def _on_set_parameters(self, parameters):
+        """Accept the new values only if each one and the geometry they give are valid."""
+        values = dict(self._values)
+        for parameter in parameters:
+            if parameter.name not in SPECS:
+                continue
+            reason = SPECS[parameter.name].reason_to_reject(parameter.value)
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
+            values[parameter.name] = parameter.value
+        try:
+            geometry = geometry_from_parameters(values)
+        except ParameterError as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        # An empty steering_joint means the steering_angle topic, a name the joint_states topic.
+        input_changed = (self._input_subscription is not None and
+                         bool(values['steering_joint']) != bool(self._values['steering_joint']))
+        self._values, self._geometry = values, geometry
+        if input_changed:
+            self._subscribe_input()
+        return SetParametersResult(successful=True)
+
+    def _subscribe_input(self):
+        """(Re-)create the input subscription: steering_angle, or joint_states for a joint."""
+        if self._input_subscription is not None:
+            self.destroy_subscription(self._input_subscription)
+        qos = QoSProfile(depth=INPUT_QOS_DEPTH,
+                         reliability=INPUT_RELIABILITY[self._values['input_qos']])
+        if self._values['steering_joint']:
+            self._input_subscription = self.create_subscription(
+                JointState, JOINT_STATES_TOPIC, self._on_joint_state, qos)
+        else:
+            self._input_subscription = self.create_subscription(
+                Float64, STEERING_ANGLE_TOPIC, self._on_steering_angle, qos)
+
+    def _on_steering_angle(self, message):
+        if not math.isfinite(message.data):
+            self.get_logger().warning(
+                f'ignoring non-finite steering angle {message.data} on {STEERING_ANGLE_TOPIC}',
+                throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        self._publish(message.data, self.get_clock().now().to_msg())
+
+    def _on_joint_state(self, message):
+        joint = self._values['steering_joint']
+        if len(message.name) != len(message.position):
+            self.get_logger().warning(
+                f'ignoring a {JOINT_STATES_TOPIC} message with {len(message.name)} names but '
+                f'{len(message.position)} positions', throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        if joint not in message.name:
+            self.get_logger().warning(
+                f'ignoring a {JOINT_STATES_TOPIC} message without joint {joint!r}',
+                throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        delta = message.position[message.name.index(joint)]
+        if not math.isfinite(delta):
+            self.get_logger().warning(
+                f'ignoring non-finite position {delta} of joint {joint!r}',
+                throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        stamp = message.header.stamp
+        if stamp.sec == 0 and stamp.nanosec == 0:
+            stamp = self.get_clock().now().to_msg()
+        self._publish(delta, stamp)
+
+    def _publish(self, delta, stamp):
+        """Solve for delta (rad) and publish the four outputs with this header stamp."""
+        state = solve(self._geometry, float(delta))
+        frame_id = self._values['frame_id']
+
+        pose = self._wheel_pose
+        pose.header.stamp, pose.header.frame_id = stamp, frame_id
+        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
+            state.wheel_center.tolist())
+        orientation = pose.pose.orientation
+        orientation.x, orientation.y, orientation.z, orientation.w = state.quaternion.tolist()
+        self._camber.data = state.camber
+        self._contact_drift.data = state.contact_drift
+        point = self._contact_point
+        point.header.stamp, point.header.frame_id = stamp, frame_id
+        point.point.x, point.point.y, point.point.z = state.contact_point.tolist()
+
+        self._wheel_pose_publisher.publish(pose)
+        self._camber_publisher.publish(self._camber)
+        self._contact_drift_publisher.publish(self._contact_drift)
+        self._contact_point_publisher.publish(point)
+
+
+def main(args=None):
+    """Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1."""
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as error:  # rclpy's RCLError: unparsable ROS arguments or params file
+        print(f'{PROGRAM}: cannot start: {error}', file=sys.stderr)
+        return 1
+    node = None
+    try:
+        node = SteerTyreNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ParameterError as error:
+        print(f'{PROGRAM}: {error}', file=sys.stderr)
+        return 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,344 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Test helpers: steer_tyre_node in its own process, and a client node in the test process.
+
+Typical use::
+
+    with NodeProcess(parameters={'wheel_radius': 0.35}) as process, RosClient() as client:
+        client.wait_for_node(process)
+        client.publish_angle(0.1)
+        (outputs,) = client.collect(1)
+        assert process.stop() == 0
+
+Run under test/conftest.py, which puts DDS on a private domain on this machine; the node
+processes inherit that environment.
+"""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from typing import NamedTuple
+
+from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PoseStamped
+from rcl_interfaces.srv import DescribeParameters
+from rcl_interfaces.srv import GetParameters
+from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import SetParametersAtomically
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.parameter import parameter_value_to_python
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
+from steer_tyre_kinematics.interface import NODE_NAME
+from steer_tyre_kinematics.interface import OUTPUT_TOPICS
+from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
+
+# Generous, for 2 shared cores: a node process takes about 1 s to start when the machine is idle.
+START_TIMEOUT_S = 20.0
+REPLY_TIMEOUT_S = 5.0
+# wait_for_node: probe every PROBE_INTERVAL_S; after an answer, drop those arriving in
+# PROBE_SETTLE_S.
+PROBE_INTERVAL_S = 0.25
+PROBE_SETTLE_S = 0.2
+
+
+def find_executable(name):
+    """Return the path of a console script: next to sys.executable, else on PATH."""
+    beside_python = os.path.join(os.path.dirname(sys.executable), name)
+    if os.access(beside_python, os.X_OK):
+        return beside_python
+    on_path = shutil.which(name)
+    if on_path is None:
+        raise FileNotFoundError(f'{name} is neither next to {sys.executable} nor on PATH')
+    return on_path
+
+
+def node_command(parameters=None, namespace=None, ros_args=()):
+    """
+    Return the argv of steer_tyre_node.
+
+    parameters: {name: value} given as ``-p name:=value`` (values as YAML: repr of floats,
+    strings as they are). namespace: e.g. '/front_left', given as ``-r __ns:=...``.
+    ros_args: further ROS arguments, e.g. ('--params-file', path) or ('-r', 'a:=b').
+    """
+    arguments = []
+    if namespace:
+        arguments += ['-r', f'__ns:={namespace}']
+    for name, value in (parameters or {}).items():
+        arguments += ['-p', f'{name}:={value!r}' if not isinstance(value, str)
+                      else f'{name}:={value}']
+    arguments += list(ros_args)
+    command = [find_executable('steer_tyre_node')]
+    return command + ['--ros-args'] + arguments if arguments else command
+
+
+def run_node(parameters=None, namespace=None, ros_args=(), timeout=START_TIMEOUT_S):
+    """Run steer_tyre_node to its end (for start-up failures); return the CompletedProcess."""
+    return subprocess.run(node_command(parameters, namespace, ros_args), capture_output=True,
+                          text=True, timeout=timeout)
+
+
+class NodeProcess:
+    """
+    steer_tyre_node running in its own process, started on construction.
+
+    Its stdout and stderr go to temporary files, read with stdout() and stderr(). stop() ends
+    it with a signal and returns the exit code; leaving a ``with`` block kills it if it still
+    runs.
+    """
+
+    def __init__(self, parameters=None, namespace=None, ros_args=()):
+        self.namespace = namespace or '/'
+        self.command = node_command(parameters, namespace, ros_args)
+        self._stdout = tempfile.TemporaryFile(mode='w+', encoding='utf-8')
+        self._stderr = tempfile.TemporaryFile(mode='w+', encoding='utf-8')
+        self.process = subprocess.Popen(self.command, stdout=self._stdout, stderr=self._stderr)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        if self.process.poll() is None:
+            self.process.kill()
+            self.process.wait()
+        self._stdout.close()
+        self._stderr.close()
+
+    @property
+    def returncode(self):
+        """Return the exit code, or None while the process runs."""
+        return self.process.poll()
+
+    def stdout(self):
+        """Return what the node wrote to stdout so far."""
+        return self._read(self._stdout)
+
+    def stderr(self):
+        """Return what the node wrote to stderr so far (its log lines go here)."""
+        return self._read(self._stderr)
+
+    @staticmethod
+    def _read(stream):
+        stream.flush()
+        stream.seek(0)
+        return stream.read()
+
+    def stop(self, signal_number=signal.SIGINT, timeout=10.0):
+        """Send the signal (SIGINT by default), wait for the exit and return its code."""
+        if self.process.poll() is None:
+            self.process.send_signal(signal_number)
+        return self.process.wait(timeout=timeout)
+
+    def wait_for_output(self, text, timeout=REPLY_TIMEOUT_S):
+        """Wait until text appears on the node's stdout or stderr; return whether it did."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if text in self.stderr() or text in self.stdout():
+                return True
+            time.sleep(0.05)
+        return False
+
+
+class WheelOutputs(NamedTuple):
+    """The four messages the node publishes for one input."""
+
+    wheel_pose: PoseStamped
+    camber: Float64
+    contact_drift: Float64
+    contact_point: PointStamped
+
+
+class RosClient:
+    """
+    A client node in the test process, in the node's namespace, on its own rclpy Context.
+
+    It publishes steering_angle and joint_states, buffers the four outputs in arrival order
+    and calls the node's parameter services. Every wait spins a SingleThreadedExecutor.
+    ``node`` is the rclpy Node, for anything else (graph queries, more publishers).
+    """
+
+    def __init__(self, namespace='/', node_name='steer_tyre_test_client'):
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(node_name, namespace=namespace, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        self.angle_publisher = self.node.create_publisher(Float64, STEERING_ANGLE_TOPIC, qos)
+        self.joint_state_publisher = self.node.create_publisher(
+            JointState, JOINT_STATES_TOPIC, qos)
+        self._received = {topic: [] for topic in OUTPUT_TOPICS}
+        self._subscriptions = [
+            self.node.create_subscription(WheelOutputs.__annotations__[topic], topic,
+                                          self._received[topic].append, qos)
+            for topic in OUTPUT_TOPICS]
+        node_path = '/'.join((namespace.rstrip('/'), NODE_NAME))
+        self.node_path = node_path if node_path.startswith('/') else '/' + node_path
+        self._set_parameters = self.node.create_client(
+            SetParameters, f'{self.node_path}/set_parameters')
+        self._set_parameters_atomically = self.node.create_client(
+            SetParametersAtomically, f'{self.node_path}/set_parameters_atomically')
+        self._get_parameters = self.node.create_client(
+            GetParameters, f'{self.node_path}/get_parameters')
+        self._describe_parameters = self.node.create_client(
+            DescribeParameters, f'{self.node_path}/describe_parameters')
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+
+    def close(self):
+        """Destroy the client node and shut its context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+    def spin_for(self, seconds):
+        """Process callbacks for this many seconds."""
+        self.spin_until(lambda: False, seconds)
+
+    def spin_until(self, condition, timeout):
+        """Process callbacks until condition() holds or timeout s pass; return whether it held."""
+        deadline = time.monotonic() + timeout
+        while not condition():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return False
+            self.executor.spin_once(timeout_sec=min(remaining, 0.05))
+        return True
+
+    def wait_for_node(self, process=None, timeout=START_TIMEOUT_S, probe=True):
+        """
+        Wait until the node is discovered and, with probe, answers.
+
+        Discovered: its parameter services answer and its four outputs and the input its
+        steering_joint parameter selects are matched with ours. A match seen from this side
+        does not prove the node has matched us too, so probe then publishes steering angle 0
+        (on the selected input) until an answer comes, waits PROBE_SETTLE_S for late answers
+        and drops them all. process: a NodeProcess whose exit ends the wait. Raises
+        RuntimeError, with the node's stderr, if the node exits or does not answer in time.
+        """
+        deadline = time.monotonic() + timeout
+
+        def check(found, what):
+            if process is not None and process.returncode is not None:
+                raise RuntimeError(f'{NODE_NAME} exited with {process.returncode}: '
+                                   f'{process.stderr().strip()}')
+            if not found:
+                details = f': {process.stderr().strip()}' if process is not None else ''
+                raise RuntimeError(f'{NODE_NAME} {what} within {timeout} s{details}')
+
+        def until(condition):
+            return self.spin_until(
+                lambda: condition() or (process is not None and process.returncode is not None),
+                deadline - time.monotonic())
+
+        services = (self._set_parameters, self._set_parameters_atomically,
+                    self._get_parameters, self._describe_parameters)
+        check(until(lambda: all(c.service_is_ready() for c in services)
+                    and all(s.get_publisher_count() > 0 for s in self._subscriptions)),
+              'not discovered')
+        joint = self.get_parameters(['steering_joint'])['steering_joint']
+        publisher = self.joint_state_publisher if joint else self.angle_publisher
+        check(until(lambda: publisher.get_subscription_count() > 0), 'not discovered')
+        if not probe:
+            return
+        answered = False
+        while not answered and time.monotonic() < deadline:
+            if joint:
+                self.publish_joint_state([joint], [0.0])
+            else:
+                self.publish_angle(0.0)
+            answered = self.spin_until(lambda: min(self.pending().values()) > 0,
+                                       min(PROBE_INTERVAL_S, deadline - time.monotonic()))
+        check(answered, 'did not answer')
+        self.spin_for(PROBE_SETTLE_S)
+        for messages in self._received.values():
+            messages.clear()
+
+    def publish_angle(self, delta):
+        """Publish a steering angle delta, rad, on steering_angle."""
+        self.angle_publisher.publish(Float64(data=float(delta)))
+
+    def publish_joint_state(self, names, positions, stamp=None):
+        """Publish a JointState; stamp: builtin_interfaces Time, or None for a zero stamp."""
+        message = JointState(name=list(names), position=[float(p) for p in positions])
+        if stamp is not None:
+            message.header.stamp = stamp
+        self.joint_state_publisher.publish(message)
+
+    def pending(self):
+        """Return {output topic: number of messages received and not yet collected}."""
+        return {topic: len(messages) for topic, messages in self._received.items()}
+
+    def collect(self, count, timeout=REPLY_TIMEOUT_S):
+        """
+        Wait for, remove and return the next count WheelOutputs, oldest first.
+
+        The node publishes each of the four topics once per valid input, reliably and in
+        order, so the i-th message of every topic belongs to the i-th answered input.
+        Raises TimeoutError saying how many messages each topic got.
+        """
+        if not self.spin_until(lambda: min(self.pending().values()) >= count, timeout):
+            raise TimeoutError(f'expected {count} messages on each output within {timeout} s, '
+                               f'got {self.pending()}')
+        groups = zip(*(self._received[topic][:count] for topic in OUTPUT_TOPICS))
+        for messages in self._received.values():
+            del messages[:count]
+        return [WheelOutputs(*group) for group in groups]
+
+    def _call(self, client, request, timeout):
+        future = client.call_async(request)
+        if not self.spin_until(future.done, timeout):
+            raise TimeoutError(f'{client.srv_name} did not answer within {timeout} s')
+        return future.result()
+
+    def set_parameters(self, values, timeout=REPLY_TIMEOUT_S):
+        """Call SetParameters with {name: value}; return the SetParametersResult list."""
+        request = SetParameters.Request(parameters=[
+            Parameter(name, value=value).to_parameter_msg() for name, value in values.items()])
+        return self._call(self._set_parameters, request, timeout).results
+
+    def set_parameters_atomically(self, values, timeout=REPLY_TIMEOUT_S):
+        """Call SetParametersAtomically with {name: value}; return its SetParametersResult."""
+        request = SetParametersAtomically.Request(parameters=[
+            Parameter(name, value=value).to_parameter_msg() for name, value in values.items()])
+        return self._call(self._set_parameters_atomically, request, timeout).result
+
+    def get_parameters(self, names, timeout=REPLY_TIMEOUT_S):
+        """Call GetParameters; return {name: Python value}."""
+        response = self._call(self._get_parameters, GetParameters.Request(names=list(names)),
+                              timeout)
+        return {name: parameter_value_to_python(value)
+                for name, value in zip(names, response.values)}
+
+    def describe_parameters(self, names, timeout=REPLY_TIMEOUT_S):
+        """Call DescribeParameters; return {name: ParameterDescriptor}."""
+        response = self._call(self._describe_parameters,
+                              DescribeParameters.Request(names=list(names)), timeout)
+        return dict(zip(names, response.descriptors))
