@@ -107,7 +107,7 @@ class SweepClient:
         rclpy.try_shutdown(context=self.context)
 
     def spin_until(self, condition, timeout, node_process):
-        """Spin until condition() holds (True) or timeout s pass (False); raise if the node dies."""
+        """Spin until condition() holds (True) or timeout s pass (False); raise if node exits."""
         deadline = time.monotonic() + timeout
         while not condition():
             if node_process.poll() is not None:

@@ -68,7 +68,8 @@ INPUT_RELIABILITY = {
 
 def parameter_descriptor(spec):
     """Return the ParameterDescriptor of a parameters.ParameterSpec."""
-    descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only)
+    descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
+                                     additional_constraints=spec.allowed())
     if spec.minimum is not None:
         descriptor.floating_point_range = [
             FloatingPointRange(from_value=spec.minimum, to_value=spec.maximum, step=0.0)]
