@@ -76,9 +76,9 @@ def find_executable(name):
     return on_path
 
 
-def node_command(parameters=None, namespace=None, ros_args=()):
+def node_command(parameters=None, namespace=None, ros_args=(), executable=None):
     """
-    Return the argv of steer_tyre_node.
+    Return the argv of steer_tyre_node (the one at path executable, if given).
 
     parameters: {name: value} given as ``-p name:=value`` (values as YAML: repr of floats,
     strings as they are). namespace: e.g. '/front_left', given as ``-r __ns:=...``.
@@ -91,7 +91,7 @@ def node_command(parameters=None, namespace=None, ros_args=()):
         arguments += ['-p', f'{name}:={value!r}' if not isinstance(value, str)
                       else f'{name}:={value}']
     arguments += list(ros_args)
-    command = [find_executable('steer_tyre_node')]
+    command = [executable or find_executable('steer_tyre_node')]
     return command + ['--ros-args'] + arguments if arguments else command
 
 
@@ -110,12 +110,13 @@ class NodeProcess:
     runs.
     """
 
-    def __init__(self, parameters=None, namespace=None, ros_args=()):
+    def __init__(self, parameters=None, namespace=None, ros_args=(), executable=None, env=None):
         self.namespace = namespace or '/'
-        self.command = node_command(parameters, namespace, ros_args)
+        self.command = node_command(parameters, namespace, ros_args, executable)
         self._stdout = tempfile.TemporaryFile(mode='w+', encoding='utf-8')
         self._stderr = tempfile.TemporaryFile(mode='w+', encoding='utf-8')
-        self.process = subprocess.Popen(self.command, stdout=self._stdout, stderr=self._stderr)
+        self.process = subprocess.Popen(self.command, stdout=self._stdout, stderr=self._stderr,
+                                        env=env)
 
     def __enter__(self):
         return self

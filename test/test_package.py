@@ -19,7 +19,14 @@ from pathlib import Path
 import subprocess
 import sys
 
+import numpy as np
 import pytest
+from ros_harness import NodeProcess
+from ros_harness import RosClient
+
+from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import geometry_from_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = 'steer_tyre_kinematics'
@@ -78,3 +85,27 @@ def test_ament_index_resolves_the_executables_as_ros2_run_does(install):
     assert Path(share) == base / PACKAGE / 'share' / PACKAGE
     assert executables.split() == sorted(EXECUTABLES)
     assert Path(module).is_relative_to(base / PACKAGE)
+
+
+def test_installed_node_with_installed_front_left_yaml_publishes_correct_outputs(install):
+    base, environment = install
+    prefix = base / PACKAGE
+    params_file = prefix / 'share' / PACKAGE / 'config' / 'front_left.yaml'
+    geometry = geometry_from_parameters(DEFAULTS)
+    with NodeProcess(executable=str(prefix / 'lib' / PACKAGE / 'steer_tyre_node'),
+                     ros_args=('--params-file', str(params_file)), env=environment) as process, \
+            RosClient() as client:
+        client.wait_for_node(process)
+        deltas = np.radians([-40.0, -12.5, 0.0, 7.0, 40.0])
+        for delta in deltas:
+            client.publish_angle(delta)
+        for delta, outputs in zip(deltas, client.collect(len(deltas))):
+            state = solve(geometry, float(delta))
+            position = outputs.wheel_pose.pose.position
+            point = outputs.contact_point.point
+            assert outputs.wheel_pose.header.frame_id == DEFAULTS['frame_id']
+            assert [position.x, position.y, position.z] == state.wheel_center.tolist()
+            assert outputs.camber.data == state.camber
+            assert outputs.contact_drift.data == state.contact_drift
+            assert [point.x, point.y, point.z] == state.contact_point.tolist()
+        assert process.stop() == 0
