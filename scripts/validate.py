@@ -325,8 +325,9 @@ paper, with an independent multibody model built in MuJoCo.
   is the disc point nearest a ground plane, from `mj_geomDistance`. Camber is asin(j_z) and beta
   the angle in the wheel plane from T0 = W - R_w k to T. It uses none of the core's formulas.
 * **Paper's closed forms**, as printed: eq. (15) camber, eq. (18) the height z_c of the
-  original contact point T0, eq. (21) cos(beta). Eq. (21) gives no sign, and its value can
-  leave [-1, 1] (steep kingpins), where acos is undefined: it is compared as abs(beta) where it is defined.
+  original contact point T0, eq. (21) cos(beta). Eq. (21) gives no sign, and for steep
+  kingpins its value can leave [-1, 1], where acos is undefined: it is compared as abs(beta)
+  where it is defined.
 * **Classical approximations**: the small-angle superposition of the caster and lean cambers;
   and the two assumptions the paper sets out to remove: the contact point is a fixed point of
   the rim (T = T0), or it lies R_w straight below the wheel centre.
