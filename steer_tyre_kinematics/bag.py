@@ -40,8 +40,8 @@ import re
 import shutil
 import signal
 import sys
-import tempfile
 import time
+import uuid
 
 import numpy as np
 from rosbags.interfaces import Qos
@@ -482,9 +482,11 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     steering = _Steering(joint)
     read = written = 0
     first_time = last_time = None
-    scratch = Path(tempfile.mkdtemp(prefix=f'.{output_path.name}.', dir=output_path.parent))
+    # Named before it exists, so that an interrupt at any point leaves nothing behind.
+    scratch = output_path.parent / f'.{output_path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}'
+    staged, replaced = scratch / output_path.name, scratch / 'replaced'
     try:
-        staged = scratch / output_path.name
+        scratch.mkdir(mode=0o700)
         progress = _ProgressBar(total, progress_stream)
         with BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
             outputs = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
@@ -516,10 +518,12 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 progress.update(read)
         progress.close(read)
         if output_path.exists():
-            os.rename(output_path, scratch / 'replaced')
+            os.rename(output_path, replaced)
         os.rename(staged, output_path)
     finally:
         reader.close()
+        if replaced.exists() and not output_path.exists():
+            os.rename(replaced, output_path)  # interrupted between the two renames
         shutil.rmtree(scratch, ignore_errors=True)
     return _summary(input_path, output_path, topic, read, written, steering.skipped, storage,
                     namespace, first_time, last_time)

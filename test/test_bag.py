@@ -495,12 +495,18 @@ def large_bag(tmp_path_factory):
 def test_interrupted_run_leaves_nothing(tmp_path, large_bag, signal_number):
     process = subprocess.Popen([find_executable('steer_tyre_bag'), large_bag, tmp_path / 'out'],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def staged_output():
+        """Return the output bag being written in the tool's temporary directory, or None."""
+        staged = [path for path in tmp_path.glob('.out.*/out') if path.is_dir()]
+        return staged[0] if staged else None
+
     deadline = time.monotonic() + 30
-    while not os.listdir(tmp_path) and process.poll() is None and time.monotonic() < deadline:
+    while staged_output() is None and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)
-    assert os.listdir(tmp_path), 'the tool did not start its temporary output'
+    assert staged_output() is not None, 'the tool did not start writing its temporary output'
     process.send_signal(signal_number)
     out, err = process.communicate(timeout=30)
-    assert process.returncode == 130
+    assert process.returncode == 130, err
     assert err == 'steer_tyre_bag: interrupted; no output written\n'
     assert os.listdir(tmp_path) == []
