@@ -36,7 +36,7 @@ setup(
     license='Apache-2.0',
     extras_require={
         'test': ['pytest'],
-        'bag': ['rosbags'],
+        'bag': ['rosbags>=0.11.9,<0.12'],  # bag.py extends rosbags 0.11's storage writers
         'validation': ['mujoco', 'matplotlib'],
     },
     entry_points={
