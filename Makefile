@@ -16,7 +16,12 @@ $(VENV)/.installed: requirements.txt setup.py
 	$(PYTHON) -m venv $(VENV)
 	touch $(VENV)/COLCON_IGNORE  # its ROS wheels ship package.xml files colcon would crawl
 	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r requirements.txt
-	$(VENV)/bin/pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	# setup.cfg installs the executables into lib/<package>, where ros2 run looks; here they go
+	# into .venv/bin, on the PATH of the venv.
+	printf '[develop]\nscript_dir=$$base/bin\n[install]\ninstall_scripts=$$base/bin\n' \
+		> $(VENV)/scripts_in_bin.cfg
+	DIST_EXTRA_CONFIG=$(VENV)/scripts_in_bin.cfg \
+		$(VENV)/bin/pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	touch $@
 
 demo: venv
