@@ -65,14 +65,14 @@ class DemoError(Exception):
     """The demo cannot go on; the message is one line."""
 
 
-def find_node_executable():
-    """Return the path of steer_tyre_node: next to this Python, else on PATH."""
-    beside_python = os.path.join(os.path.dirname(sys.executable), NODE_EXECUTABLE)
+def find_executable(name):
+    """Return the path of a console script: next to this Python, else on PATH."""
+    beside_python = os.path.join(os.path.dirname(sys.executable), name)
     if os.access(beside_python, os.X_OK):
         return beside_python
-    on_path = shutil.which(NODE_EXECUTABLE)
+    on_path = shutil.which(name)
     if on_path is None:
-        raise DemoError(f'{NODE_EXECUTABLE} is neither next to {sys.executable} nor on PATH')
+        raise FileNotFoundError(f'{name} is neither next to {sys.executable} nor on PATH')
     return on_path
 
 
@@ -211,7 +211,7 @@ def main(argv=None):
     with tempfile.TemporaryFile(mode='w+', encoding='utf-8') as node_stderr:
         try:
             node_process = subprocess.Popen(
-                [find_node_executable(), '--ros-args', '-r', f'__ns:={namespace}'],
+                [find_executable(NODE_EXECUTABLE), '--ros-args', '-r', f'__ns:={namespace}'],
                 stderr=node_stderr)
         except (DemoError, OSError) as error:
             print(f'{PROGRAM}: cannot start {NODE_EXECUTABLE}: {error}', file=sys.stderr)

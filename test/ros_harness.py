@@ -27,11 +27,8 @@ Run under test/conftest.py, which puts DDS on a private domain on this machine; 
 processes inherit that environment.
 """
 
-import os
-import shutil
 import signal
 import subprocess
-import sys
 import tempfile
 import time
 from typing import NamedTuple
@@ -51,6 +48,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
+from steer_tyre_kinematics.demo import find_executable
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import NODE_NAME
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
@@ -63,17 +61,6 @@ REPLY_TIMEOUT_S = 5.0
 # PROBE_SETTLE_S.
 PROBE_INTERVAL_S = 0.25
 PROBE_SETTLE_S = 0.2
-
-
-def find_executable(name):
-    """Return the path of a console script: next to sys.executable, else on PATH."""
-    beside_python = os.path.join(os.path.dirname(sys.executable), name)
-    if os.access(beside_python, os.X_OK):
-        return beside_python
-    on_path = shutil.which(name)
-    if on_path is None:
-        raise FileNotFoundError(f'{name} is neither next to {sys.executable} nor on PATH')
-    return on_path
 
 
 def node_command(parameters=None, namespace=None, ros_args=(), executable=None):
