@@ -27,7 +27,6 @@ serialised as whole numpy arrays of fixed-layout CDR, and written through rosbag
 writers extended with a bulk write (rosbags 0.11.9, pinned in requirements.txt).
 """
 
-import argparse
 from collections import Counter
 from collections import defaultdict
 from io import BytesIO
@@ -64,6 +63,7 @@ from rosbags.rosbag2.storage_sqlite3 import Sqlite3Writer
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 
+from .cli import ArgumentParser
 from .interface import JOINT_STATES_TOPIC
 from .interface import JOINT_STATES_TYPE
 from .interface import OUTPUT_QOS_DEPTH
@@ -547,15 +547,8 @@ def _seconds(nanoseconds):
     return f'{nanoseconds // NANOSECONDS_PER_SECOND}.{nanoseconds % NANOSECONDS_PER_SECOND:09d}'
 
 
-class _ArgumentParser(argparse.ArgumentParser):
-    """ArgumentParser whose usage errors are one line on stderr (exit status 2)."""
-
-    def error(self, message):
-        self.exit(2, f'{self.prog}: error: {message} (see {self.prog} --help)\n')
-
-
 def _argument_parser():
-    parser = _ArgumentParser(
+    parser = ArgumentParser(
         prog=PROGRAM,
         description='Compute the steer_tyre_kinematics outputs (wheel_pose, camber, '
                     'contact_drift, contact_point) of every steering message in a rosbag2 and '

@@ -21,7 +21,6 @@ four outputs and prints one table row per angle, then stops the node with SIGINT
 in a namespace of its own, /steer_tyre_demo_<pid>, so other nodes on the domain do not answer.
 """
 
-import argparse
 import math
 import os
 import shutil
@@ -41,10 +40,13 @@ from rclpy.qos import ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64
 
+from .cli import ArgumentParser
 from .interface import NODE_NAME
 from .interface import OUTPUT_TOPICS
 from .interface import STEERING_ANGLE_TOPIC
 from .parameters import DEFAULTS
+from .sweep import steering_angles
+from .sweep import SweepError
 
 PROGRAM = 'steer_tyre_demo'
 NODE_EXECUTABLE = 'steer_tyre_node'
@@ -74,12 +76,6 @@ def find_executable(name):
     if on_path is None:
         raise FileNotFoundError(f'{name} is neither next to {sys.executable} nor on PATH')
     return on_path
-
-
-def sweep_degrees(start, stop, step):
-    """Return the angles start, start + step, ... up to stop (included when on the grid), deg."""
-    count = math.floor((stop - start) / step + 1e-9) + 1
-    return [start + index * step for index in range(count)]
 
 
 class SweepClient:
@@ -162,8 +158,8 @@ def format_row(delta, answer):
 
 
 def parse_arguments(argv):
-    """Return the parsed command line; argparse exits 2 with a message on a bad one."""
-    parser = argparse.ArgumentParser(
+    """Return the parsed command line, with the sweep's angles (rad) as deltas; bad ones exit 2."""
+    parser = ArgumentParser(
         prog=PROGRAM, description='Start steer_tyre_node, send it a steering sweep and print '
         'its answers: camber, contact drift and wheel centre in frame C.')
     parser.add_argument('--from', dest='start', type=float, default=-40.0,
@@ -174,11 +170,10 @@ def parse_arguments(argv):
     parser.add_argument('--timeout', type=float, default=20.0,
                         help='seconds to wait for the node to start and for each answer')
     arguments = parser.parse_args(argv)
-    if not (arguments.step > 0.0 and math.isfinite(arguments.step)):
-        parser.error(f'--step must be a positive number of degrees, got {arguments.step:g}')
-    if not (math.isfinite(arguments.start) and math.isfinite(arguments.stop)
-            and arguments.start <= arguments.stop):
-        parser.error(f'--from ({arguments.start:g}) must not exceed --to ({arguments.stop:g})')
+    try:
+        arguments.deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
+    except SweepError as error:
+        parser.error(str(error))
     return arguments
 
 
@@ -194,8 +189,7 @@ def run_sweep(arguments, namespace, node_process):
               f's_b = {DEFAULTS["kingpin_offset_y"]:g} m, '
               f'R_w = {DEFAULTS["wheel_radius"]:g} m; frame {DEFAULTS["frame_id"]}')
         print('  '.join(f'{column:>{width}}' for column, width in zip(COLUMNS, COLUMN_WIDTHS)))
-        for degrees in sweep_degrees(arguments.start, arguments.stop, arguments.step):
-            delta = math.radians(degrees)
+        for delta in arguments.deltas.tolist():
             answer = client.ask(delta, arguments.timeout, node_process)
             print(format_row(delta, answer), flush=True)
     finally:
@@ -213,7 +207,7 @@ def main(argv=None):
             node_process = subprocess.Popen(
                 [find_executable(NODE_EXECUTABLE), '--ros-args', '-r', f'__ns:={namespace}'],
                 stderr=node_stderr)
-        except (DemoError, OSError) as error:
+        except OSError as error:
             print(f'{PROGRAM}: cannot start {NODE_EXECUTABLE}: {error}', file=sys.stderr)
             return 1
         try:

@@ -20,7 +20,6 @@ the node's defaults. Angles on this command line are in degrees and lengths in m
 in SI units (rad, m) with one row per steering angle.
 """
 
-import argparse
 from contextlib import contextmanager
 import importlib
 import math
@@ -30,6 +29,7 @@ import tempfile
 
 import numpy as np
 
+from .cli import ArgumentParser
 from .kinematics import solve
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
@@ -56,16 +56,9 @@ class SweepError(Exception):
     """Input the sweep cannot use; the message is one line for stderr."""
 
 
-class _ArgumentParser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are a single line on stderr."""
-
-    def error(self, message):
-        self.exit(2, f'{self.prog}: error: {message}\n')
-
-
 def build_parser():
     """Return the command-line parser of steer_tyre_sweep."""
-    parser = _ArgumentParser(
+    parser = ArgumentParser(
         prog='steer_tyre_sweep',
         description='Sweep the steering angle and report camber, contact drift, wheel pose and '
                     'contact point in frame C (REP-103: x forward, y left, z up).')
