@@ -196,11 +196,6 @@ MCAP_CHUNK_OPCODE = 0x06
 class _McapBulkStorage(McapWriter):
     """McapWriter whose chunks and message indexes are built as numpy arrays."""
 
-    def write(self, connection, timestamp, data):
-        """Write one message (the Writer.write path), through the bulk path."""
-        payload = np.frombuffer(bytes(data), np.uint8).view(f'V{len(data)}')
-        self.write_rows(np.array([timestamp], dtype=np.int64), [(connection, payload)])
-
     def write_rows(self, timestamps, columns):
         """
         Write row i of every column at timestamps[i] (ns), in column order.
@@ -305,11 +300,6 @@ class _Sqlite3BulkStorage(Sqlite3Writer):
         # Sorting once is cheaper than updating the index for every row.
         self.conn.execute('DROP INDEX timestamp_idx')
 
-    def write(self, connection, timestamp, data):
-        """Write one message (the Writer.write path), through the bulk path."""
-        payload = np.frombuffer(bytes(data), np.uint8).view(f'V{len(data)}')
-        self.write_rows(np.array([timestamp], dtype=np.int64), [(connection, payload)])
-
     def write_rows(self, timestamps, columns):
         """
         Write row i of every column at timestamps[i] (ns) (see _McapBulkStorage.write_rows).
@@ -333,6 +323,11 @@ class BulkWriter(Writer):
 
     STORAGE_PLUGINS = {StoragePlugin.SQLITE3: _Sqlite3BulkStorage,
                        StoragePlugin.MCAP: _McapBulkStorage}
+
+    def write(self, connection, timestamp, data):
+        """Write one message at timestamp, ns, as a batch of one row: the storages take rows."""
+        payload = np.frombuffer(bytes(data), np.uint8).view(f'V{len(data)}')
+        self.write_rows(np.array([timestamp], dtype=np.int64), [(connection, payload)])
 
     def write_rows(self, timestamps, columns):
         """

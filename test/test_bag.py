@@ -233,6 +233,22 @@ def test_decode_float64_fast_and_fallback_paths():
     assert np.isnan(decoded[-2:]).all()
 
 
+@pytest.mark.parametrize('storage', sorted(STORAGE_PLUGINS))
+def test_bulk_writer_single_writes_mixed_with_rows(tmp_path, storage):
+    rows = bag.cdr_float64(np.array([0.5, 0.25]))
+    single = float64_cdr(-0.75)
+    path = tmp_path / 'out'
+    with bag.BulkWriter(path, version=9, storage_plugin=STORAGE_PLUGINS[storage]) as writer:
+        connection = writer.add_connection('/camber', FLOAT64, typestore=TYPESTORE)
+        writer.write(connection, START_NS, single)
+        writer.write_rows(np.array([START_NS + 1, START_NS + 2]), [(connection, rows)])
+    with Reader(path) as reader:
+        messages = [(timestamp, bytes(raw)) for _, timestamp, raw in reader.messages()]
+        assert reader.message_count == 3
+    assert messages == [(START_NS, single), (START_NS + 1, rows[0].tobytes()),
+                        (START_NS + 2, rows[1].tobytes())]
+
+
 # --- Conversions ------------------------------------------------------------------------------
 
 @pytest.mark.parametrize('input_storage, version, output_storage', [
