@@ -42,6 +42,7 @@ from steer_tyre_kinematics.mujoco_reference import MujocoWheel
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import mirrored
+from steer_tyre_kinematics.sweep import steering_angles
 from steer_tyre_kinematics.sweep import write_atomically
 
 DOCS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, 'docs')
@@ -93,8 +94,7 @@ def grid_geometries():
 
 def grid_steering_angles():
     """Return the steering angles of the grid, rad."""
-    first, last, step = GRID_STEERING_DEG
-    return np.radians(np.linspace(first, last, round((last - first) / step) + 1))
+    return steering_angles(*GRID_STEERING_DEG)
 
 
 def _wrapped(angle):
@@ -106,17 +106,23 @@ def _distance(a, b):
 
 
 def geometry_errors(geometry, deltas):
-    """Return {model: {quantity: max error}} of one geometry against MuJoCo, and eq. 21 gaps."""
+    """
+    Return the errors of one geometry against MuJoCo at each of deltas, and where eq. 21 fails.
+
+    Errors: {model: {quantity: (n,) error}}, 0 where eq. (21) is undefined; the second value is
+    the (n,) boolean array of the steering angles at which it is.
+    """
     phi, theta = geometry.caster_angle, geometry.lean_angle
     radius = geometry.wheel_radius
     model = solve(geometry, deltas)
     reference = MujocoWheel(geometry).solve_many(deltas)
     reference_t0_height = reference.wheel_center[:, 2] - radius * reference.rotation[:, 2, 2]
     eq21 = paper_contact_drift_eq21(phi, theta, deltas)
-    eq21_defined = np.isfinite(eq21)
+    eq21_undefined = ~np.isfinite(eq21)
     fixed_rim_point = reference.wheel_center - radius * reference.rotation[:, :, 2]
     straight_below = reference.wheel_center - np.array([0.0, 0.0, radius])
-    model_errors = {
+    errors = dict.fromkeys(MODELS)
+    errors['this model (`kinematics.solve`)'] = {
         'wheel centre': _distance(model.wheel_center, reference.wheel_center),
         'rotation': np.abs(model.rotation - reference.rotation).max(axis=(-2, -1)),
         'camber': np.abs(model.camber - reference.camber),
@@ -124,39 +130,43 @@ def geometry_errors(geometry, deltas):
         'contact point': _distance(model.contact_point, reference.contact_point),
         'beta': _wrapped(model.contact_drift - reference.contact_drift),
     }
-    errors = dict.fromkeys(MODELS)
-    errors['this model (`kinematics.solve`)'] = {
-        quantity: float(values.max()) for quantity, values in model_errors.items()}
-    errors['paper eq. (15), camber'] = {'camber': float(np.max(np.abs(
-        paper_camber_eq15(phi, theta, deltas) - reference.camber)))}
-    errors['paper eq. (18), T0 height'] = {'T0 height': float(np.max(np.abs(
-        paper_original_contact_height_eq18(geometry, deltas) - reference_t0_height)))}
-    errors['paper eq. (21), acos, compared as abs(beta)'] = {'beta': float(np.max(
-        np.abs(eq21 - np.abs(reference.contact_drift))[eq21_defined], initial=0.0))}
+    errors['paper eq. (15), camber'] = {'camber': np.abs(
+        paper_camber_eq15(phi, theta, deltas) - reference.camber)}
+    errors['paper eq. (18), T0 height'] = {'T0 height': np.abs(
+        paper_original_contact_height_eq18(geometry, deltas) - reference_t0_height)}
+    errors['paper eq. (21), acos, compared as abs(beta)'] = {'beta': np.where(
+        eq21_undefined, 0.0, np.abs(eq21 - np.abs(reference.contact_drift)))}
     errors['small-angle camber, sin(phi) sin(delta) - sin(theta) cos(theta) vers(delta)'] = {
-        'camber': float(np.max(np.abs(small_angle_camber(phi, theta, deltas)
-                                      - reference.camber)))}
-    errors['contact point fixed on the rim: T = T0'] = {'contact point': float(np.max(
-        _distance(fixed_rim_point, reference.contact_point)))}
+        'camber': np.abs(small_angle_camber(phi, theta, deltas) - reference.camber)}
+    errors['contact point fixed on the rim: T = T0'] = {
+        'contact point': _distance(fixed_rim_point, reference.contact_point)}
     errors['contact point R_w straight below the centre: T = W - R_w K'] = {
-        'contact point': float(np.max(_distance(straight_below, reference.contact_point)))}
-    return errors, int(np.count_nonzero(~eq21_defined))
+        'contact point': _distance(straight_below, reference.contact_point)}
+    return errors, eq21_undefined
 
 
-def grid_results(deltas):
-    """Return the max errors over the grid at deltas (rad), {model: {quantity: error}}, counts."""
-    totals = {model: dict.fromkeys(quantities, 0.0) for model, quantities in MODELS.items()}
-    geometries = 0
-    eq21_undefined = 0
+def grid_results(deltas, selections):
+    """
+    Return, for each selection of deltas (rad), the max errors over the grid, and counts.
+
+    selections: boolean arrays over deltas. Each result is ({model: {quantity: error}},
+    {'geometries', 'angles', 'points', 'eq21_undefined'}); MuJoCo runs once per geometry.
+    """
+    results = [({model: dict.fromkeys(quantities, 0.0) for model, quantities in MODELS.items()},
+                {'geometries': 0, 'angles': int(np.count_nonzero(selection)), 'points': 0,
+                 'eq21_undefined': 0})
+               for selection in selections]
     for _, geometry in grid_geometries():
-        errors, undefined = geometry_errors(geometry, deltas)
-        for model, quantities in errors.items():
-            for quantity, error in quantities.items():
-                totals[model][quantity] = max(totals[model][quantity], error)
-        geometries += 1
-        eq21_undefined += undefined
-    return totals, {'geometries': geometries, 'angles': len(deltas),
-                    'points': geometries * len(deltas), 'eq21_undefined': eq21_undefined}
+        errors, eq21_undefined = geometry_errors(geometry, deltas)
+        for selection, (totals, counts) in zip(selections, results):
+            for model, quantities in errors.items():
+                for quantity, values in quantities.items():
+                    totals[model][quantity] = max(totals[model][quantity],
+                                                  float(values[selection].max()))
+            counts['geometries'] += 1
+            counts['points'] += counts['angles']
+            counts['eq21_undefined'] += int(np.count_nonzero(eq21_undefined[selection]))
+    return results
 
 
 def paper_geometry():
@@ -210,9 +220,9 @@ def _degrees_list(values):
 def render_document():
     """Compute every number and return the text of docs/VALIDATION.md."""
     deltas = grid_steering_angles()
-    totals, counts = grid_results(deltas)
-    practical_deltas = deltas[np.abs(deltas) <= math.radians(PRACTICAL_LOCK_DEG) + 1e-12]
-    practical_totals, practical_counts = grid_results(practical_deltas)
+    practical = np.abs(deltas) <= math.radians(PRACTICAL_LOCK_DEG) + 1e-12
+    (totals, counts), (practical_totals, practical_counts) = grid_results(
+        deltas, (np.ones_like(practical), practical))
     geometry = paper_geometry()
     (_, example_camber, example_beta, example_mujoco_beta, example_eq21, _), = eq21_rows(
         geometry, (PAPER_EXAMPLE_DELTA_DEG,))
@@ -257,9 +267,8 @@ def render_document():
 
 def write_figures(directory):
     """Write the figures of the paper's example geometry into directory; return their paths."""
-    first, last, step = FIGURE_STEERING_DEG
-    deltas = np.radians(np.linspace(first, last, round((last - first) / step) + 1))
-    return figures.write_sweep_figures(paper_geometry(), deltas, directory)
+    return figures.write_sweep_figures(
+        paper_geometry(), steering_angles(*FIGURE_STEERING_DEG), directory)
 
 
 def check(directory):
