@@ -41,9 +41,12 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64
 
 from .cli import ArgumentParser
+from .interface import CAMBER_TOPIC
+from .interface import CONTACT_DRIFT_TOPIC
 from .interface import NODE_NAME
 from .interface import OUTPUT_TOPICS
 from .interface import STEERING_ANGLE_TOPIC
+from .interface import WHEEL_POSE_TOPIC
 from .parameters import DEFAULTS
 from .sweep import steering_angles
 from .sweep import SweepError
@@ -149,9 +152,9 @@ class SweepClient:
 
 def format_row(delta, answer):
     """Return one table row: angles in deg, the wheel centre in mm."""
-    centre = answer['wheel_pose'].pose.position
-    values = (math.degrees(delta), math.degrees(answer['camber'].data),
-              math.degrees(answer['contact_drift'].data),
+    centre = answer[WHEEL_POSE_TOPIC].pose.position
+    values = (math.degrees(delta), math.degrees(answer[CAMBER_TOPIC].data),
+              math.degrees(answer[CONTACT_DRIFT_TOPIC].data),
               1e3 * centre.x, 1e3 * centre.y, 1e3 * centre.z)
     return '  '.join(f'{round(value, 3) + 0.0:>{width}.3f}'
                      for width, value in zip(COLUMN_WIDTHS, values))

@@ -21,12 +21,17 @@ STEERING_ANGLE_TYPE = 'std_msgs/msg/Float64'
 JOINT_STATES_TOPIC = 'joint_states'
 JOINT_STATES_TYPE = 'sensor_msgs/msg/JointState'
 
+WHEEL_POSE_TOPIC = 'wheel_pose'
+CAMBER_TOPIC = 'camber'
+CONTACT_DRIFT_TOPIC = 'contact_drift'
+CONTACT_POINT_TOPIC = 'contact_point'
+
 # Output topic -> message type, in the order the node publishes them.
 OUTPUT_TOPICS = {
-    'wheel_pose': 'geometry_msgs/msg/PoseStamped',
-    'camber': 'std_msgs/msg/Float64',
-    'contact_drift': 'std_msgs/msg/Float64',
-    'contact_point': 'geometry_msgs/msg/PointStamped',
+    WHEEL_POSE_TOPIC: 'geometry_msgs/msg/PoseStamped',
+    CAMBER_TOPIC: 'std_msgs/msg/Float64',
+    CONTACT_DRIFT_TOPIC: 'std_msgs/msg/Float64',
+    CONTACT_POINT_TOPIC: 'geometry_msgs/msg/PointStamped',
 }
 
 # Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth.

@@ -44,11 +44,15 @@ from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from .interface import CAMBER_TOPIC
+from .interface import CONTACT_DRIFT_TOPIC
+from .interface import CONTACT_POINT_TOPIC
 from .interface import INPUT_QOS_DEPTH
 from .interface import JOINT_STATES_TOPIC
 from .interface import NODE_NAME
 from .interface import OUTPUT_QOS_DEPTH
 from .interface import STEERING_ANGLE_TOPIC
+from .interface import WHEEL_POSE_TOPIC
 from .kinematics import solve
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
@@ -94,12 +98,13 @@ class SteerTyreNode(Node):
         self._camber = Float64()
         self._contact_drift = Float64()
         self._contact_point = PointStamped()
-        self._wheel_pose_publisher = self.create_publisher(PoseStamped, 'wheel_pose', output_qos)
-        self._camber_publisher = self.create_publisher(Float64, 'camber', output_qos)
+        self._wheel_pose_publisher = self.create_publisher(
+            PoseStamped, WHEEL_POSE_TOPIC, output_qos)
+        self._camber_publisher = self.create_publisher(Float64, CAMBER_TOPIC, output_qos)
         self._contact_drift_publisher = self.create_publisher(
-            Float64, 'contact_drift', output_qos)
+            Float64, CONTACT_DRIFT_TOPIC, output_qos)
         self._contact_point_publisher = self.create_publisher(
-            PointStamped, 'contact_point', output_qos)
+            PointStamped, CONTACT_POINT_TOPIC, output_qos)
         self._subscribe_input()
 
     def _declare(self, spec):
