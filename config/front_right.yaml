@@ -18,3 +18,5 @@
     steering_joint: ''
     # Reliability of the input subscription, reliable or best_effort; read-only
     input_qos: 'reliable'
+    # Executor the node spins on: events (rclpy.experimental.EventsExecutor) or single_threaded (rclpy's SingleThreadedExecutor); read-only
+    executor: 'events'

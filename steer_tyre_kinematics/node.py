@@ -37,6 +37,8 @@ import rclpy
 from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -61,6 +63,8 @@ from .parameters import PARAMETERS
 from .parameters import SPECS
 
 PROGRAM = 'steer_tyre_node'
+# The EventsExecutor loop wakes at least this often (s); shutdown wakes it at once.
+EVENTS_SPIN_TIMEOUT_S = 1.0
 # Bad input is reported at most once per cause in this many seconds (wall time).
 WARNING_THROTTLE_S = 2.0
 
@@ -220,6 +224,25 @@ class SteerTyreNode(Node):
         self._contact_point_publisher.publish(point)
 
 
+def spin(node, executor_name):
+    """
+    Run node's callbacks on the named executor (parameter executor) until its context shuts down.
+
+    'events' is rclpy.experimental.EventsExecutor driven by spin_once(timeout): its spin() busy-
+    loops without running callbacks in this rclpy. 'single_threaded' is rclpy.spin's executor.
+    """
+    if executor_name == 'single_threaded':
+        rclpy.spin(node, SingleThreadedExecutor(context=node.context))
+        return
+    executor = EventsExecutor(context=node.context)
+    executor.add_node(node)
+    try:
+        while node.context.ok():
+            executor.spin_once(timeout_sec=EVENTS_SPIN_TIMEOUT_S)
+    finally:
+        executor.shutdown()
+
+
 def main(args=None):
     """Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1."""
     try:
@@ -230,7 +253,7 @@ def main(args=None):
     node = None
     try:
         node = SteerTyreNode()
-        rclpy.spin(node)
+        spin(node, node.get_parameter('executor').value)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParameterError as error:

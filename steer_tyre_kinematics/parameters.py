@@ -34,6 +34,8 @@ from .interface import NODE_NAME
 from .kinematics import KingpinGeometry
 
 INPUT_QOS_CHOICES = ('reliable', 'best_effort')
+# The first is the default: the fastest correct executor measured by bench/run.py.
+EXECUTOR_CHOICES = ('events', 'single_threaded')
 
 
 @dataclass(frozen=True)
@@ -110,6 +112,11 @@ PARAMETERS = (
         'input_qos', 'reliable',
         'Reliability of the input subscription, reliable or best_effort; read-only',
         choices=INPUT_QOS_CHOICES, read_only=True),
+    ParameterSpec(
+        'executor', EXECUTOR_CHOICES[0],
+        "Executor the node spins on: events (rclpy.experimental.EventsExecutor) or "
+        "single_threaded (rclpy's SingleThreadedExecutor); read-only",
+        choices=EXECUTOR_CHOICES, read_only=True),
 )
 
 SPECS = {spec.name: spec for spec in PARAMETERS}

@@ -36,6 +36,7 @@ from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TYPE
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import GEOMETRY_PARAMETERS
 from steer_tyre_kinematics.parameters import PARAMETERS
@@ -64,11 +65,13 @@ def joint_node():
         yield process, client
 
 
-@pytest.fixture(scope='module')
-def tunable_node():
-    """Yield a node whose parameters the tests change, in /tunable, so on topics of its own."""
-    with NodeProcess(namespace='/tunable') as process, RosClient('/tunable') as client:
+@pytest.fixture(scope='module', params=EXECUTOR_CHOICES)
+def tunable_node(request):
+    """Yield a node whose parameters the tests change, in /tunable, on each executor."""
+    with NodeProcess(namespace='/tunable', parameters={'executor': request.param}) as process, \
+            RosClient('/tunable') as client:
         client.wait_for_node(process)
+        assert client.get_parameters(['executor']) == {'executor': request.param}
         yield process, client
 
 
@@ -279,12 +282,15 @@ def test_rejected_change_names_the_parameter_and_keeps_the_geometry(tunable_node
     assert_outputs_match(outputs, geometry_from_parameters(values), 0.2, values['frame_id'])
 
 
-def test_read_only_input_qos_is_rejected(tunable_node):
+@pytest.mark.parametrize('name', [spec.name for spec in PARAMETERS if spec.read_only])
+def test_read_only_parameter_is_rejected(tunable_node, name):
     _, client = tunable_node
-    (result,) = client.set_parameters({'input_qos': 'best_effort'})
+    before = client.get_parameters([name])
+    (other,) = set(SPECS[name].choices) - set(before.values())
+    (result,) = client.set_parameters({name: other})
     assert not result.successful
-    assert 'input_qos' in result.reason
-    assert client.get_parameters(['input_qos']) == {'input_qos': DEFAULTS['input_qos']}
+    assert name in result.reason
+    assert client.get_parameters([name]) == before
 
 
 def test_steering_joint_change_resubscribes(tunable_node):
@@ -314,6 +320,7 @@ def test_steering_joint_change_resubscribes(tunable_node):
     ({'lean_angle': math.nan}, 'lean_angle'),
     ({'wheel_radius': 1}, 'wheel_radius'),
     ({'input_qos': 'fast'}, 'input_qos'),
+    ({'executor': 'multi_threaded'}, 'executor'),
 ])
 def test_invalid_start_up_parameter_exits_with_one_line(parameters, name):
     completed = run_node(parameters)
@@ -343,9 +350,11 @@ def test_unreadable_params_file_exits_without_traceback(tmp_path):
     assert 'Traceback' not in completed.stderr + completed.stdout
 
 
-def test_best_effort_input_and_sigint_and_sigterm_exit_cleanly():
-    with NodeProcess(namespace='/sigint') as sigint_node, \
-            NodeProcess(namespace='/sigterm', parameters={'input_qos': 'best_effort'}) \
+@pytest.mark.parametrize('executor', EXECUTOR_CHOICES)
+def test_best_effort_input_and_sigint_and_sigterm_exit_cleanly(executor):
+    with NodeProcess(namespace='/sigint', parameters={'executor': executor}) as sigint_node, \
+            NodeProcess(namespace='/sigterm',
+                        parameters={'input_qos': 'best_effort', 'executor': executor}) \
             as sigterm_node, \
             RosClient('/sigint') as sigint_client, RosClient('/sigterm') as sigterm_client:
         sigint_client.wait_for_node(sigint_node)
