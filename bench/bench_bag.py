@@ -13,11 +13,28 @@
 # limitations under the License.
 
 """
-Time steer_tyre_bag end to end: input Float64 messages per second, for mcap and sqlite3.
+Time steer_tyre_bag against its floor: input Float64 messages per second, mcap and sqlite3.
 
-For each storage a bag of Float64 steering angles is written in a temporary directory, then the
-installed console script converts it into a bag of the same storage; the figure is input
-messages over the wall time of the whole process (start-up included), best of the repeats.
+For each storage a bag of Float64 steering angles (a slow sine sweep at 1 kHz bag time) is
+written in a temporary directory. Each repetition then runs two processes on it, the tool and
+its floor, in an order that alternates from one repetition to the next; each is timed by wall
+clock from its start to its exit, interpreter start-up and imports included (as a user of the
+console script pays them; they take about 0.2 s in either):
+
+- tool: the installed console script steer_tyre_bag, writing a bag of the same storage;
+- floor: this script with --floor, which does with rosbags' public API only the I/O the tool
+  must do. It opens the input with rosbags' Reader and iterates Reader.messages() over the
+  steering connection (raw CDR bytes, not deserialised); for each message it calls rosbags'
+  Writer.write four times at the input's bag time, on the tool's four output topics (the same
+  names, types and offered QoS, taken from steer_tyre_kinematics.bag), with content serialised
+  once before the loop: a PoseStamped and a PointStamped with a zero stamp and the default
+  frame_id, and two Float64 0.0, so messages of the tool's sizes. There are no kinematics and
+  no per-message (de)serialisation.
+
+After each run the output's topics, types, QoS and message counts are checked to be those of
+every other run. Figures are medians over the repetitions; ratio is tool time over floor time.
+The tool writes through bulk storage writers (bag.BulkWriter), so it can beat the floor, which
+writes a message per call as rosbags' public API does.
 
 Usage: python bench/bench_bag.py [--messages N] [--repeats N]
 """
@@ -27,31 +44,75 @@ import math
 import os
 from pathlib import Path
 import shutil
+import statistics
 import struct
 import subprocess
 import sys
 import tempfile
 import time
 
+from rosbags.rosbag2 import Reader
 from rosbags.rosbag2 import StoragePlugin
 from rosbags.rosbag2 import Writer
-from rosbags.typesys import get_typestore
-from rosbags.typesys import Stores
+from steer_tyre_kinematics.bag import OUTPUT_QOS
+from steer_tyre_kinematics.bag import output_topics
+from steer_tyre_kinematics.bag import TYPESTORE
+from steer_tyre_kinematics.parameters import DEFAULTS
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+STEERING_TOPIC = '/steering_angle'
 START_NS = 1_700_000_000_000_000_000
 PERIOD_NS = 1_000_000
+OUTPUTS_PER_INPUT = 4
 
 
 def write_steering_bag(path, storage, count):
     """Write count Float64 steering angles (a slow sine sweep, rad) at 1 kHz bag time."""
-    typestore = get_typestore(Stores.ROS2_JAZZY)
     with Writer(path, version=9, storage_plugin=STORAGES[storage]) as writer:
-        connection = writer.add_connection('/steering_angle', 'std_msgs/msg/Float64',
-                                           typestore=typestore)
+        connection = writer.add_connection(STEERING_TOPIC, 'std_msgs/msg/Float64',
+                                           typestore=TYPESTORE)
         for index in range(count):
             data = struct.pack('<4sd', b'\x00\x01\x00\x00', 0.6 * math.sin(index * 1e-4))
             writer.write(connection, START_NS + index * PERIOD_NS, data)
+
+
+def fixed_outputs():
+    """Return {output topic: (type, CDR bytes)}: the floor's content, serialised by rosbags."""
+    types = TYPESTORE.types
+    header = types['std_msgs/msg/Header'](
+        stamp=types['builtin_interfaces/msg/Time'](sec=0, nanosec=0),
+        frame_id=DEFAULTS['frame_id'])
+    point = types['geometry_msgs/msg/Point'](x=0.0, y=0.0, z=0.0)
+    messages = {
+        'geometry_msgs/msg/PoseStamped': types['geometry_msgs/msg/PoseStamped'](
+            header=header, pose=types['geometry_msgs/msg/Pose'](
+                position=point,
+                orientation=types['geometry_msgs/msg/Quaternion'](x=0.0, y=0.0, z=0.0, w=1.0))),
+        'std_msgs/msg/Float64': types['std_msgs/msg/Float64'](data=0.0),
+        'geometry_msgs/msg/PointStamped': types['geometry_msgs/msg/PointStamped'](
+            header=header, point=point),
+    }
+    return {topic: (msgtype, bytes(TYPESTORE.serialize_cdr(messages[msgtype], msgtype)))
+            for topic, msgtype in output_topics('/').items()}
+
+
+def floor(input_bag, output_bag, storage):
+    """Read input_bag and write its four fixed outputs per message (see the module docstring)."""
+    outputs = fixed_outputs()
+    with Reader(input_bag) as reader, \
+            Writer(output_bag, version=9, storage_plugin=STORAGES[storage]) as writer:
+        connections = [c for c in reader.connections if c.topic == STEERING_TOPIC]
+        (pose, pose_cdr), (camber, camber_cdr), (drift, drift_cdr), (point, point_cdr) = [
+            (writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+                                   offered_qos_profiles=[OUTPUT_QOS]), data)
+            for topic, (msgtype, data) in outputs.items()]
+        # Unrolled and bound once: the loop's own cost stays small beside rosbags' write.
+        write = writer.write
+        for _, timestamp, _ in reader.messages(connections=connections):
+            write(pose, timestamp, pose_cdr)
+            write(camber, timestamp, camber_cdr)
+            write(drift, timestamp, drift_cdr)
+            write(point, timestamp, point_cdr)
 
 
 def steer_tyre_bag():
@@ -60,29 +121,85 @@ def steer_tyre_bag():
     return str(beside_python) if beside_python.exists() else shutil.which('steer_tyre_bag')
 
 
+def timed_run(command, output_bag):
+    """Run command, which writes output_bag; return (wall time s, output description, bytes)."""
+    shutil.rmtree(output_bag, ignore_errors=True)
+    start = time.perf_counter()
+    completed = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               text=True)
+    seconds = time.perf_counter() - start
+    if completed.returncode:
+        raise RuntimeError(f'{" ".join(command)} failed:\n{completed.stderr}')
+    with Reader(output_bag) as reader:
+        description = [(c.topic, c.msgtype, c.msgcount, str(c.ext.offered_qos_profiles))
+                       for c in reader.connections]
+    size = sum(path.stat().st_size for path in output_bag.iterdir())
+    shutil.rmtree(output_bag)
+    return seconds, description, size
+
+
+def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
+    """
+    Time the tool and its floor on a bag of messages Float64 inputs, repeats times each.
+
+    Return {storage: figures}: messages; tool_s, floor_s (median wall times, s) and every run's
+    in tool_runs_s, floor_runs_s; tool_msgs_per_s, floor_msgs_per_s (input messages over the
+    median); tool_output_msgs_per_s; ratio = tool_s / floor_s; tool_bytes, floor_bytes (size
+    of the output bag). Raises RuntimeError if a run fails or writes another output.
+    """
+    results = {}
+    with tempfile.TemporaryDirectory(prefix='bench_bag_') as directory:
+        for storage in storages:
+            input_bag, output_bag = Path(directory) / 'input', Path(directory) / 'output'
+            write_steering_bag(input_bag, storage, messages)
+            commands = {
+                'tool': [steer_tyre_bag(), str(input_bag), str(output_bag), '--storage', storage],
+                'floor': [sys.executable, os.path.abspath(__file__), '--floor', str(input_bag),
+                          str(output_bag), storage],
+            }
+            runs = {name: [] for name in commands}
+            sizes = {}
+            descriptions = set()
+            for repeat in range(repeats):
+                for name in sorted(commands, reverse=repeat % 2 == 0):
+                    seconds, description, sizes[name] = timed_run(commands[name], output_bag)
+                    runs[name].append(seconds)
+                    descriptions.add(tuple(description))
+            shutil.rmtree(input_bag)
+            counts = {count for description in descriptions for _, _, count, _ in description}
+            if len(descriptions) != 1 or counts != {messages}:
+                raise RuntimeError(f'{storage}: the runs wrote different outputs: {descriptions}')
+            tool_s, floor_s = (statistics.median(runs[name]) for name in ('tool', 'floor'))
+            results[storage] = {
+                'messages': messages, 'tool_s': tool_s, 'floor_s': floor_s,
+                'tool_msgs_per_s': messages / tool_s, 'floor_msgs_per_s': messages / floor_s,
+                'tool_output_msgs_per_s': OUTPUTS_PER_INPUT * messages / tool_s,
+                'ratio': tool_s / floor_s, 'tool_runs_s': runs['tool'],
+                'floor_runs_s': runs['floor'], 'tool_bytes': sizes['tool'],
+                'floor_bytes': sizes['floor'],
+            }
+    return results
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--messages', type=int, default=1_000_000)
-    parser.add_argument('--repeats', type=int, default=2)
+    parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--floor', nargs=3, metavar=('INPUT_BAG', 'OUTPUT_BAG', 'STORAGE'),
+                        help='run the floor once instead (what the benchmark times)')
     arguments = parser.parse_args()
+    if arguments.floor:
+        floor(Path(arguments.floor[0]), Path(arguments.floor[1]), arguments.floor[2])
+        return
     print(f'{os.cpu_count()} cores; {arguments.messages} Float64 input messages, '
-          f'4 output messages each; best of {arguments.repeats} runs')
-    with tempfile.TemporaryDirectory(prefix='bench_bag_') as directory:
-        for storage in STORAGES:
-            input_bag = Path(directory) / f'in_{storage}'
-            write_steering_bag(input_bag, storage, arguments.messages)
-            times = []
-            for _ in range(arguments.repeats):
-                output_bag = Path(directory) / f'out_{storage}'
-                shutil.rmtree(output_bag, ignore_errors=True)
-                start = time.perf_counter()
-                subprocess.run([steer_tyre_bag(), str(input_bag), str(output_bag),
-                                '--storage', storage], check=True, stdout=subprocess.DEVNULL)
-                times.append(time.perf_counter() - start)
-            best = min(times)
-            print(f'{storage:8s} {best:6.2f} s  {arguments.messages / best:10,.0f} input msgs/s  '
-                  f'({4 * arguments.messages / best:,.0f} output msgs/s)')
-            shutil.rmtree(input_bag)
+          f'{OUTPUTS_PER_INPUT} output messages each; median of {arguments.repeats} runs, '
+          'tool and floor alternating')
+    print(f'{"storage":8s} {"tool s":>7s} {"floor s":>7s} {"ratio":>6s} '
+          f'{"tool in/s":>10s} {"floor in/s":>10s} {"tool out/s":>10s}')
+    for storage, figures in measure(arguments.messages, arguments.repeats).items():
+        print(f'{storage:8s} {figures["tool_s"]:7.2f} {figures["floor_s"]:7.2f} '
+              f'{figures["ratio"]:6.2f} {figures["tool_msgs_per_s"]:10,.0f} '
+              f'{figures["floor_msgs_per_s"]:10,.0f} {figures["tool_output_msgs_per_s"]:10,.0f}')
 
 
 if __name__ == '__main__':
