@@ -1,6 +1,7 @@
 # Set-up and the two everyday jobs, on a fresh machine with Python 3.11 and no ROS:
 #   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
 #   make test   builds .venv and runs the whole test suite
+#   make bench  builds .venv, runs the benchmark (about 15 min), writes docs/benchmark.json
 # DDS stays on this machine, on a domain of its own (override ROS_DOMAIN_ID if it is taken).
 
 VENV ?= .venv
@@ -8,7 +9,7 @@ PYTHON ?= python3
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export ROS_DOMAIN_ID ?= 61
 
-.PHONY: demo test venv
+.PHONY: bench demo test venv
 
 venv: $(VENV)/.installed
 
@@ -29,3 +30,6 @@ demo: venv
 
 test: venv
 	$(VENV)/bin/python -m pytest test
+
+bench: venv
+	$(VENV)/bin/python bench/run.py --output docs/benchmark.json

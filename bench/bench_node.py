@@ -13,66 +13,230 @@
 # limitations under the License.
 
 """
-Time steer_tyre_node: its per-message work in process, and answers per second over DDS.
+steer_tyre_node over DDS against its floor, a relay with the same interface, on each executor.
+
+Every trial runs four processes: the subject (steer_tyre_node, or the relay floor
+bench/relay_node.py) in a namespace of its own, a receiver (bench/output_receiver.py) and a
+sender (bench/steering_sender.py). The sender publishes JointState inputs stamped with their
+send time at a fixed rate for a fixed time. Per input, latency is the arrival of the later of its
+two stamped outputs (wheel_pose, contact_point) minus its stamp; an input is lost unless all four
+outputs arrive (camber and contact_drift are counted). The subject's CPU time is summed over its
+threads (/proc/PID/task/*/schedstat) from the first send to DRAIN_S after the last.
+
+For each executor, subject and rate the figures are the median over the repetitions (losses are
+summed); node and relay trials alternate. The highest lossless rate is searched upwards from the
+top rate in steps of SEARCH_FACTOR, once per executor and subject; it stops where an input is
+lost or where the sender cannot keep the rate (then the figure is a lower bound). In process, the
+time of one input callback without subscribers is measured for both subjects too.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
 """
 
+import json
 import os
+from pathlib import Path
+import selectors
+import signal
+import statistics
+import subprocess
 import sys
+import tempfile
 import time
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)
 os.environ.setdefault('ROS_DOMAIN_ID', '63')
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'test'))
-
+import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
-from ros_harness import NodeProcess  # noqa: E402
-from ros_harness import RosClient  # noqa: E402
-from std_msgs.msg import Float64  # noqa: E402
+from relay_node import RelayNode  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from steer_tyre_kinematics.demo import find_executable  # noqa: E402
+from steer_tyre_kinematics.interface import CAMBER_TOPIC  # noqa: E402
+from steer_tyre_kinematics.interface import CONTACT_DRIFT_TOPIC  # noqa: E402
+from steer_tyre_kinematics.interface import CONTACT_POINT_TOPIC  # noqa: E402
+from steer_tyre_kinematics.interface import WHEEL_POSE_TOPIC  # noqa: E402
 from steer_tyre_kinematics.node import SteerTyreNode  # noqa: E402
+from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 
-CALLBACK_MESSAGES = 20000
-ROUND_TRIP_MESSAGES = 2000
-IN_FLIGHT = 10
-
-
-def time_callback():
-    """Return the node's own work per Float64 input, s: solve, fill and publish four messages."""
-    rclpy.init()
-    node = SteerTyreNode()
-    messages = [Float64(data=-0.7 + 1.4 * i / CALLBACK_MESSAGES) for i in range(CALLBACK_MESSAGES)]
-    start = time.perf_counter()
-    for message in messages:
-        node._on_steering_angle(message)
-    seconds = time.perf_counter() - start
-    node.destroy_node()
-    rclpy.try_shutdown()
-    return seconds / CALLBACK_MESSAGES
+BENCH = Path(__file__).resolve().parent
+SUBJECTS = ('node', 'relay')
+JOINT = 'steer'
+DRAIN_S = 1.0
+START_TIMEOUT_S = 30.0
+SEARCH_FACTOR = 1.5
+SEARCH_LIMIT_HZ = 20000.0
+# The sender keeps a rate if it sends at least this share of it.
+SENDER_KEPT_RATE = 0.97
+CALLBACK_INPUTS = 20000
 
 
-def time_round_trips():
-    """Return answered inputs per second with IN_FLIGHT inputs outstanding, node in its process."""
-    with NodeProcess() as process, RosClient() as client:
-        client.wait_for_node(process)
+def read_line(process, timeout):
+    """Return the next stdout line of process, or raise RuntimeError after timeout s."""
+    with selectors.DefaultSelector() as selector:
+        selector.register(process.stdout, selectors.EVENT_READ)
+        if not selector.select(timeout):
+            raise RuntimeError(f'{process.args[1]} said nothing in {timeout} s')
+    line = process.stdout.readline()
+    if not line:
+        raise RuntimeError(f'{process.args[1]} ended: exit code {process.wait()}')
+    return line.strip()
+
+
+def start_python(script, *arguments):
+    """Start a script of bench/ with this Python, stdout piped."""
+    return subprocess.Popen([sys.executable, str(BENCH / script), *map(str, arguments)],
+                            stdout=subprocess.PIPE, text=True)
+
+
+class SubjectProcess:
+    """The node or the relay, in its own process and namespace, on one executor."""
+
+    def __init__(self, subject, executor):
+        self.namespace = f'/bench_{subject}'
+        ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}']
+        if subject == 'node':
+            command = [find_executable('steer_tyre_node'), *ros_args,
+                       '-p', f'steering_joint:={JOINT}']
+        else:
+            command = [sys.executable, str(BENCH / 'relay_node.py'), *ros_args]
+        self.process = subprocess.Popen(command)
+
+    def cpu_ns(self):
+        """Return the CPU time, ns, of all the threads of the process so far."""
+        total = 0
+        for task in Path(f'/proc/{self.process.pid}/task').iterdir():
+            try:
+                total += int((task / 'schedstat').read_text().split()[0])
+            except (FileNotFoundError, ProcessLookupError):
+                pass  # a thread that ended while being read
+        return total
+
+    def stop(self):
+        """End the process with SIGINT."""
+        self.process.send_signal(signal.SIGINT)
+        self.process.wait(timeout=20)
+
+
+def run_trial(subject, rate, duration):
+    """Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz."""
+    with tempfile.TemporaryDirectory(prefix='bench_node_') as directory:
+        record_path = Path(directory) / 'record.json'
+        receiver = start_python('output_receiver.py', subject.namespace, record_path)
+        try:
+            if read_line(receiver, START_TIMEOUT_S) != 'ready':
+                raise RuntimeError('output_receiver did not get ready')
+            sender = start_python('steering_sender.py', subject.namespace, rate, duration)
+            if read_line(sender, START_TIMEOUT_S) != 'sending':
+                raise RuntimeError('steering_sender did not start sending')
+            cpu_start = subject.cpu_ns()
+            sent = json.loads(read_line(sender, duration * 3 + START_TIMEOUT_S))
+            sender.wait()
+            time.sleep(DRAIN_S)
+            cpu_ns = subject.cpu_ns() - cpu_start
+        finally:
+            receiver.send_signal(signal.SIGINT)
+            receiver.wait(timeout=20)
+        record = json.loads(record_path.read_text())
+    pose = dict(record['arrivals'][WHEEL_POSE_TOPIC])
+    point = dict(record['arrivals'][CONTACT_POINT_TOPIC])
+    stamps = pose.keys() & point.keys()
+    latencies_us = np.array([max(pose[stamp], point[stamp]) - stamp for stamp in stamps]) / 1e3
+    delivered = min(len(stamps), record['counts'][CAMBER_TOPIC],
+                    record['counts'][CONTACT_DRIFT_TOPIC])
+    return {
+        'rate_hz': rate,
+        'sent': sent['sent'],
+        'sent_hz': sent['sent'] / sent['seconds'],
+        'lost': sent['sent'] - delivered,
+        'p50_us': float(np.percentile(latencies_us, 50)) if stamps else None,
+        'p99_us': float(np.percentile(latencies_us, 99)) if stamps else None,
+        'cpu_us_per_input': cpu_ns / 1e3 / sent['sent'],
+    }
+
+
+def summarise(trials):
+    """Return the medians of a list of trials at one rate; losses and inputs are summed."""
+    def median(key):
+        values = [trial[key] for trial in trials if trial[key] is not None]
+        return statistics.median(values) if values else None
+    return {'rate_hz': trials[0]['rate_hz'], 'repetitions': len(trials),
+            'sent': sum(trial['sent'] for trial in trials),
+            'lost': sum(trial['lost'] for trial in trials),
+            **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')}}
+
+
+def highest_lossless_rate(subject, start_rate, duration):
+    """Return (rate, Hz, the highest lossless one tried; whether the sender limited it)."""
+    best, rate = None, start_rate
+    while rate <= SEARCH_LIMIT_HZ:
+        trial = run_trial(subject, rate, duration)
+        if trial['sent_hz'] < SENDER_KEPT_RATE * rate:
+            return best, True
+        if trial['lost']:
+            return best, False
+        best, rate = rate, round(rate * SEARCH_FACTOR)
+    return best, False
+
+
+def callback_us(node_class, inputs=CALLBACK_INPUTS):
+    """Return the in-process time of one JointState input callback, us, without subscribers."""
+    rclpy.init(args=['--ros-args', '-p', f'steering_joint:={JOINT}'])
+    try:
+        node = node_class()
+        messages = [JointState(name=[JOINT], position=[-0.7 + 1.4 * i / inputs])
+                    for i in range(inputs)]
+        for message in messages:
+            message.header.stamp.sec = 1
         start = time.perf_counter()
-        for first in range(0, ROUND_TRIP_MESSAGES, IN_FLIGHT):
-            for i in range(first, first + IN_FLIGHT):
-                client.publish_angle(-0.7 + 1.4 * i / ROUND_TRIP_MESSAGES)
-            client.collect(IN_FLIGHT)
+        for message in messages:
+            node._on_joint_state(message)
         seconds = time.perf_counter() - start
-        process.stop()
-    return ROUND_TRIP_MESSAGES / seconds
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return seconds / inputs * 1e6
+
+
+def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, repeats=3,
+            search_duration=5.0):
+    """Return the node's and the relay's figures per executor; see the module docstring."""
+    report = {'callback_us': {'node': callback_us(SteerTyreNode), 'relay': callback_us(RelayNode)},
+              'executors': {}}
+    for executor in executors:
+        trials = {subject: {rate: [] for rate in rates} for subject in SUBJECTS}
+        for repetition in range(repeats):
+            subjects = {subject: SubjectProcess(subject, executor) for subject in SUBJECTS}
+            try:
+                for rate in rates:
+                    order = SUBJECTS if (repetition + rates.index(rate)) % 2 == 0 \
+                        else SUBJECTS[::-1]
+                    for subject in order:
+                        trial = run_trial(subjects[subject], rate, duration)
+                        trials[subject][rate].append(trial)
+                        print(f'  {executor:15s} {subject:5s} {rate:6.0f} Hz: lost '
+                              f'{trial["lost"]}, p50 {trial["p50_us"]:.0f} us, '
+                              f'cpu {trial["cpu_us_per_input"]:.0f} us/input', file=sys.stderr)
+                if repetition == repeats - 1 and search_duration:
+                    searched = {subject: highest_lossless_rate(
+                        subjects[subject], max(rates), search_duration) for subject in SUBJECTS}
+            finally:
+                for process in subjects.values():
+                    process.stop()
+        report['executors'][executor] = {
+            subject: {
+                'rates': [summarise(trials[subject][rate]) for rate in rates],
+                **({'highest_lossless_hz': searched[subject][0],
+                    'highest_lossless_limited_by_sender': searched[subject][1]}
+                   if search_duration else {}),
+            } for subject in SUBJECTS}
+    return report
 
 
 def main():
-    print(f'node callback, in process: {time_callback() * 1e6:.1f} us per Float64 input '
-          f'(solve + four publishes, no subscriber, {CALLBACK_MESSAGES} inputs)')
-    print(f'over DDS, node in its own process: {time_round_trips():.0f} inputs answered per '
-          f'second ({ROUND_TRIP_MESSAGES} inputs, {IN_FLIGHT} in flight, all four outputs each)')
+    """Print the report as JSON."""
+    print(json.dumps(measure(), indent=2))
 
 
 if __name__ == '__main__':

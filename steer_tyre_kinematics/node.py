@@ -72,6 +72,20 @@ INPUT_RELIABILITY = {
     'reliable': ReliabilityPolicy.RELIABLE,
     'best_effort': ReliabilityPolicy.BEST_EFFORT,
 }
+OUTPUT_QOS = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def create_output_publishers(node):
+    """Return node's four output publishers, in the order of interface.OUTPUT_TOPICS."""
+    return (node.create_publisher(PoseStamped, WHEEL_POSE_TOPIC, OUTPUT_QOS),
+            node.create_publisher(Float64, CAMBER_TOPIC, OUTPUT_QOS),
+            node.create_publisher(Float64, CONTACT_DRIFT_TOPIC, OUTPUT_QOS),
+            node.create_publisher(PointStamped, CONTACT_POINT_TOPIC, OUTPUT_QOS))
+
+
+def input_qos(reliability):
+    """Return the QoS of the input subscription for a value of parameter input_qos."""
+    return QoSProfile(depth=INPUT_QOS_DEPTH, reliability=INPUT_RELIABILITY[reliability])
 
 
 def parameter_descriptor(spec):
@@ -97,18 +111,12 @@ class SteerTyreNode(Node):
         for spec in PARAMETERS:
             self._declare(spec)
 
-        output_qos = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
         self._wheel_pose = PoseStamped()
         self._camber = Float64()
         self._contact_drift = Float64()
         self._contact_point = PointStamped()
-        self._wheel_pose_publisher = self.create_publisher(
-            PoseStamped, WHEEL_POSE_TOPIC, output_qos)
-        self._camber_publisher = self.create_publisher(Float64, CAMBER_TOPIC, output_qos)
-        self._contact_drift_publisher = self.create_publisher(
-            Float64, CONTACT_DRIFT_TOPIC, output_qos)
-        self._contact_point_publisher = self.create_publisher(
-            PointStamped, CONTACT_POINT_TOPIC, output_qos)
+        (self._wheel_pose_publisher, self._camber_publisher, self._contact_drift_publisher,
+         self._contact_point_publisher) = create_output_publishers(self)
         self._subscribe_input()
 
     def _declare(self, spec):
@@ -161,8 +169,7 @@ class SteerTyreNode(Node):
         """(Re-)create the input subscription: steering_angle, or joint_states for a joint."""
         if self._input_subscription is not None:
             self.destroy_subscription(self._input_subscription)
-        qos = QoSProfile(depth=INPUT_QOS_DEPTH,
-                         reliability=INPUT_RELIABILITY[self._values['input_qos']])
+        qos = input_qos(self._values['input_qos'])
         if self._values['steering_joint']:
             self._input_subscription = self.create_subscription(
                 JointState, JOINT_STATES_TOPIC, self._on_joint_state, qos)
@@ -243,21 +250,26 @@ def spin(node, executor_name):
         executor.shutdown()
 
 
-def main(args=None):
-    """Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1."""
+def main(args=None, node_class=SteerTyreNode, program=PROGRAM):
+    """
+    Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1.
+
+    node_class is any Node with the read-only parameter executor (the benchmark's relay is one);
+    program names it in error messages.
+    """
     try:
         rclpy.init(args=args)
     except RuntimeError as error:  # rclpy's RCLError: unparsable ROS arguments or params file
-        print(f'{PROGRAM}: cannot start: {error}', file=sys.stderr)
+        print(f'{program}: cannot start: {error}', file=sys.stderr)
         return 1
     node = None
     try:
-        node = SteerTyreNode()
+        node = node_class()
         spin(node, node.get_parameter('executor').value)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParameterError as error:
-        print(f'{PROGRAM}: {error}', file=sys.stderr)
+        print(f'{program}: {error}', file=sys.stderr)
         return 1
     finally:
         if node is not None:

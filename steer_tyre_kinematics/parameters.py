@@ -114,7 +114,7 @@ PARAMETERS = (
         choices=INPUT_QOS_CHOICES, read_only=True),
     ParameterSpec(
         'executor', EXECUTOR_CHOICES[0],
-        "Executor the node spins on: events (rclpy.experimental.EventsExecutor) or "
+        'Executor the node spins on: events (rclpy.experimental.EventsExecutor) or '
         "single_threaded (rclpy's SingleThreadedExecutor); read-only",
         choices=EXECUTOR_CHOICES, read_only=True),
 )

@@ -1,0 +1,152 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The benchmark: the core, the node and the bag tool, each against its floor in the same run.
+
+Writes a JSON report (atomically) and prints a short table. Every figure is the median of the
+repetitions; the floors are measured in the same run, interleaved with what they bound:
+
+* core, arrays: solve() on 10^6 angles against np.sin + np.cos on the same array;
+* core, scalar: solve() on one float per call;
+* node: steer_tyre_node against a relay node with its interface and no kinematics, per
+  executor, over DDS with sender, node and receiver in processes of their own (bench_node.py);
+* bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
+  four output topics with rosbags and no kinematics (bench_bag.py).
+
+Usage: python bench/run.py [--output REPORT.json] [--quick]
+(--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures.)
+"""
+
+import argparse
+import datetime
+import importlib.metadata
+import json
+import os
+from pathlib import Path
+import platform
+import sys
+import tempfile
+
+import bench_bag
+import bench_core
+import bench_node
+
+FULL = {
+    'core': {'repeats': 7},
+    'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 3, 'search_duration': 5.0},
+    'bag': {'messages': 1_000_000, 'repeats': 3},
+}
+QUICK = {
+    'core': {'repeats': 3, 'angles': 100_000, 'scalar_calls': 2000},
+    'node': {'rates': (100, 1000), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
+    'bag': {'messages': 10_000, 'repeats': 1},
+}
+TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
+           'node_cpu_ratio': 1.05, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5}
+
+
+def machine():
+    """Return what the figures were measured on."""
+    model = next((line.split(':', 1)[1].strip()
+                  for line in Path('/proc/cpuinfo').read_text().splitlines()
+                  if line.startswith('model name')), platform.processor())
+    versions = {name: importlib.metadata.version(name)
+                for name in ('numpy', 'rosbags', 'ros-jazzy-rclpy')}
+    return {'cpu': model, 'cores': os.cpu_count(), 'system': platform.platform(),
+            'python': platform.python_version(), **versions,
+            'rmw': os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)'),
+            'date': datetime.date.today().isoformat()}
+
+
+def ratio(numerator, denominator):
+    """Return numerator / denominator, or None when either is missing."""
+    return numerator / denominator if numerator is not None and denominator else None
+
+
+def node_rows(node):
+    """Return the table rows of the node section, one per executor and rate."""
+    rows = []
+    for executor, subjects in node['executors'].items():
+        for node_rate, relay_rate in zip(subjects['node']['rates'], subjects['relay']['rates']):
+            rows.append(
+                f"node {executor:15s} {node_rate['rate_hz']:5.0f} Hz  "
+                f"p50 {node_rate['p50_us']:5.0f} us / relay {relay_rate['p50_us']:5.0f} = "
+                f"{ratio(node_rate['p50_us'], relay_rate['p50_us']):.2f}x  "
+                f"p99 {node_rate['p99_us']:5.0f} us  "
+                f"CPU {node_rate['cpu_us_per_input']:4.0f} us/input / relay "
+                f"{relay_rate['cpu_us_per_input']:4.0f} = "
+                f"{ratio(node_rate['cpu_us_per_input'], relay_rate['cpu_us_per_input']):.2f}x  "
+                f"lost {node_rate['lost']}/{node_rate['sent']} "
+                f"(relay {relay_rate['lost']}/{relay_rate['sent']})")
+        if 'highest_lossless_hz' in subjects['node']:
+            rows.append(f'node {executor:15s} highest lossless rate: node '
+                        f"{lossless(subjects['node'])}, relay {lossless(subjects['relay'])}")
+    return rows
+
+
+def lossless(subject):
+    """Return the highest lossless rate of a subject in words."""
+    rate = subject['highest_lossless_hz']
+    bound = '>= ' if subject['highest_lossless_limited_by_sender'] else ''
+    return 'none' if rate is None else f'{bound}{rate} Hz'
+
+
+def table(report):
+    """Return the printed table of a report."""
+    array, scalar = report['core']['array'], report['core']['scalar']
+    rows = [f"core, arrays   solve {array['angles']} angles {array['solve_ms']:.1f} ms / floor "
+            f"{array['floor_ms']:.1f} ms = {array['ratio']:.2f}x (target <= "
+            f"{TARGETS['core_array_ratio']}x)",
+            f"core, scalar   solve one float {scalar['us_per_call']:.2f} us per call (target "
+            f"<= {TARGETS['core_scalar_us']} us)",
+            f"node           callback in process: {report['node']['callback_us']['node']:.1f} us"
+            f", relay {report['node']['callback_us']['relay']:.1f} us"]
+    rows += node_rows(report['node'])
+    for storage, figures in report['bag'].items():
+        rows.append(f"bag, {storage:8s}  {figures['tool_msgs_per_s']:9,.0f} msg/s / floor "
+                    f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
+                    f"{figures['ratio']:.2f}x (targets >= {TARGETS['bag_msgs_per_s']:,} msg/s, "
+                    f"<= {TARGETS['bag_ratio']}x)")
+    return '\n'.join(rows)
+
+
+def write_atomically(path, text):
+    """Write text to path through a temporary sibling, so that no half-written file is left."""
+    path = Path(path)
+    with tempfile.NamedTemporaryFile('w', dir=path.parent, prefix=f'.{path.name}.',
+                                     delete=False, encoding='utf-8') as stream:
+        stream.write(text)
+    os.replace(stream.name, path)
+
+
+def main():
+    """Run the benchmark, write the report, print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--output', default='benchmark.json', help='JSON report to write')
+    parser.add_argument('--quick', action='store_true',
+                        help='a short run that checks the benchmark works; figures are noise')
+    arguments = parser.parse_args()
+    settings = QUICK if arguments.quick else FULL
+    report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
+              'core': bench_core.measure(**settings['core']),
+              'node': bench_node.measure(**settings['node']),
+              'bag': bench_bag.measure(**settings['bag'])}
+    write_atomically(arguments.output, json.dumps(report, indent=2) + '\n')
+    print(table(report))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
