@@ -45,19 +45,13 @@ scalar operation. A non-finite delta gives NaN.
 from dataclasses import dataclass
 from functools import cached_property
 import math
-from types import SimpleNamespace
 from typing import NamedTuple
 
 import numpy as np
 
-_SCALAR_MATH = SimpleNamespace(
-    sin=math.sin, cos=math.cos, atan2=math.atan2, hypot=math.hypot, copysign=math.copysign,
-    vector=lambda *components: np.array(components),
-    matrix=lambda rows: np.array(rows))
-_ARRAY_MATH = SimpleNamespace(
-    sin=np.sin, cos=np.cos, atan2=np.arctan2, hypot=np.hypot, copysign=np.copysign,
-    vector=lambda *components: np.stack(components, axis=-1),
-    matrix=lambda rows: np.stack([np.stack(row, axis=-1) for row in rows], axis=-2))
+# Angles the array path solves at a time, with 18 scratch rows of 128 kB that stay in cache;
+# measured on 10^6 angles, 8192 and 32768 are about 4 % slower, 4096 and 65536 10 to 20 %.
+_CHUNK = 16384
 
 
 @dataclass(frozen=True)
@@ -112,6 +106,11 @@ class KingpinGeometry:
         """P = (s_a, s_b, -R_w), m, in C: where the kingpin axis meets the ground (eq. 3)."""
         return (self.kingpin_offset_x, self.kingpin_offset_y, -self.wheel_radius)
 
+    @cached_property
+    def _terms(self):
+        """Return the _SteeringTerms of this geometry, which solve uses for every angle."""
+        return _steering_terms(self.kingpin_axis, self.ground_point, self.wheel_radius)
+
 
 class WheelState(NamedTuple):
     """Kinematic state of the steered wheel; every vector is expressed in C, in m."""
@@ -145,6 +144,41 @@ def kingpin_axis(caster_angle, lean_angle):
     return (cos_theta * sin_phi / norm, -sin_theta * cos_phi / norm, cos_theta * cos_phi / norm)
 
 
+class _SteeringTerms(NamedTuple):
+    """
+    Constants of one geometry that reduce solve to a few products per steering angle.
+
+    With s = sin(delta/2) and c = cos(delta/2), eq. (5) reads R = I + 2 s c [u]x + 2 s^2 [u]x^2
+    (sin(delta) = 2 s c, vers(delta) = 2 s^2, [u]x^2 = u u^T - I), and eq. (9) reads
+    W = 2 s^2 (P - (u . P) u) - 2 s c (u x P). R, W and T0 = W - R_w R k are thus sums of the
+    terms ss = s^2, sc = s c and 1 times constants: (ss, sc, 1) @ linear.
+    """
+
+    linear: np.ndarray
+    """(3, 15): r11, r12, ..., r33 (row-major, eq. 5), W (eq. 9), T0 (eqs. 16-17)."""
+    linear_rows: tuple
+    """The 15 columns of linear as (ss, sc, 1) coefficient triples of floats."""
+    contact_point: np.ndarray
+    """(9, 3): T = W + a (r11, r21, r31) - b (r13, r23, r33), a = R_w sin(beta), b = R_w cos(beta),
+    as (ss, sc, 1, a ss, a sc, a, b ss, b sc, b) @ contact_point."""
+    quaternion: np.ndarray
+    """(2, 4): (x, y, z, w) = (sign(c) s, |c|) @ quaternion."""
+
+
+def _steering_terms(axis, ground_point, radius):
+    """Return the _SteeringTerms of the kingpin unit vector u, P (m) and R_w (m)."""
+    u, p = np.array(axis), np.array(ground_point)
+    skew = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
+    rotation = np.stack([2.0 * (np.outer(u, u) - np.eye(3)), 2.0 * skew, np.eye(3)]).reshape(3, 9)
+    wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * np.cross(u, p), np.zeros(3)])
+    original_contact_point = wheel_center - radius * rotation[:, 2::3]
+    linear = np.concatenate([rotation, wheel_center, original_contact_point], axis=1)
+    return _SteeringTerms(
+        linear, tuple(map(tuple, linear.T.tolist())),
+        np.concatenate([wheel_center, rotation[:, 0::3], -rotation[:, 2::3]]),
+        np.array([[*u, 0.0], [0.0, 0.0, 0.0, 1.0]]))
+
+
 def solve(geometry, delta):
     """
     Return the WheelState of the wheel steered by delta about the kingpin.
@@ -154,60 +188,105 @@ def solve(geometry, delta):
     C_T_W = [R(u, delta), d_P - R d_P; 0 1] (eqs. 4-5) and the rigid rim of the wheel disc.
     """
     if isinstance(delta, (int, float)):
-        return _solve(geometry, float(delta) if math.isfinite(delta) else math.nan, _SCALAR_MATH)
-    delta = np.asarray(delta, dtype=float)
-    with np.errstate(invalid='ignore'):
-        return _solve(geometry, np.where(np.isfinite(delta), delta, np.nan), _ARRAY_MATH)
+        return _solve_float(geometry, float(delta) if math.isfinite(delta) else math.nan)
+    return _solve_array(geometry, np.asarray(delta, dtype=float))
 
 
-def _solve(geometry, delta, xp):
+def _solve_float(geometry, delta):
+    """Return the WheelState for one float delta, rad, in float arithmetic."""
+    s, c = math.sin(0.5 * delta), math.cos(0.5 * delta)
+    ss, sc = s * s, s * c
+    linear = [a * ss + b * sc + i for a, b, i in geometry._terms.linear_rows]
+    r11, r12, r13, r21, r22, r23, r31, r32, r33, w_x, w_y, w_z = linear[:12]
+
+    # Row 3 of R is a unit vector, so n = cos(gamma) (eqs. 13-14). The rim point
+    # W + R_w (sin(b) i - cos(b) k) is lowest at sin(b) = -r31 / n, cos(b) = r33 / n.
+    n = math.sqrt(r31 * r31 + r33 * r33)
+    if n != 0.0:
+        ratio = geometry.wheel_radius / n
+        a, b = ratio * -r31, ratio * r33
+        contact = (w_x + a * r11 - b * r13, w_y + a * r21 - b * r23, w_z + a * r31 - b * r33)
+    else:
+        contact = linear[12:]       # a disc lying flat (|theta| = 45 deg): beta = 0, T = T0
+
     u1, u2, u3 = geometry.kingpin_axis
-    s_a, s_b, p_z = geometry.ground_point
-    radius = geometry.wheel_radius
+    q_xyz = math.copysign(s, sc)    # sign(c) s: the quaternion's sign makes w >= 0
+    return WheelState(np.array(linear[9:12]), np.array(linear[:9]).reshape(3, 3),
+                      np.array((u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c))),
+                      math.atan2(r32, n), np.array(contact), math.atan2(-r31, r33),
+                      np.array(linear[12:]))
 
-    half_sin, half_cos = xp.sin(0.5 * delta), xp.cos(0.5 * delta)
-    sin_d = 2.0 * half_sin * half_cos
-    vers_d = 2.0 * half_sin * half_sin          # 1 - cos(delta), without cancellation near 0
-    cos_d = 1.0 - vers_d
 
-    # Rodrigues' rotation R(u, delta), eq. (5); r_ij is row i, column j.
-    r11 = u1 * u1 * vers_d + cos_d
-    r12 = u1 * u2 * vers_d - u3 * sin_d
-    r13 = u1 * u3 * vers_d + u2 * sin_d
-    r21 = u1 * u2 * vers_d + u3 * sin_d
-    r22 = u2 * u2 * vers_d + cos_d
-    r23 = u2 * u3 * vers_d - u1 * sin_d
-    r31 = u1 * u3 * vers_d - u2 * sin_d
-    r32 = u2 * u3 * vers_d + u1 * sin_d
-    r33 = u3 * u3 * vers_d + cos_d
+def _solve_array(geometry, delta):
+    """Return the WheelState for a float array delta, rad, _CHUNK angles at a time."""
+    flat = delta.reshape(-1)
+    count = flat.size
+    state = WheelState(np.empty((count, 3)), np.empty((count, 3, 3)), np.empty((count, 4)),
+                       np.empty(count), np.empty((count, 3)), np.empty(count),
+                       np.empty((count, 3)))
+    rows = np.empty((18, min(count, _CHUNK)))
+    rows[2] = 1.0       # the term 1
+    with np.errstate(invalid='ignore', divide='ignore'):
+        for start in range(0, count, _CHUNK):
+            stop = min(start + _CHUNK, count)
+            _solve_chunk(geometry._terms, geometry.wheel_radius, flat[start:stop],
+                         rows[:, :stop - start], [field[start:stop] for field in state])
+    state = WheelState(*(field.reshape(delta.shape + field.shape[1:]) for field in state))
+    if delta.ndim == 0:
+        return state._replace(camber=state.camber[()], contact_drift=state.contact_drift[()])
+    return state
 
-    # Wheel centre d_P - R d_P, eq. (9).
-    w_x = s_a - (r11 * s_a + r12 * s_b + r13 * p_z)
-    w_y = s_b - (r21 * s_a + r22 * s_b + r23 * p_z)
-    w_z = p_z - (r31 * s_a + r32 * s_b + r33 * p_z)
 
-    # gamma = asin(j_z) = asin(r32) (eqs. 13-14), as an atan2 that stays exact near +-pi/2.
-    camber = xp.atan2(r32, xp.hypot(r12, r22))
-    # The rim point W + R_w (sin(b) i - cos(b) k) is lowest where sin(b) r31 - cos(b) r33 is least.
-    drift = xp.atan2(-r31, r33)
-    rim_x, rim_z = radius * xp.sin(drift), -radius * xp.cos(drift)
+def _solve_chunk(terms, radius, delta, rows, out):
+    """Solve delta, rad, into out (slices of the fields); rows: (18, len(delta)) scratch."""
+    ss, sc, _, a_ss, a_sc, a, b_ss, b_sc, b, q_xyz, q_w, neg_r31, r32, r33, s, c, n, tmp = rows
+    wheel_center, rotation, quaternion, camber, contact, drift, original = out
+    np.multiply(delta, 0.5, out=tmp)
+    np.sin(tmp, out=s)
+    np.cos(tmp, out=c)
+    np.multiply(s, s, out=ss)
+    np.multiply(s, c, out=sc)
+    # One (m, 3) @ (3, k) product per field writes its rows in place: no (m, 3, 3) broadcasting.
+    linear = rows[:3].T
+    np.matmul(linear, terms.linear[:, :9], out=rotation.reshape(-1, 9))
+    np.matmul(linear, terms.linear[:, 9:12], out=wheel_center)
+    np.matmul(linear, terms.linear[:, 12:], out=original)
 
-    # Quaternion (u sin(delta/2), cos(delta/2)), its sign chosen so that w >= 0.
-    sign = xp.copysign(1.0, half_cos)
-    q_xyz = sign * half_sin
+    # Row 3 of R again, term by term as the float path forms it: beta and T divide by n, which
+    # is small near a flat disc, so both paths must agree on it to the last bit.
+    (a31, a32, a33), (b31, b32, _), _ = terms.linear[:, 6:9]
+    np.multiply(ss, -a31, out=neg_r31)
+    np.multiply(sc, -b31, out=tmp)
+    np.add(neg_r31, tmp, out=neg_r31)
+    np.multiply(ss, a32, out=r32)
+    np.multiply(sc, b32, out=tmp)
+    np.add(r32, tmp, out=r32)
+    np.multiply(ss, a33, out=r33)
+    np.add(r33, 1.0, out=r33)
+    np.multiply(neg_r31, neg_r31, out=n)
+    np.multiply(r33, r33, out=tmp)
+    np.add(n, tmp, out=n)
+    np.sqrt(n, out=n)
+    np.arctan2(r32, n, out=camber)
+    np.arctan2(neg_r31, r33, out=drift)
 
-    return WheelState(
-        wheel_center=xp.vector(w_x, w_y, w_z),
-        rotation=xp.matrix(((r11, r12, r13), (r21, r22, r23), (r31, r32, r33))),
-        quaternion=xp.vector(u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, sign * half_cos),
-        camber=camber,
-        contact_point=xp.vector(w_x + r11 * rim_x + r13 * rim_z,
-                                w_y + r21 * rim_x + r23 * rim_z,
-                                w_z + r31 * rim_x + r33 * rim_z),
-        contact_drift=drift,
-        original_contact_point=xp.vector(w_x - radius * r13, w_y - radius * r23,
-                                         w_z - radius * r33),
-    )
+    # n is 0 for a disc lying flat and NaN for a non-finite delta; both are rare.
+    unusual = not n.min() > 0.0
+    np.divide(radius, n, out=n)
+    np.multiply(n, neg_r31, out=a)
+    np.multiply(n, r33, out=b)
+    np.multiply(a, ss, out=a_ss)
+    np.multiply(a, sc, out=a_sc)
+    np.multiply(b, ss, out=b_ss)
+    np.multiply(b, sc, out=b_sc)
+    np.matmul(rows[:9].T, terms.contact_point, out=contact)
+    np.copysign(s, sc, out=q_xyz)
+    np.abs(c, out=q_w)
+    np.matmul(rows[9:11].T, terms.quaternion, out=quaternion)
+    if unusual:
+        contact[np.isinf(n)] = original[np.isinf(n)]
+        for field in out:
+            field[~np.isfinite(delta)] = np.nan
 
 
 def contact_drift(caster_angle, lean_angle, delta):

@@ -22,6 +22,7 @@ from brute_force import rotation_exponential
 from brute_force import steered_wheel
 import numpy as np
 import pytest
+from steer_tyre_kinematics import kinematics
 from steer_tyre_kinematics.kinematics import contact_drift
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import paper_camber_eq15
@@ -240,6 +241,117 @@ def test_non_finite_delta_gives_nan(bad_delta):
         assert np.all(np.isnan(getattr(array_state, field)[1])), field
         np.testing.assert_allclose(getattr(array_state, field)[0], getattr(reference, field),
                                    rtol=0, atol=1e-15, err_msg=field)
+
+
+# Lean +-45 deg: the spin axis turns through the vertical, and the disc lies flat at one angle.
+FLAT_DISC_GEOMETRIES = [KingpinGeometry(math.radians(phi), math.radians(theta), 0.03, -0.02, 0.3)
+                        for phi, theta in ((0.0, 45.0), (-5.0, 45.0), (20.0, -45.0))]
+CHUNK = kinematics._CHUNK
+FIELD_SHAPES = {'wheel_center': (3,), 'rotation': (3, 3), 'quaternion': (4,), 'camber': (),
+                'contact_point': (3,), 'contact_drift': (), 'original_contact_point': (3,)}
+
+
+def flattest_angles(geometry):
+    """Return steering angles, rad, at and around the one where row 3 of R is shortest."""
+    grid = np.linspace(-2.0 * np.pi, 2.0 * np.pi, 200001)
+    rotation = solve(geometry, grid).rotation
+    flattest = grid[np.argmin(np.hypot(rotation[:, 2, 0], rotation[:, 2, 2]))]
+    return [flattest + step for step in (-1e-3, -1e-9, 0.0, 1e-9, 1e-3)] + list(
+        np.nextafter(flattest, np.array([-np.inf, np.inf])))
+
+
+def assert_float_path_agrees(geometry, deltas, indices=None):
+    """Check solve of each float delta against the array solve of all of them, to 1e-15."""
+    deltas = np.asarray(deltas, dtype=float)
+    array_state = solve(geometry, deltas)
+    for index in (np.ndindex(deltas.shape) if indices is None else indices):
+        float_state = solve(geometry, float(deltas[index]))
+        for field in float_state._fields:
+            np.testing.assert_allclose(getattr(array_state, field)[index],
+                                       getattr(float_state, field), rtol=0, atol=1e-15,
+                                       err_msg=f'{field} at delta = {deltas[index]!r}')
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::5] + FLAT_DISC_GEOMETRIES,
+                         ids=geometry_id)
+def test_float_and_array_paths_agree_everywhere(geometry):
+    """The vectorised path and the node's float path: random, huge and near-flat angles."""
+    deltas = np.concatenate([
+        np.random.default_rng(7).uniform(-4.0 * np.pi, 4.0 * np.pi, 150),
+        [0.0, -0.0, 5e-324, -1e-7, np.pi, -np.pi, 2.0 * np.pi, 3.0 * np.pi, 1e6, -1e10, 1e300,
+         -1e300],
+        flattest_angles(geometry)])
+    assert_float_path_agrees(geometry, deltas)
+
+
+@pytest.mark.parametrize('size', [0, 1, 2, CHUNK - 1, CHUNK, CHUNK + 1, 2 * CHUNK + 3])
+def test_arrays_around_the_chunk_length(size):
+    deltas = np.random.default_rng(size).uniform(-7.0, 7.0, size)
+    for index, value in ((1, np.inf), (CHUNK - 1, np.nan), (CHUNK, -np.inf)):
+        if index < size:
+            deltas[index] = value
+    state = solve(PAPER_GEOMETRY, deltas)
+    for field, shape in FIELD_SHAPES.items():
+        value = getattr(state, field)
+        assert value.shape == (size, *shape) and value.dtype == np.float64, field
+        assert value.flags.c_contiguous, field
+    edges = {0, 1, 2, CHUNK - 2, CHUNK - 1, CHUNK, CHUNK + 1, size - 1}
+    sample = np.random.default_rng(0).integers(0, max(size, 1), 40)
+    indices = sorted(index for index in edges.union(sample.tolist()) if 0 <= index < size)
+    assert_float_path_agrees(PAPER_GEOMETRY, deltas, [(index,) for index in indices])
+
+
+@pytest.mark.parametrize('delta', [
+    np.linspace(-3.0, 3.0, 24).reshape(2, 3, 4),
+    np.linspace(-3.0, 3.0, 24).reshape(4, 6).T,
+    np.linspace(-3.0, 3.0, 24)[::5],
+    [0.1, -2.0, 7.0],
+    np.arange(-3, 4),
+    np.array(0.5),
+    np.empty((2, 0, 3)),
+], ids=['3-d', 'transposed', 'strided', 'list', 'ints', '0-d', 'empty'])
+def test_any_array_form_gives_contiguous_float_fields_of_its_shape(delta):
+    state = solve(PAPER_GEOMETRY, delta)
+    for field, shape in FIELD_SHAPES.items():
+        value = np.asarray(getattr(state, field))
+        assert value.shape == np.shape(delta) + shape and value.dtype == np.float64, field
+        assert value.flags.c_contiguous, field
+    assert_float_path_agrees(PAPER_GEOMETRY, delta)
+
+
+@pytest.mark.parametrize('geometry', [PAPER_GEOMETRY, KingpinGeometry(0.0, 0.0, 0.0, 0.0, 0.3)],
+                         ids=['paper', 'kingpin_through_the_centre'])
+def test_non_finite_delta_gives_nan_in_every_field_at_any_index(geometry):
+    """Also where W has no term at all (P on the axis), at the edges of a chunk."""
+    deltas = np.full(CHUNK + 2, 0.4)
+    deltas[[0, CHUNK - 1, CHUNK, CHUNK + 1]] = np.nan, np.inf, -np.inf, np.nan
+    state = solve(geometry, deltas)
+    for field in state._fields:
+        value = getattr(state, field)
+        assert np.all(np.isnan(value[[0, CHUNK - 1, CHUNK, CHUNK + 1]])), field
+        assert not np.any(np.isnan(value[1:CHUNK - 1])), field
+
+
+def test_a_disc_lying_flat_keeps_beta_zero_and_t_at_t0():
+    """
+    A flat disc: n = |(r31, r33)| = 0 exactly, where beta has no direction to take.
+
+    Rounding keeps n above 0 at lean +-45 deg, so the caster-0 terms are nudged by an ulp to make
+    row 3 of R exactly (0, r32, 0) at delta = pi, where s = 1.
+    """
+    geometry = KingpinGeometry(0.0, math.radians(45.0), 0.03, -0.02, 0.3)
+    linear = geometry._terms.linear.copy()
+    linear[:, 6] = 0.0
+    linear[0, 8] = -1.0
+    geometry.__dict__['_terms'] = geometry._terms._replace(
+        linear=linear, linear_rows=tuple(map(tuple, linear.T.tolist())))
+    deltas = np.array([0.3, np.pi, -0.2])
+    state = solve(geometry, deltas)
+    assert state.rotation[1, 2, 0] == state.rotation[1, 2, 2] == 0.0
+    assert state.contact_drift[1] == 0.0
+    np.testing.assert_array_equal(state.contact_point[1], state.original_contact_point[1])
+    assert np.all(np.isfinite(state.contact_point))
+    assert_float_path_agrees(geometry, deltas)
 
 
 VALID_FIELDS = {'caster_angle': -0.1, 'lean_angle': 0.2, 'kingpin_offset_x': 0.03,
