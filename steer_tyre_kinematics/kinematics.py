@@ -170,7 +170,7 @@ def _steering_terms(axis, ground_point, radius):
     u, p = np.array(axis), np.array(ground_point)
     skew = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
     rotation = np.stack([2.0 * (np.outer(u, u) - np.eye(3)), 2.0 * skew, np.eye(3)]).reshape(3, 9)
-    wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * np.cross(u, p), np.zeros(3)])
+    wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * (skew @ p), np.zeros(3)])
     original_contact_point = wheel_center - radius * rotation[:, 2::3]
     linear = np.concatenate([rotation, wheel_center, original_contact_point], axis=1)
     return _SteeringTerms(
