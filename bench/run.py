@@ -50,7 +50,7 @@ FULL = {
 }
 QUICK = {
     'core': {'repeats': 3, 'angles': 100_000, 'scalar_calls': 2000},
-    'node': {'rates': (100, 1000), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
+    'node': {'rates': (1000,), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
     'bag': {'messages': 10_000, 'repeats': 1},
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,

@@ -1,0 +1,111 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The benchmark runs end to end and reports every figure; no figure is judged here."""
+
+import json
+import math
+from pathlib import Path
+import subprocess
+import sys
+
+import pytest
+from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
+
+BENCH = Path(__file__).resolve().parents[1] / 'bench'
+sys.path.insert(0, str(BENCH))
+
+import bench_node  # noqa: E402
+import run  # noqa: E402
+
+
+@pytest.fixture(scope='module')
+def quick_run(tmp_path_factory):
+    """Return the report, the printed table and the output directory of bench/run.py --quick."""
+    directory = tmp_path_factory.mktemp('bench')
+    completed = subprocess.run(
+        [sys.executable, str(BENCH / 'run.py'), '--quick', '--output',
+         str(directory / 'report.json')], capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    return json.loads((directory / 'report.json').read_text()), completed.stdout, directory
+
+
+def test_report_has_every_section_and_the_machine(quick_run):
+    report, _, directory = quick_run
+    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'bag'}
+    assert report['machine']['cores'] >= 1 and report['machine']['ros-jazzy-rclpy']
+    assert [path.name for path in directory.iterdir()] == ['report.json']
+
+
+def test_core_figures_are_against_the_floor(quick_run):
+    report, _, _ = quick_run
+    array = report['core']['array']
+    assert array['angles'] == run.QUICK['core']['angles']
+    assert array['ratio'] == pytest.approx(array['solve_ms'] / array['floor_ms'])
+    assert report['core']['scalar']['us_per_call'] > 0
+
+
+def test_node_trials_count_every_input_on_every_executor(quick_run):
+    report, _, _ = quick_run
+    settings = run.QUICK['node']
+    assert set(report['node']['executors']) == set(EXECUTOR_CHOICES)
+    for subjects in report['node']['executors'].values():
+        for subject in bench_node.SUBJECTS:
+            rates = subjects[subject]['rates']
+            assert [rate['rate_hz'] for rate in rates] == list(settings['rates'])
+            for rate in rates:
+                assert rate['sent'] == round(rate['rate_hz'] * settings['duration'])
+                assert 0 <= rate['lost'] <= rate['sent']
+                if rate['lost'] < rate['sent']:
+                    # Latencies come from decoded send stamps: positive, not an epoch off.
+                    assert 0 < rate['p50_us'] <= rate['p99_us'] < 60e6
+                assert rate['cpu_us_per_input'] > 0
+    assert report['node']['callback_us']['node'] > 0
+    assert report['node']['callback_us']['relay'] > 0
+
+
+def test_bag_figures_are_against_the_floor(quick_run):
+    report, _, _ = quick_run
+    for figures in report['bag'].values():
+        assert figures['messages'] == run.QUICK['bag']['messages']
+        assert figures['ratio'] == pytest.approx(figures['tool_s'] / figures['floor_s'])
+
+
+def test_table_has_a_row_per_figure(quick_run):
+    report, table, _ = quick_run
+    assert table.strip() == run.table(report)
+    assert len(table.strip().splitlines()) == 3 + len(EXECUTOR_CHOICES) + len(report['bag'])
+
+
+@pytest.mark.parametrize('trials, expected', [
+    ({1000: (0, 1000), 1500: (0, 1500), 2250: (3, 2250)}, (1500, False)),
+    ({1000: (0, 1000), 1500: (0, 1200)}, (1000, True)),
+    ({1000: (5, 1000)}, (None, False)),
+])
+def test_highest_lossless_rate_stops_at_loss_or_at_the_sender(monkeypatch, trials, expected):
+    def fake_trial(subject, rate, duration):
+        lost, sent_hz = trials[rate]
+        return {'lost': lost, 'sent_hz': sent_hz}
+    monkeypatch.setattr(bench_node, 'run_trial', fake_trial)
+    assert bench_node.highest_lossless_rate(None, 1000, 1.0) == expected
+
+
+def test_summary_takes_medians_and_sums_losses():
+    trials = [{'rate_hz': 100, 'sent': 10, 'lost': lost, 'sent_hz': 100.0, 'p50_us': p50,
+               'p99_us': p50 * 2, 'cpu_us_per_input': 1.0} for lost, p50 in
+              ((0, 300.0), (2, 100.0), (1, 200.0))]
+    summary = bench_node.summarise(trials)
+    assert summary['lost'] == 3 and summary['sent'] == 30 and summary['repetitions'] == 3
+    assert summary['p50_us'] == 200.0 and summary['p99_us'] == 400.0
+    assert math.isclose(summary['cpu_us_per_input'], 1.0)
