@@ -20,14 +20,13 @@ from pathlib import Path
 import subprocess
 import sys
 
-import pytest
-from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
-
 BENCH = Path(__file__).resolve().parents[1] / 'bench'
 sys.path.insert(0, str(BENCH))
 
 import bench_node  # noqa: E402
+import pytest  # noqa: E402
 import run  # noqa: E402
+from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 
 
 @pytest.fixture(scope='module')
