@@ -188,16 +188,24 @@ def solve(geometry, delta):
     C_T_W = [R(u, delta), d_P - R d_P; 0 1] (eqs. 4-5) and the rigid rim of the wheel disc.
     """
     if isinstance(delta, (int, float)):
-        return _solve_float(geometry, float(delta) if math.isfinite(delta) else math.nan)
+        return WheelState(*(np.array(field) if isinstance(field, tuple) else field
+                            for field in solve_float(geometry, delta)))
     return _solve_array(geometry, np.asarray(delta, dtype=float))
 
 
-def _solve_float(geometry, delta):
-    """Return the WheelState for one float delta, rad, in float arithmetic."""
+def solve_float(geometry, delta):
+    """
+    Return the WheelState for one float delta, rad, as Python floats, without numpy.
+
+    The numbers are solve()'s; the vector fields are tuples of floats and the rotation a tuple of
+    its three rows, which is what a per-message caller (the node) fills messages from.
+    """
+    delta = float(delta) if math.isfinite(delta) else math.nan
     s, c = math.sin(0.5 * delta), math.cos(0.5 * delta)
     ss, sc = s * s, s * c
     linear = [a * ss + b * sc + i for a, b, i in geometry._terms.linear_rows]
     r11, r12, r13, r21, r22, r23, r31, r32, r33, w_x, w_y, w_z = linear[:12]
+    original = tuple(linear[12:])
 
     # Row 3 of R is a unit vector, so n = cos(gamma) (eqs. 13-14). The rim point
     # W + R_w (sin(b) i - cos(b) k) is lowest at sin(b) = -r31 / n, cos(b) = r33 / n.
@@ -207,14 +215,13 @@ def _solve_float(geometry, delta):
         a, b = ratio * -r31, ratio * r33
         contact = (w_x + a * r11 - b * r13, w_y + a * r21 - b * r23, w_z + a * r31 - b * r33)
     else:
-        contact = linear[12:]       # a disc lying flat (|theta| = 45 deg): beta = 0, T = T0
+        contact = original          # a disc lying flat (|theta| = 45 deg): beta = 0, T = T0
 
     u1, u2, u3 = geometry.kingpin_axis
     q_xyz = math.copysign(s, sc)    # sign(c) s: the quaternion's sign makes w >= 0
-    return WheelState(np.array(linear[9:12]), np.array(linear[:9]).reshape(3, 3),
-                      np.array((u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c))),
-                      math.atan2(r32, n), np.array(contact), math.atan2(-r31, r33),
-                      np.array(linear[12:]))
+    return WheelState((w_x, w_y, w_z), ((r11, r12, r13), (r21, r22, r23), (r31, r32, r33)),
+                      (u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c)),
+                      math.atan2(r32, n), contact, math.atan2(-r31, r33), original)
 
 
 def _solve_array(geometry, delta):

@@ -55,7 +55,7 @@ from .interface import NODE_NAME
 from .interface import OUTPUT_QOS_DEPTH
 from .interface import STEERING_ANGLE_TOPIC
 from .interface import WHEEL_POSE_TOPIC
-from .kinematics import solve
+from .kinematics import solve_float
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
 from .parameters import ParameterError
@@ -210,20 +210,19 @@ class SteerTyreNode(Node):
 
     def _publish(self, delta, stamp):
         """Solve for delta (rad) and publish the four outputs with this header stamp."""
-        state = solve(self._geometry, float(delta))
+        state = solve_float(self._geometry, delta)
         frame_id = self._values['frame_id']
 
         pose = self._wheel_pose
         pose.header.stamp, pose.header.frame_id = stamp, frame_id
-        pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = (
-            state.wheel_center.tolist())
-        orientation = pose.pose.orientation
-        orientation.x, orientation.y, orientation.z, orientation.w = state.quaternion.tolist()
+        position, orientation = pose.pose.position, pose.pose.orientation
+        position.x, position.y, position.z = state.wheel_center
+        orientation.x, orientation.y, orientation.z, orientation.w = state.quaternion
         self._camber.data = state.camber
         self._contact_drift.data = state.contact_drift
         point = self._contact_point
         point.header.stamp, point.header.frame_id = stamp, frame_id
-        point.point.x, point.point.y, point.point.z = state.contact_point.tolist()
+        point.point.x, point.point.y, point.point.z = state.contact_point
 
         self._wheel_pose_publisher.publish(pose)
         self._camber_publisher.publish(self._camber)

@@ -29,6 +29,7 @@ from steer_tyre_kinematics.kinematics import paper_camber_eq15
 from steer_tyre_kinematics.kinematics import paper_cos_contact_drift_eq21
 from steer_tyre_kinematics.kinematics import paper_original_contact_height_eq18
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.kinematics import solve_float
 
 TOLERANCE = 1e-9
 """m and rad: agreement required between the core and the brute-force reference."""
@@ -356,6 +357,22 @@ def test_a_disc_lying_flat_keeps_beta_zero_and_t_at_t0():
 
 VALID_FIELDS = {'caster_angle': -0.1, 'lean_angle': 0.2, 'kingpin_offset_x': 0.03,
                 'kingpin_offset_y': -0.02, 'wheel_radius': 0.3}
+
+
+def tuple_leaves(value):
+    """Return what a field holds below its (nested) tuples."""
+    if isinstance(value, tuple):
+        return [leaf for item in value for leaf in tuple_leaves(item)]
+    return [value]
+
+
+@pytest.mark.parametrize('delta', [0.0, 0.3, -2.9, 7.0, 1e300, 5, math.nan, math.inf])
+def test_solve_float_gives_solves_numbers_as_python_floats(delta):
+    plain = solve_float(PAPER_GEOMETRY, delta)
+    state = solve(PAPER_GEOMETRY, delta)
+    for name, value in plain._asdict().items():
+        assert all(type(leaf) is float for leaf in tuple_leaves(value)), name
+        np.testing.assert_array_equal(np.array(value), getattr(state, name), err_msg=name)
 
 
 @pytest.mark.parametrize(('field', 'bad_value'), [
