@@ -27,7 +27,8 @@ For each executor, subject and rate the figures are the median over the repetiti
 summed); node and relay trials alternate. The highest lossless rate is searched upwards from the
 top rate in steps of SEARCH_FACTOR, once per executor and subject; it stops where an input is
 lost or where the sender cannot keep the rate (then the figure is a lower bound). In process, the
-time of one input callback without subscribers is measured for both subjects too.
+time of one input callback without subscribers is measured for both subjects too, and in fresh
+processes the import time of the kinematics and the node modules and the first solve_float.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -65,7 +66,7 @@ SUBJECTS = ('node', 'relay')
 JOINT = 'steer'
 DRAIN_S = 1.0
 START_TIMEOUT_S = 30.0
-SEARCH_FACTOR = 1.5
+SEARCH_FACTOR = 1.25
 SEARCH_LIMIT_HZ = 20000.0
 # The sender keeps a rate if it sends at least this share of it.
 SENDER_KEPT_RATE = 0.97
@@ -199,10 +200,36 @@ def callback_us(node_class, inputs=CALLBACK_INPUTS):
     return seconds / inputs * 1e6
 
 
+STARTUP_PROBE = """
+import sys, time
+start = time.perf_counter()
+from steer_tyre_kinematics.kinematics import KingpinGeometry, solve_float
+imported_kinematics = time.perf_counter()
+import steer_tyre_kinematics.node
+imported_node = time.perf_counter()
+geometry = KingpinGeometry(-0.087, 0.227, 0.03, -0.02, 0.3)
+first = time.perf_counter()
+solve_float(geometry, 0.1)
+print(imported_kinematics - start, imported_node - imported_kinematics,
+      time.perf_counter() - first)
+"""
+
+
+def startup(repeats):
+    """Return the medians, over fresh processes, of import times, ms, and the first solve, us."""
+    samples = [[float(value) for value in subprocess.run(
+        [sys.executable, '-c', STARTUP_PROBE], capture_output=True, text=True,
+        check=True).stdout.split()] for _ in range(repeats)]
+    kinematics_s, node_s, first_s = (statistics.median(column) for column in zip(*samples))
+    return {'import_kinematics_ms': kinematics_s * 1e3, 'import_node_more_ms': node_s * 1e3,
+            'first_solve_float_us': first_s * 1e6}
+
+
 def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, repeats=3,
             search_duration=5.0):
     """Return the node's and the relay's figures per executor; see the module docstring."""
-    report = {'callback_us': {'node': callback_us(SteerTyreNode), 'relay': callback_us(RelayNode)},
+    report = {'startup': startup(max(repeats, 3)),
+              'callback_us': {'node': callback_us(SteerTyreNode), 'relay': callback_us(RelayNode)},
               'executors': {}}
     for executor in executors:
         trials = {subject: {rate: [] for rate in rates} for subject in SUBJECTS}

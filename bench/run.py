@@ -106,13 +106,17 @@ def lossless(subject):
 def table(report):
     """Return the printed table of a report."""
     array, scalar = report['core']['array'], report['core']['scalar']
+    startup = report['node']['startup']
     rows = [f"core, arrays   solve {array['angles']} angles {array['solve_ms']:.1f} ms / floor "
             f"{array['floor_ms']:.1f} ms = {array['ratio']:.2f}x (target <= "
             f"{TARGETS['core_array_ratio']}x)",
             f"core, scalar   solve one float {scalar['us_per_call']:.2f} us per call (target "
             f"<= {TARGETS['core_scalar_us']} us)",
             f"node           callback in process: {report['node']['callback_us']['node']:.1f} us"
-            f", relay {report['node']['callback_us']['relay']:.1f} us"]
+            f", relay {report['node']['callback_us']['relay']:.1f} us",
+            f"start-up       import kinematics {startup['import_kinematics_ms']:.0f} ms, node "
+            f"+{startup['import_node_more_ms']:.0f} ms; first solve_float "
+            f"{startup['first_solve_float_us']:.0f} us"]
     rows += node_rows(report['node'])
     for storage, figures in report['bag'].items():
         rows.append(f"bag, {storage:8s}  {figures['tool_msgs_per_s']:9,.0f} msg/s / floor "

@@ -72,6 +72,7 @@ def test_node_trials_count_every_input_on_every_executor(quick_run):
                 assert rate['cpu_us_per_input'] > 0
     assert report['node']['callback_us']['node'] > 0
     assert report['node']['callback_us']['relay'] > 0
+    assert all(value > 0 for value in report['node']['startup'].values())
 
 
 def test_bag_figures_are_against_the_floor(quick_run):
@@ -84,7 +85,7 @@ def test_bag_figures_are_against_the_floor(quick_run):
 def test_table_has_a_row_per_figure(quick_run):
     report, table, _ = quick_run
     assert table.strip() == run.table(report)
-    assert len(table.strip().splitlines()) == 3 + len(EXECUTOR_CHOICES) + len(report['bag'])
+    assert len(table.strip().splitlines()) == 4 + len(EXECUTOR_CHOICES) + len(report['bag'])
 
 
 @pytest.mark.parametrize('trials, expected', [
