@@ -23,6 +23,9 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
 Outputs, one of each for every valid input, in frame C (header frame_id = ``frame_id``):
 ``wheel_pose`` (PoseStamped: wheel centre, m, and orientation of W), ``camber`` (Float64, gamma,
 rad), ``contact_drift`` (Float64, beta, rad), ``contact_point`` (PointStamped: T, m).
+
+The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
+``single_threaded``: on this rclpy it costs about a third less CPU per input (bench/run.py).
 """
 
 import math
