@@ -44,6 +44,7 @@ scalar operation. A non-finite delta gives NaN.
 
 from dataclasses import dataclass
 from functools import cached_property
+import itertools
 import math
 from typing import NamedTuple
 
@@ -131,6 +132,10 @@ class WheelState(NamedTuple):
     """(..., 3): T0, the rim point (0, 0, -R_w) of W (eqs. 16-17)."""
 
 
+# The shape of each WheelState field after delta's own, in field order.
+_FIELD_SHAPES = ((3,), (3, 3), (4,), (), (3,), (), (3,))
+
+
 def kingpin_axis(caster_angle, lean_angle):
     """
     Return the kingpin unit vector u = (u1, u2, u3) in C (eq. 2).
@@ -179,18 +184,39 @@ def _steering_terms(axis, ground_point, radius):
         np.array([[*u, 0.0], [0.0, 0.0, 0.0, 1.0]]))
 
 
-def solve(geometry, delta):
+def solve(geometry, delta, *, out=None):
     """
     Return the WheelState of the wheel steered by delta about the kingpin.
 
     geometry: KingpinGeometry. delta: rad, float or array of any shape, right-handed about u
     (positive steers left). The state is computed from the homogeneous transformation
     C_T_W = [R(u, delta), d_P - R d_P; 0 1] (eqs. 4-5) and the rigid rim of the wheel disc.
+
+    out: None, or a WheelState of writeable C-contiguous float64 arrays of exactly the shapes
+    solve returns for this delta, typically an earlier result for an array of the same shape.
+    solve then writes the state into those arrays and returns out itself, so the result aliases
+    the buffers and the next call with the same out overwrites it. Use it for lookup tables
+    refilled in place and repeated sweeps of one size: it saves allocating and first touching the
+    outputs (a fifth of the time on 10^6 angles), and the numbers are the same to the bit. out is
+    checked whole before anything is written; a field of the wrong type, dtype, shape or layout,
+    read-only or sharing memory with another field raises ValueError naming it. A delta sharing
+    memory with out is read before it is overwritten. For a 0-d delta every field of out is an
+    array, camber and contact_drift 0-d ones, and stay so in the result (without out they are
+    numpy scalars, so an earlier 0-d result cannot serve as out). A Python float delta takes no
+    out (TypeError): it gives floats, which cannot be written in place.
     """
     if isinstance(delta, (int, float)):
+        if out is not None:
+            raise TypeError('solve: out= needs an array delta; a float delta gives floats '
+                            '(pass np.array(delta) to solve into 0-d arrays)')
         return WheelState(*(np.array(field) if isinstance(field, tuple) else field
                             for field in solve_float(geometry, delta)))
-    return _solve_array(geometry, np.asarray(delta, dtype=float))
+    delta = np.asarray(delta, dtype=float)
+    if out is not None:
+        _check_out(out, delta.shape)
+        if any(np.may_share_memory(delta, field) for field in out):
+            delta = delta.copy()
+    return _solve_array(geometry, delta, out)
 
 
 def solve_float(geometry, delta):
@@ -224,13 +250,40 @@ def solve_float(geometry, delta):
                       math.atan2(r32, n), contact, math.atan2(-r31, r33), original)
 
 
-def _solve_array(geometry, delta):
-    """Return the WheelState for a float array delta, rad, _CHUNK angles at a time."""
+def _check_out(out, shape):
+    """Raise unless out is a WheelState solve can write the state of a delta of shape into."""
+    if not isinstance(out, WheelState):
+        raise TypeError(f'solve: out must be a WheelState or None, got {type(out).__name__}')
+    for name, field, own in zip(WheelState._fields, out, _FIELD_SHAPES):
+        expected = shape + own
+        if not isinstance(field, np.ndarray):
+            problem = f'a {type(field).__name__}'
+        elif field.dtype != np.float64:
+            problem = f'an array of dtype {field.dtype}'
+        elif field.shape != expected:
+            problem = f'an array of shape {field.shape}'
+        elif not field.flags.c_contiguous:
+            problem = 'an array that is not C-contiguous'
+        elif not field.flags.writeable:
+            problem = 'a read-only array'
+        else:
+            continue
+        raise ValueError(f'solve: out.{name} must be a writeable C-contiguous float64 array of '
+                         f'shape {expected}, got {problem}')
+    for first, second in itertools.combinations(range(len(out)), 2):
+        if np.may_share_memory(out[first], out[second]):
+            raise ValueError(f'solve: out.{WheelState._fields[first]} and '
+                             f'out.{WheelState._fields[second]} share memory')
+
+
+def _solve_array(geometry, delta, out=None):
+    """Return the WheelState for a float array delta, rad, _CHUNK angles at a time, into out."""
     flat = delta.reshape(-1)
     count = flat.size
-    state = WheelState(np.empty((count, 3)), np.empty((count, 3, 3)), np.empty((count, 4)),
-                       np.empty(count), np.empty((count, 3)), np.empty(count),
-                       np.empty((count, 3)))
+    if out is None:
+        state = [np.empty((count, *own)) for own in _FIELD_SHAPES]
+    else:
+        state = [field.reshape(count, *own) for field, own in zip(out, _FIELD_SHAPES)]
     rows = np.empty((18, min(count, _CHUNK)))
     rows[2] = 1.0       # the term 1
     with np.errstate(invalid='ignore', divide='ignore'):
@@ -238,6 +291,8 @@ def _solve_array(geometry, delta):
             stop = min(start + _CHUNK, count)
             _solve_chunk(geometry._terms, geometry.wheel_radius, flat[start:stop],
                          rows[:, :stop - start], [field[start:stop] for field in state])
+    if out is not None:
+        return out
     state = WheelState(*(field.reshape(delta.shape + field.shape[1:]) for field in state))
     if delta.ndim == 0:
         return state._replace(camber=state.camber[()], contact_drift=state.contact_drift[()])

@@ -16,6 +16,7 @@
 
 import itertools
 import math
+import re
 
 from brute_force import kingpin_direction
 from brute_force import rotation_exponential
@@ -30,6 +31,7 @@ from steer_tyre_kinematics.kinematics import paper_cos_contact_drift_eq21
 from steer_tyre_kinematics.kinematics import paper_original_contact_height_eq18
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
+from steer_tyre_kinematics.kinematics import WheelState
 
 TOLERANCE = 1e-9
 """m and rad: agreement required between the core and the brute-force reference."""
@@ -479,3 +481,128 @@ def test_brute_force_rotation_is_an_exponential():
     np.testing.assert_allclose(total @ axis, axis, rtol=0, atol=1e-14)
     np.testing.assert_allclose(rotation_exponential(axis, [2.0 * np.pi])[0], np.eye(3), rtol=0,
                                atol=1e-14)
+
+
+def assert_same_bits(state, expected):
+    """Check every field of state against expected, bit for bit (NaN, -0.0 and all)."""
+    for field in expected._fields:
+        value, wanted = np.asarray(getattr(state, field)), np.asarray(getattr(expected, field))
+        assert value.shape == wanted.shape and value.dtype == wanted.dtype, field
+        assert value.tobytes() == wanted.tobytes(), field
+
+
+def with_non_finite(deltas):
+    """Return a copy of deltas with NaN and infinities at the edges of the first chunk."""
+    deltas = np.array(deltas, dtype=float)
+    flat = deltas.reshape(-1)
+    for index, value in ((1, np.nan), (CHUNK - 1, np.inf), (CHUNK, -np.inf)):
+        if index < flat.size:
+            flat[index] = value
+    return deltas
+
+
+@pytest.mark.parametrize('shape', [(0,), (1,), (2,), (CHUNK - 1,), (CHUNK,), (CHUNK + 1,),
+                                   (2 * CHUNK + 3,), (2, 3, 4), (3, CHUNK // 2 + 1), (2, 0, 3)],
+                         ids=str)
+def test_out_gives_the_same_bits_in_the_same_arrays(shape):
+    rng = np.random.default_rng(len(shape) + shape[-1])
+    deltas = with_non_finite(rng.uniform(-7.0, 7.0, shape))
+    expected = solve(PAPER_GEOMETRY, deltas)
+    out = solve(PAPER_GEOMETRY, rng.uniform(-7.0, 7.0, shape))      # other numbers, same shapes
+    buffers = tuple(out)
+    state = solve(PAPER_GEOMETRY, deltas, out=out)
+    assert state is out
+    assert all(field is buffer for field, buffer in zip(state, buffers))
+    assert_same_bits(state, expected)
+    # And again into the same buffers, from a delta of another form of the same shape.
+    assert solve(PAPER_GEOMETRY, np.asfortranarray(deltas), out=out) is out
+    assert_same_bits(out, expected)
+
+
+@pytest.mark.parametrize('geometry', FLAT_DISC_GEOMETRIES, ids=geometry_id)
+def test_out_gives_the_same_bits_near_a_flat_disc(geometry):
+    deltas = np.array(flattest_angles(geometry) + [0.3, np.nan])
+    out = solve(geometry, np.zeros_like(deltas))
+    assert_same_bits(solve(geometry, deltas, out=out), solve(geometry, deltas))
+
+
+def test_out_for_a_0d_delta_holds_0d_arrays():
+    out = WheelState(*(np.full(shape, 9.0) for shape in FIELD_SHAPES.values()))
+    state = solve(PAPER_GEOMETRY, np.array(0.5), out=out)
+    assert state is out
+    assert isinstance(state.camber, np.ndarray) and state.camber.shape == ()
+    assert isinstance(state.contact_drift, np.ndarray) and state.contact_drift.shape == ()
+    assert_same_bits(state, solve(PAPER_GEOMETRY, np.array(0.5)))
+    # A 0-d result holds numpy scalars for camber and drift, which cannot be written into.
+    with pytest.raises(ValueError, match=r'out\.camber .* shape \(\)'):
+        solve(PAPER_GEOMETRY, np.array(0.5), out=solve(PAPER_GEOMETRY, np.array(0.2)))
+
+
+def test_out_may_share_memory_with_delta():
+    deltas = with_non_finite(np.linspace(-7.0, 7.0, CHUNK + 5))
+    out = solve(PAPER_GEOMETRY, np.zeros_like(deltas))
+    expected = solve(PAPER_GEOMETRY, deltas)
+    out.camber[...] = deltas
+    state = solve(PAPER_GEOMETRY, out.camber, out=out)
+    assert state is out
+    assert_same_bits(state, expected)
+    # delta the start of W: the first chunk's W overwrites the angles of the next chunks.
+    inside_wheel_center = out.wheel_center.reshape(-1)[:deltas.size]
+    inside_wheel_center[...] = deltas
+    assert_same_bits(solve(PAPER_GEOMETRY, inside_wheel_center, out=out), expected)
+
+
+def read_only(array):
+    array.setflags(write=False)
+    return array
+
+
+BAD_FIELDS = {
+    'wrong shape': lambda shape: np.zeros(shape[:-1] + (shape[-1] + 1,)),
+    'one dimension short': lambda shape: np.zeros(shape[1:]),
+    'float32': lambda shape: np.zeros(shape, dtype=np.float32),
+    'big-endian': lambda shape: np.zeros(shape, dtype='>f8'),
+    'strided': lambda shape: np.zeros(shape + (2,))[..., 0],
+    'read-only': lambda shape: read_only(np.zeros(shape)),
+    'list': lambda shape: np.zeros(shape).tolist(),
+    'numpy scalar': lambda shape: np.float64(0.0),
+    'none': lambda shape: None,
+}
+
+
+@pytest.mark.parametrize('defect', BAD_FIELDS)
+@pytest.mark.parametrize('field', FIELD_SHAPES)
+def test_a_bad_out_field_raises_naming_it_and_writes_nothing(field, defect):
+    deltas = np.linspace(-3.0, 3.0, 6).reshape(2, 3)
+    out = solve(PAPER_GEOMETRY, deltas + 1.0)
+    expected = (2, 3) + FIELD_SHAPES[field]
+    out = out._replace(**{field: BAD_FIELDS[defect](expected)})
+    before = [np.array(value, dtype=float, copy=True) for value in out if value is not None]
+    message = rf'out\.{field} must be .* of shape {re.escape(str(expected))}, got'
+    with pytest.raises(ValueError, match=message):
+        solve(PAPER_GEOMETRY, deltas, out=out)
+    after = [np.array(value, dtype=float) for value in out if value is not None]
+    for first, second in zip(before, after):
+        assert first.tobytes() == second.tobytes()
+
+
+def test_out_fields_sharing_memory_raise_naming_both():
+    deltas = np.linspace(-3.0, 3.0, 5)
+    out = solve(PAPER_GEOMETRY, deltas)
+    with pytest.raises(ValueError, match=r'out\.camber and out\.contact_drift share memory'):
+        solve(PAPER_GEOMETRY, deltas, out=out._replace(contact_drift=out.camber))
+    inside_rotation = out.rotation.reshape(-1)[:15].reshape(5, 3)      # contiguous, overlapping
+    with pytest.raises(ValueError, match=r'out\.wheel_center and out\.rotation share memory'):
+        solve(PAPER_GEOMETRY, deltas, out=out._replace(wheel_center=inside_rotation))
+
+
+def test_out_must_be_a_wheel_state_and_delta_an_array():
+    deltas = np.linspace(-3.0, 3.0, 5)
+    out = solve(PAPER_GEOMETRY, deltas)
+    with pytest.raises(TypeError, match='WheelState'):
+        solve(PAPER_GEOMETRY, deltas, out=tuple(out))
+    for delta in (0.5, 1, np.float64(0.5)):
+        with pytest.raises(TypeError, match='array delta'):
+            solve(PAPER_GEOMETRY, delta, out=solve(PAPER_GEOMETRY, np.array([delta])))
+    with pytest.raises(TypeError):
+        solve(PAPER_GEOMETRY, deltas, out)      # out is keyword-only
