@@ -15,9 +15,11 @@
 """
 Time the kinematics core against a floor measured in the same run.
 
-* array: solve(geometry, delta) for an array of angles, against the floor np.sin(delta) +
-  np.cos(delta) on the same array, each solve followed by a floor;
-* scalar: solve(geometry, delta) for one float at a time, as the node calls it.
+* array: solve(geometry, delta) for an array of angles, into fresh outputs and into the outputs
+  of an earlier call (out=), both against the floor np.sin(delta) + np.cos(delta) on the same
+  array into fresh outputs; the three alternate within each repetition;
+* scalar: solve(geometry, delta) for one float at a time, and solve_float(geometry, delta), what
+  the node calls.
 
 Every figure is the median of the repetitions. Results are freed outside the timed calls.
 
@@ -31,6 +33,7 @@ import time
 import numpy as np
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.kinematics import solve_float
 
 GEOMETRY = KingpinGeometry(math.radians(-5.0), math.radians(13.0), 0.03, -0.02, 0.3)
 
@@ -48,15 +51,21 @@ def measure(repeats=5, angles=1_000_000, scalar_calls=20_000):
     """
     Return the core's figures, each the median of repeats repetitions.
 
-    {'array': {'angles', 'solve_ms', 'floor_ms', 'ratio', 'states_per_s'},
-    'scalar': {'calls', 'us_per_call'}}: ratio = solve_ms / floor_ms, the array's angles spanning
-    two turns each way, the floats one turn.
+    {'array': {'angles', 'solve_ms', 'floor_ms', 'ratio', 'states_per_s', 'solve_reused_ms',
+    'reused_ratio'}, 'scalar': {'calls', 'us_per_call', 'solve_float_us'}}: ratio = solve_ms /
+    floor_ms for fresh outputs, reused_ratio = solve_reused_ms / floor_ms for solve(...,
+    out=buffer) into the result of an earlier call; the array's angles spanning two turns each
+    way, the floats one turn. us_per_call is solve() per float, solve_float_us solve_float().
     """
     deltas = np.linspace(-2.0 * math.pi, 2.0 * math.pi, angles)
     floats = np.linspace(-math.pi, math.pi, scalar_calls).tolist()
+    buffer = solve(GEOMETRY, deltas)
 
     def solve_array():
         return solve(GEOMETRY, deltas)
+
+    def solve_reused():
+        return solve(GEOMETRY, deltas, out=buffer)
 
     def floor():
         return np.sin(deltas), np.cos(deltas)
@@ -65,18 +74,24 @@ def measure(repeats=5, angles=1_000_000, scalar_calls=20_000):
         for delta in floats:
             solve(GEOMETRY, delta)
 
-    solve_array(), floor()      # warm up: the geometry's terms, the allocator, BLAS
-    solve_times, floor_times, scalar_times = [], [], []
+    def solve_float_each():
+        for delta in floats:
+            solve_float(GEOMETRY, delta)
+
+    timed = (solve_array, floor, solve_reused, solve_each_float, solve_float_each)
+    for function in timed:      # warm up: the geometry's terms, the allocator, BLAS
+        function()
+    times = [[] for _ in timed]
     for _ in range(repeats):
-        solve_times.append(seconds(solve_array))
-        floor_times.append(seconds(floor))
-        scalar_times.append(seconds(solve_each_float))
-    solve_s, floor_s = statistics.median(solve_times), statistics.median(floor_times)
+        for function, function_times in zip(timed, times):
+            function_times.append(seconds(function))
+    solve_s, floor_s, reused_s, scalar_s, float_s = map(statistics.median, times)
     return {
         'array': {'angles': angles, 'solve_ms': solve_s * 1e3, 'floor_ms': floor_s * 1e3,
-                  'ratio': solve_s / floor_s, 'states_per_s': angles / solve_s},
-        'scalar': {'calls': scalar_calls,
-                   'us_per_call': statistics.median(scalar_times) / scalar_calls * 1e6},
+                  'ratio': solve_s / floor_s, 'states_per_s': angles / solve_s,
+                  'solve_reused_ms': reused_s * 1e3, 'reused_ratio': reused_s / floor_s},
+        'scalar': {'calls': scalar_calls, 'us_per_call': scalar_s / scalar_calls * 1e6,
+                   'solve_float_us': float_s / scalar_calls * 1e6},
     }
 
 
@@ -88,8 +103,11 @@ def main():
           f"{array['states_per_s']:.3g} states per second")
     print(f"floor np.sin + np.cos of the same array: {array['floor_ms']:.1f} ms; "
           f"solve / floor = {array['ratio']:.2f}")
-    print(f"solve(geometry, float): {scalar['us_per_call']:.2f} us per call "
-          f"({scalar['calls']} calls)")
+    print(f"solve(geometry, same array, out=earlier result): {array['solve_reused_ms']:.1f} ms; "
+          f"solve / floor = {array['reused_ratio']:.2f}")
+    print(f"solve(geometry, float): {scalar['us_per_call']:.2f} us per call; "
+          f"solve_float(geometry, float): {scalar['solve_float_us']:.2f} us per call "
+          f"({scalar['calls']} calls each)")
 
 
 if __name__ == '__main__':
