@@ -108,10 +108,11 @@ def table(report):
     array, scalar = report['core']['array'], report['core']['scalar']
     startup = report['node']['startup']
     rows = [f"core, arrays   solve {array['angles']} angles {array['solve_ms']:.1f} ms / floor "
-            f"{array['floor_ms']:.1f} ms = {array['ratio']:.2f}x (target <= "
+            f"{array['floor_ms']:.1f} ms = {array['ratio']:.2f}x; into reused out= "
+            f"{array['solve_reused_ms']:.1f} ms = {array['reused_ratio']:.2f}x (target <= "
             f"{TARGETS['core_array_ratio']}x)",
-            f"core, scalar   solve one float {scalar['us_per_call']:.2f} us per call (target "
-            f"<= {TARGETS['core_scalar_us']} us)",
+            f"core, scalar   solve one float {scalar['us_per_call']:.2f} us per call, solve_float "
+            f"{scalar['solve_float_us']:.2f} us (target <= {TARGETS['core_scalar_us']} us)",
             f"node           callback in process: {report['node']['callback_us']['node']:.1f} us"
             f", relay {report['node']['callback_us']['relay']:.1f} us",
             f"start-up       import kinematics {startup['import_kinematics_ms']:.0f} ms, node "

@@ -88,9 +88,13 @@ def test_table_has_a_row_per_figure(quick_run):
     assert len(table.strip().splitlines()) == 4 + len(EXECUTOR_CHOICES) + len(report['bag'])
 
 
+RATE_2 = round(1000 * bench_node.SEARCH_FACTOR)
+RATE_3 = round(RATE_2 * bench_node.SEARCH_FACTOR)
+
+
 @pytest.mark.parametrize('trials, expected', [
-    ({1000: (0, 1000), 1500: (0, 1500), 2250: (3, 2250)}, (1500, False)),
-    ({1000: (0, 1000), 1500: (0, 1200)}, (1000, True)),
+    ({1000: (0, 1000), RATE_2: (0, RATE_2), RATE_3: (3, RATE_3)}, (RATE_2, False)),
+    ({1000: (0, 1000), RATE_2: (0, 0.9 * RATE_2)}, (1000, True)),
     ({1000: (5, 1000)}, (None, False)),
 ])
 def test_highest_lossless_rate_stops_at_loss_or_at_the_sender(monkeypatch, trials, expected):
