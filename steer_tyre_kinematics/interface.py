@@ -34,6 +34,7 @@ OUTPUT_TOPICS = {
     CONTACT_POINT_TOPIC: 'geometry_msgs/msg/PointStamped',
 }
 
-# Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth.
-OUTPUT_QOS_DEPTH = 10
-INPUT_QOS_DEPTH = 10
+# Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth. 100 messages hold
+# 100 ms at 1 kHz: with 10, stalls of the shared machine lost inputs at 500 Hz (bench/run.py).
+OUTPUT_QOS_DEPTH = 100
+INPUT_QOS_DEPTH = 100

@@ -39,6 +39,7 @@ from rosbags.rosbag2 import Writer
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from steer_tyre_kinematics import bag
+from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.parameters import DEFAULTS
@@ -273,7 +274,8 @@ def test_float64_bag(tmp_path, capsys, input_storage, version, output_storage):
     for connection in connections:
         (qos,) = connection.ext.offered_qos_profiles
         assert (qos.reliability, qos.durability, qos.history, qos.depth) == (
-            QosReliability.RELIABLE, QosDurability.VOLATILE, QosHistory.KEEP_LAST, 10)
+            QosReliability.RELIABLE, QosDurability.VOLATILE, QosHistory.KEEP_LAST,
+            OUTPUT_QOS_DEPTH)
     assert f'Read {len(angles)} messages' in out
     assert f'wrote {4 * len(kept)}' in out
     assert f'skipped 3 (3 {bag.SKIP_NON_FINITE})' in out

@@ -43,6 +43,7 @@ from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from rosgraph_msgs.msg import Clock
 from steer_tyre_kinematics import bag
+from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TYPE
@@ -121,7 +122,8 @@ def test_record_outputs_into_a_bag(tmp_path):
                 assert publisher.qos_profile.reliability == ReliabilityPolicy.RELIABLE
                 offered = rosbags_qos(publisher.qos_profile)
                 # What steer_tyre_bag records; history and depth are not discoverable.
-                assert offered._replace(history=QosHistory.KEEP_LAST, depth=10) == bag.OUTPUT_QOS
+                assert offered._replace(history=QosHistory.KEEP_LAST,
+                                        depth=OUTPUT_QOS_DEPTH) == bag.OUTPUT_QOS
                 connection = writer.add_connection('/' + topic, msgtype, typestore=TYPESTORE,
                                                    offered_qos_profiles=[offered])
                 for timestamp, data in recorder.received[topic]:
