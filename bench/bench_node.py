@@ -21,14 +21,17 @@ sender (bench/steering_sender.py). The sender publishes JointState inputs stampe
 send time at a fixed rate for a fixed time. Per input, latency is the arrival of the later of its
 two stamped outputs (wheel_pose, contact_point) minus its stamp; an input is lost unless all four
 outputs arrive (camber and contact_drift are counted). The subject's CPU time is summed over its
-threads (/proc/PID/task/*/schedstat) from the first send to DRAIN_S after the last.
+threads (/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the last.
 
 For each executor, subject and rate the figures are the median over the repetitions (losses are
-summed); node and relay trials alternate. The highest lossless rate is searched upwards from the
-top rate in steps of SEARCH_FACTOR, once per executor and subject; it stops where an input is
-lost or where the sender cannot keep the rate (then the figure is a lower bound). In process, the
-time of one input callback without subscribers is measured for both subjects too, and in fresh
-processes the import time of the kinematics and the node modules and the first solve_float.
+summed); node and relay trials alternate, and as the speed of the shared machine drifts from
+minute to minute, the node-to-relay ratios are also given as the median of the ratios of each
+repetition's adjacent node and relay trials ('paired'). The highest lossless rate is searched
+upwards from the top rate in steps of SEARCH_FACTOR, once per executor and subject; it stops
+where an input is lost or where the sender cannot keep the rate (then it is a lower bound). In
+process, the time of one input callback without subscribers is measured for both subjects too,
+and in fresh processes the import time of the kinematics and the node modules and the first
+solve_float.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -64,6 +67,9 @@ from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 BENCH = Path(__file__).resolve().parent
 SUBJECTS = ('node', 'relay')
 JOINT = 'steer'
+# After the last send: the subject's CPU time is read after CPU_DRAIN_S, the receiver is
+# stopped after DRAIN_S.
+CPU_DRAIN_S = 0.3
 DRAIN_S = 1.0
 START_TIMEOUT_S = 30.0
 SEARCH_FACTOR = 1.25
@@ -134,8 +140,9 @@ def run_trial(subject, rate, duration):
             cpu_start = subject.cpu_ns()
             sent = json.loads(read_line(sender, duration * 3 + START_TIMEOUT_S))
             sender.wait()
-            time.sleep(DRAIN_S)
+            time.sleep(CPU_DRAIN_S)
             cpu_ns = subject.cpu_ns() - cpu_start
+            time.sleep(DRAIN_S - CPU_DRAIN_S)
         finally:
             receiver.send_signal(signal.SIGINT)
             receiver.wait(timeout=20)
@@ -166,6 +173,15 @@ def summarise(trials):
             'sent': sum(trial['sent'] for trial in trials),
             'lost': sum(trial['lost'] for trial in trials),
             **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')}}
+
+
+def paired_ratios(node_trials, relay_trials):
+    """Return the medians over repetitions of node / relay latency p50 and CPU per input."""
+    def median_ratio(key):
+        ratios = [node[key] / relay[key] for node, relay in zip(node_trials, relay_trials)
+                  if node[key] is not None and relay[key]]
+        return statistics.median(ratios) if ratios else None
+    return {'p50': median_ratio('p50_us'), 'cpu': median_ratio('cpu_us_per_input')}
 
 
 def highest_lossless_rate(subject, start_rate, duration):
@@ -225,7 +241,7 @@ def startup(repeats):
             'first_solve_float_us': first_s * 1e6}
 
 
-def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, repeats=3,
+def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, repeats=5,
             search_duration=5.0):
     """Return the node's and the relay's figures per executor; see the module docstring."""
     report = {'startup': startup(max(repeats, 3)),
@@ -258,6 +274,9 @@ def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, r
                     'highest_lossless_limited_by_sender': searched[subject][1]}
                    if search_duration else {}),
             } for subject in SUBJECTS}
+        report['executors'][executor]['paired_ratios'] = [
+            {'rate_hz': rate, **paired_ratios(trials['node'][rate], trials['relay'][rate])}
+            for rate in rates]
     return report
 
 

@@ -45,7 +45,7 @@ import bench_node
 
 FULL = {
     'core': {'repeats': 7},
-    'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 3, 'search_duration': 5.0},
+    'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 5, 'search_duration': 5.0},
     'bag': {'messages': 1_000_000, 'repeats': 3},
 }
 QUICK = {
@@ -79,15 +79,18 @@ def node_rows(node):
     """Return the table rows of the node section, one per executor and rate."""
     rows = []
     for executor, subjects in node['executors'].items():
-        for node_rate, relay_rate in zip(subjects['node']['rates'], subjects['relay']['rates']):
+        for node_rate, relay_rate, paired in zip(subjects['node']['rates'],
+                                                 subjects['relay']['rates'],
+                                                 subjects['paired_ratios']):
             rows.append(
                 f"node {executor:15s} {node_rate['rate_hz']:5.0f} Hz  "
                 f"p50 {node_rate['p50_us']:5.0f} us / relay {relay_rate['p50_us']:5.0f} = "
-                f"{ratio(node_rate['p50_us'], relay_rate['p50_us']):.2f}x  "
-                f"p99 {node_rate['p99_us']:5.0f} us  "
+                f"{ratio(node_rate['p50_us'], relay_rate['p50_us']):.2f}x "
+                f"(paired {paired['p50']:.2f}x)  p99 {node_rate['p99_us']:5.0f} us  "
                 f"CPU {node_rate['cpu_us_per_input']:4.0f} us/input / relay "
                 f"{relay_rate['cpu_us_per_input']:4.0f} = "
-                f"{ratio(node_rate['cpu_us_per_input'], relay_rate['cpu_us_per_input']):.2f}x  "
+                f"{ratio(node_rate['cpu_us_per_input'], relay_rate['cpu_us_per_input']):.2f}x "
+                f"(paired {paired['cpu']:.2f}x)  "
                 f"lost {node_rate['lost']}/{node_rate['sent']} "
                 f"(relay {relay_rate['lost']}/{relay_rate['sent']})")
         if 'highest_lossless_hz' in subjects['node']:

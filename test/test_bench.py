@@ -60,6 +60,8 @@ def test_node_trials_count_every_input_on_every_executor(quick_run):
     settings = run.QUICK['node']
     assert set(report['node']['executors']) == set(EXECUTOR_CHOICES)
     for subjects in report['node']['executors'].values():
+        assert [paired['rate_hz'] for paired in subjects['paired_ratios']] == list(
+            settings['rates'])
         for subject in bench_node.SUBJECTS:
             rates = subjects[subject]['rates']
             assert [rate['rate_hz'] for rate in rates] == list(settings['rates'])
@@ -113,3 +115,11 @@ def test_summary_takes_medians_and_sums_losses():
     assert summary['lost'] == 3 and summary['sent'] == 30 and summary['repetitions'] == 3
     assert summary['p50_us'] == 200.0 and summary['p99_us'] == 400.0
     assert math.isclose(summary['cpu_us_per_input'], 1.0)
+
+
+def test_paired_ratios_are_medians_of_adjacent_trials():
+    def trial(p50, cpu):
+        return {'p50_us': p50, 'cpu_us_per_input': cpu}
+    node = [trial(110.0, 220.0), trial(300.0, 100.0), trial(90.0, 100.0)]
+    relay = [trial(100.0, 200.0), trial(100.0, 100.0), trial(100.0, 50.0)]
+    assert bench_node.paired_ratios(node, relay) == {'p50': 1.1, 'cpu': 1.1}
