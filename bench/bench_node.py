@@ -151,6 +151,8 @@ def run_trial(subject, rate, duration):
     point = dict(record['arrivals'][CONTACT_POINT_TOPIC])
     stamps = pose.keys() & point.keys()
     latencies_us = np.array([max(pose[stamp], point[stamp]) - stamp for stamp in stamps]) / 1e3
+    # Lost inputs in one run leave one long gap between the send stamps of delivered ones.
+    gaps_ms = np.diff(np.sort(np.fromiter(stamps, dtype=np.int64, count=len(stamps)))) / 1e6
     delivered = min(len(stamps), record['counts'][CAMBER_TOPIC],
                     record['counts'][CONTACT_DRIFT_TOPIC])
     return {
@@ -161,6 +163,7 @@ def run_trial(subject, rate, duration):
         'p50_us': float(np.percentile(latencies_us, 50)) if stamps else None,
         'p99_us': float(np.percentile(latencies_us, 99)) if stamps else None,
         'cpu_us_per_input': cpu_ns / 1e3 / sent['sent'],
+        'longest_gap_ms': float(gaps_ms.max()) if gaps_ms.size else None,
     }
 
 
@@ -172,6 +175,8 @@ def summarise(trials):
     return {'rate_hz': trials[0]['rate_hz'], 'repetitions': len(trials),
             'sent': sum(trial['sent'] for trial in trials),
             'lost': sum(trial['lost'] for trial in trials),
+            'longest_gap_ms': max((trial['longest_gap_ms'] for trial in trials
+                                   if trial['longest_gap_ms'] is not None), default=None),
             **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')}}
 
 
@@ -260,7 +265,8 @@ def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, r
                         trials[subject][rate].append(trial)
                         print(f'  {executor:15s} {subject:5s} {rate:6.0f} Hz: lost '
                               f'{trial["lost"]}, p50 {trial["p50_us"]:.0f} us, '
-                              f'cpu {trial["cpu_us_per_input"]:.0f} us/input', file=sys.stderr)
+                              f'cpu {trial["cpu_us_per_input"]:.0f} us/input, longest gap '
+                              f'{trial["longest_gap_ms"]:.1f} ms', file=sys.stderr)
                 if repetition == repeats - 1 and search_duration:
                     searched = {subject: highest_lossless_rate(
                         subjects[subject], max(rates), search_duration) for subject in SUBJECTS}

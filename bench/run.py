@@ -92,7 +92,8 @@ def node_rows(node):
                 f"{ratio(node_rate['cpu_us_per_input'], relay_rate['cpu_us_per_input']):.2f}x "
                 f"(paired {paired['cpu']:.2f}x)  "
                 f"lost {node_rate['lost']}/{node_rate['sent']} "
-                f"(relay {relay_rate['lost']}/{relay_rate['sent']})")
+                f"(relay {relay_rate['lost']}/{relay_rate['sent']}), longest gap "
+                f"{node_rate['longest_gap_ms']:.0f} ms (relay {relay_rate['longest_gap_ms']:.0f})")
         if 'highest_lossless_hz' in subjects['node']:
             rows.append(f'node {executor:15s} highest lossless rate: node '
                         f"{lossless(subjects['node'])}, relay {lossless(subjects['relay'])}")

@@ -72,6 +72,9 @@ def test_node_trials_count_every_input_on_every_executor(quick_run):
                     # Latencies come from decoded send stamps: positive, not an epoch off.
                     assert 0 < rate['p50_us'] <= rate['p99_us'] < 60e6
                 assert rate['cpu_us_per_input'] > 0
+                if rate['lost'] == 0:
+                    # Stamps one period apart, give or take the sender's jitter.
+                    assert rate['longest_gap_ms'] >= 1e3 / rate['rate_hz'] * 0.5
     assert report['node']['callback_us']['node'] > 0
     assert report['node']['callback_us']['relay'] > 0
     assert all(value > 0 for value in report['node']['startup'].values())
@@ -109,12 +112,14 @@ def test_highest_lossless_rate_stops_at_loss_or_at_the_sender(monkeypatch, trial
 
 def test_summary_takes_medians_and_sums_losses():
     trials = [{'rate_hz': 100, 'sent': 10, 'lost': lost, 'sent_hz': 100.0, 'p50_us': p50,
-               'p99_us': p50 * 2, 'cpu_us_per_input': 1.0} for lost, p50 in
+               'p99_us': p50 * 2, 'cpu_us_per_input': 1.0, 'longest_gap_ms': p50 / 100}
+              for lost, p50 in
               ((0, 300.0), (2, 100.0), (1, 200.0))]
     summary = bench_node.summarise(trials)
     assert summary['lost'] == 3 and summary['sent'] == 30 and summary['repetitions'] == 3
     assert summary['p50_us'] == 200.0 and summary['p99_us'] == 400.0
     assert math.isclose(summary['cpu_us_per_input'], 1.0)
+    assert summary['longest_gap_ms'] == 3.0
 
 
 def test_paired_ratios_are_medians_of_adjacent_trials():
