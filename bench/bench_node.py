@@ -15,13 +15,14 @@
 """
 steer_tyre_node over DDS against its floor, a relay with the same interface, on each executor.
 
-Every trial runs four processes: the subject (steer_tyre_node, or the relay floor
-bench/relay_node.py) in a namespace of its own, a receiver (bench/output_receiver.py) and a
-sender (bench/steering_sender.py). The sender publishes JointState inputs stamped with their
-send time at a fixed rate for a fixed time. Per input, latency is the arrival of the later of its
-two stamped outputs (wheel_pose, contact_point) minus its stamp; an input is lost unless all four
-outputs arrive (camber and contact_drift are counted). The subject's CPU time is summed over its
-threads (/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the last.
+Every trial runs three processes besides this one: the subject (steer_tyre_node, or the relay
+floor bench/relay_node.py) in a namespace of its own, a receiver (bench/output_receiver.py) and
+a sender (bench/steering_sender.py). The sender publishes JointState inputs stamped with their
+send time at a fixed rate for a fixed time, then waits until the subject has acknowledged them
+all. Per input, latency is the arrival of the later of its two stamped outputs (wheel_pose,
+contact_point) minus its stamp; an input is lost unless all four outputs arrive (camber and
+contact_drift are counted). The subject's CPU time is summed over its threads
+(/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the acknowledgement.
 
 For each executor, subject and rate the figures are the median over the repetitions (losses are
 summed); node and relay trials alternate, and as the speed of the shared machine drifts from
@@ -164,6 +165,7 @@ def run_trial(subject, rate, duration):
         'p99_us': float(np.percentile(latencies_us, 99)) if stamps else None,
         'cpu_us_per_input': cpu_ns / 1e3 / sent['sent'],
         'longest_gap_ms': float(gaps_ms.max()) if gaps_ms.size else None,
+        'sender_acked': sent['acked'],
     }
 
 
@@ -175,6 +177,7 @@ def summarise(trials):
     return {'rate_hz': trials[0]['rate_hz'], 'repetitions': len(trials),
             'sent': sum(trial['sent'] for trial in trials),
             'lost': sum(trial['lost'] for trial in trials),
+            'sender_acked': all(trial['sender_acked'] for trial in trials),
             'longest_gap_ms': max((trial['longest_gap_ms'] for trial in trials
                                    if trial['longest_gap_ms'] is not None), default=None),
             **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')}}

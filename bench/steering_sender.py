@@ -19,8 +19,9 @@ Publishes sensor_msgs/msg/JointState on NAMESPACE/joint_states with the node's i
 ``steer``, header stamp = wall-clock send time (CLOCK_REALTIME, as the receiver's arrival
 times). No executor: a deadline loop sleeps until the next send time; when it has fallen behind
 it sends without sleeping until it is back on time, so the mean rate is the one asked for.
-Prints 'sending' when it starts, then one JSON line: inputs sent, the seconds it took, and its
-own CPU time.
+Before it exits it waits until the subscriber has acknowledged every input. Prints 'sending' when
+it starts, then one JSON line: inputs sent, the seconds sending took, its own CPU time, and
+whether every input was acknowledged.
 
 Usage: python bench/steering_sender.py NAMESPACE RATE_HZ DURATION_S
 """
@@ -31,6 +32,7 @@ import sys
 import time
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
@@ -41,6 +43,9 @@ JOINT = 'steer'
 DISCOVERY_TIMEOUT_S = 20.0
 # After the subscriber is seen, let the reliable writer-reader handshake finish.
 SETTLE_S = 0.5
+# After the last send, wait at most this long for the subscriber to acknowledge every input:
+# a process that exits at once takes its undelivered samples with it.
+ACK_TIMEOUT_S = 10.0
 
 
 def main():
@@ -72,8 +77,10 @@ def main():
         if pause > 0.0:
             time.sleep(pause)
     seconds = time.perf_counter() - start
-    print(json.dumps({'sent': count, 'seconds': seconds,
-                      'cpu_s': time.process_time() - cpu_start}), flush=True)
+    cpu_s = time.process_time() - cpu_start
+    acked = publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S))
+    print(json.dumps({'sent': count, 'seconds': seconds, 'cpu_s': cpu_s, 'acked': acked}),
+          flush=True)
     node.destroy_node()
     rclpy.try_shutdown()
     return 0

@@ -67,7 +67,7 @@ def test_node_trials_count_every_input_on_every_executor(quick_run):
             assert [rate['rate_hz'] for rate in rates] == list(settings['rates'])
             for rate in rates:
                 assert rate['sent'] == round(rate['rate_hz'] * settings['duration'])
-                assert 0 <= rate['lost'] <= rate['sent']
+                assert 0 <= rate['lost'] <= rate['sent'] and rate['sender_acked'] in (True, False)
                 if rate['lost'] < rate['sent']:
                     # Latencies come from decoded send stamps: positive, not an epoch off.
                     assert 0 < rate['p50_us'] <= rate['p99_us'] < 60e6
@@ -112,14 +112,15 @@ def test_highest_lossless_rate_stops_at_loss_or_at_the_sender(monkeypatch, trial
 
 def test_summary_takes_medians_and_sums_losses():
     trials = [{'rate_hz': 100, 'sent': 10, 'lost': lost, 'sent_hz': 100.0, 'p50_us': p50,
-               'p99_us': p50 * 2, 'cpu_us_per_input': 1.0, 'longest_gap_ms': p50 / 100}
+               'p99_us': p50 * 2, 'cpu_us_per_input': 1.0, 'longest_gap_ms': p50 / 100,
+               'sender_acked': lost != 2}
               for lost, p50 in
               ((0, 300.0), (2, 100.0), (1, 200.0))]
     summary = bench_node.summarise(trials)
     assert summary['lost'] == 3 and summary['sent'] == 30 and summary['repetitions'] == 3
     assert summary['p50_us'] == 200.0 and summary['p99_us'] == 400.0
     assert math.isclose(summary['cpu_us_per_input'], 1.0)
-    assert summary['longest_gap_ms'] == 3.0
+    assert summary['longest_gap_ms'] == 3.0 and summary['sender_acked'] is False
 
 
 def test_paired_ratios_are_medians_of_adjacent_trials():
