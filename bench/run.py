@@ -131,6 +131,52 @@ def table(report):
     return '\n'.join(rows)
 
 
+def listed(subject, key, style):
+    """Return a figure of a subject at each rate, comma-separated, e.g. '0, 0, 42'."""
+    return ', '.join(format(figures[key], style) for figures in subject['rates'])
+
+
+def markdown_table(report):
+    """Return the README's Performance table of a report: figure, floor, ratio and target."""
+    array, scalar = report['core']['array'], report['core']['scalar']
+    rows = ['| what | figure | floor, same run | ratio | target |', '|---|---|---|---|---|',
+            f"| core: `solve`, 10⁶ angles | {array['solve_ms']:.1f} ms | np.sin + np.cos: "
+            f"{array['floor_ms']:.1f} ms | {array['ratio']:.2f}× | ≤ 4× |",
+            f"| core: `solve`, 10⁶ angles, `out=` reused | {array['solve_reused_ms']:.1f} ms | "
+            f"the same | {array['reused_ratio']:.2f}× | ≤ 4× |",
+            f"| core: `solve`, one float | {scalar['us_per_call']:.2f} µs per call | — | — | "
+            '≤ 10 µs |',
+            f"| core: `solve_float`, one float | {scalar['solve_float_us']:.2f} µs per call | — "
+            '| — | |']
+    for executor, subjects in report['node']['executors'].items():
+        node, relay = subjects['node'], subjects['relay']
+        top, relay_top = node['rates'][-1], relay['rates'][-1]
+        paired = subjects['paired_ratios'][-1]
+        rate = f"{top['rate_hz']:.0f} Hz"
+        rows += [
+            f"| node, `{executor}`, {rate}: latency p50 | {top['p50_us']:.0f} µs | relay: "
+            f"{relay_top['p50_us']:.0f} µs | {top['p50_us'] / relay_top['p50_us']:.2f}× "
+            f"(paired {paired['p50']:.2f}×) | ≤ 1.05× |",
+            f"| node, `{executor}`, {rate}: latency p99 | {top['p99_us']:.0f} µs | relay: "
+            f"{relay_top['p99_us']:.0f} µs | {top['p99_us'] / relay_top['p99_us']:.2f}× | |",
+            f"| node, `{executor}`, {rate}: CPU per input | {top['cpu_us_per_input']:.0f} µs | "
+            f"relay: {relay_top['cpu_us_per_input']:.0f} µs | "
+            f"{top['cpu_us_per_input'] / relay_top['cpu_us_per_input']:.2f}× "
+            f"(paired {paired['cpu']:.2f}×) | ≤ 1.05× |",
+            f"| node, `{executor}`: inputs lost at {listed(node, 'rate_hz', '.0f')} Hz | "
+            f"{listed(node, 'lost', 'd')} of {listed(node, 'sent', ',')} | relay: "
+            f"{listed(relay, 'lost', 'd')} | — | none up to 1 kHz |"]
+        if 'highest_lossless_hz' in node:
+            rows.append(f'| node, `{executor}`: highest lossless rate | {lossless(node)} | '
+                        f'relay: {lossless(relay)} | — | |')
+    for storage, figures in report['bag'].items():
+        rows.append(f'| `steer_tyre_bag`, 10⁶ Float64, {storage} | '
+                    f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
+                    f"{figures['floor_msgs_per_s']:,.0f} msg/s | {figures['ratio']:.2f}× the "
+                    'time | ≥ 100,000 msg/s, ≤ 1.5× |')
+    return '\n'.join(rows)
+
+
 def write_atomically(path, text):
     """Write text to path through a temporary sibling, so that no half-written file is left."""
     path = Path(path)
@@ -146,7 +192,12 @@ def main():
     parser.add_argument('--output', default='benchmark.json', help='JSON report to write')
     parser.add_argument('--quick', action='store_true',
                         help='a short run that checks the benchmark works; figures are noise')
+    parser.add_argument('--markdown-from', metavar='REPORT',
+                        help="print the README's table of an earlier report; measure nothing")
     arguments = parser.parse_args()
+    if arguments.markdown_from:
+        print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))
+        return 0
     settings = QUICK if arguments.quick else FULL
     report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
               'core': bench_core.measure(**settings['core']),
