@@ -17,6 +17,8 @@
 import math
 from pathlib import Path
 import re
+import subprocess
+import sys
 
 import pytest
 
@@ -57,3 +59,11 @@ def test_eq21_table():
         assert camber_deg == f'{math.degrees(state.camber):+.3f}'
         assert drift_deg == f'{math.degrees(state.contact_drift):+.3f}'
         assert eq21_deg == f'{math.degrees(math.acos(min(cos_eq21, 1.0))):.3f}'
+
+
+def test_performance_table_is_the_committed_benchmark_report():
+    root = Path(__file__).resolve().parents[1]
+    completed = subprocess.run(
+        [sys.executable, str(root / 'bench' / 'run.py'), '--markdown-from',
+         str(root / 'docs' / 'benchmark.json')], capture_output=True, text=True, check=True)
+    assert completed.stdout.strip() in README
