@@ -25,7 +25,7 @@ Outputs, one of each for every valid input, in frame C (header frame_id = ``fram
 rad), ``contact_drift`` (Float64, beta, rad), ``contact_point`` (PointStamped: T, m).
 
 The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
-``single_threaded``: on this rclpy it costs about a third less CPU per input (bench/run.py).
+``single_threaded``: on this rclpy it costs about 40 % less CPU per input (bench/run.py).
 """
 
 import math
