@@ -37,11 +37,11 @@ import os
 from pathlib import Path
 import platform
 import sys
-import tempfile
 
 import bench_bag
 import bench_core
 import bench_node
+from steer_tyre_kinematics.sweep import write_atomically
 
 FULL = {
     'core': {'repeats': 7},
@@ -175,15 +175,6 @@ def markdown_table(report):
                     f"{figures['floor_msgs_per_s']:,.0f} msg/s | {figures['ratio']:.2f}× the "
                     'time | ≥ 100,000 msg/s, ≤ 1.5× |')
     return '\n'.join(rows)
-
-
-def write_atomically(path, text):
-    """Write text to path through a temporary sibling, so that no half-written file is left."""
-    path = Path(path)
-    with tempfile.NamedTemporaryFile('w', dir=path.parent, prefix=f'.{path.name}.',
-                                     delete=False, encoding='utf-8') as stream:
-        stream.write(text)
-    os.replace(stream.name, path)
 
 
 def main():
