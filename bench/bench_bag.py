@@ -52,14 +52,15 @@ import tempfile
 import time
 
 from rosbags.rosbag2 import Reader
-from rosbags.rosbag2 import StoragePlugin
 from rosbags.rosbag2 import Writer
+from steer_tyre_kinematics.bag import CDR_LE_HEADER
 from steer_tyre_kinematics.bag import OUTPUT_QOS
 from steer_tyre_kinematics.bag import output_topics
+from steer_tyre_kinematics.bag import STORAGES
 from steer_tyre_kinematics.bag import TYPESTORE
+from steer_tyre_kinematics.demo import find_executable
 from steer_tyre_kinematics.parameters import DEFAULTS
 
-STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 STEERING_TOPIC = '/steering_angle'
 START_NS = 1_700_000_000_000_000_000
 PERIOD_NS = 1_000_000
@@ -72,7 +73,7 @@ def write_steering_bag(path, storage, count):
         connection = writer.add_connection(STEERING_TOPIC, 'std_msgs/msg/Float64',
                                            typestore=TYPESTORE)
         for index in range(count):
-            data = struct.pack('<4sd', b'\x00\x01\x00\x00', 0.6 * math.sin(index * 1e-4))
+            data = struct.pack('<4sd', CDR_LE_HEADER, 0.6 * math.sin(index * 1e-4))
             writer.write(connection, START_NS + index * PERIOD_NS, data)
 
 
@@ -115,12 +116,6 @@ def floor(input_bag, output_bag, storage):
             write(point, timestamp, point_cdr)
 
 
-def steer_tyre_bag():
-    """Return the path of the installed console script."""
-    beside_python = Path(sys.executable).with_name('steer_tyre_bag')
-    return str(beside_python) if beside_python.exists() else shutil.which('steer_tyre_bag')
-
-
 def timed_run(command, output_bag):
     """Run command, which writes output_bag; return (wall time s, output description, bytes)."""
     shutil.rmtree(output_bag, ignore_errors=True)
@@ -153,7 +148,8 @@ def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
             input_bag, output_bag = Path(directory) / 'input', Path(directory) / 'output'
             write_steering_bag(input_bag, storage, messages)
             commands = {
-                'tool': [steer_tyre_bag(), str(input_bag), str(output_bag), '--storage', storage],
+                'tool': [find_executable('steer_tyre_bag'), str(input_bag), str(output_bag),
+                         '--storage', storage],
                 'floor': [sys.executable, os.path.abspath(__file__), '--floor', str(input_bag),
                           str(output_bag), storage],
             }
