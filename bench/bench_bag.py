@@ -58,7 +58,7 @@ from steer_tyre_kinematics.bag import OUTPUT_QOS
 from steer_tyre_kinematics.bag import output_topics
 from steer_tyre_kinematics.bag import STORAGES
 from steer_tyre_kinematics.bag import TYPESTORE
-from steer_tyre_kinematics.demo import find_executable
+from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.parameters import DEFAULTS
 
 STEERING_TOPIC = '/steering_angle'

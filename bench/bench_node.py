@@ -57,7 +57,7 @@ import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
 from relay_node import RelayNode  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
-from steer_tyre_kinematics.demo import find_executable  # noqa: E402
+from steer_tyre_kinematics.files import find_executable  # noqa: E402
 from steer_tyre_kinematics.interface import CAMBER_TOPIC  # noqa: E402
 from steer_tyre_kinematics.interface import CONTACT_DRIFT_TOPIC  # noqa: E402
 from steer_tyre_kinematics.interface import CONTACT_POINT_TOPIC  # noqa: E402

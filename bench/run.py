@@ -41,7 +41,7 @@ import sys
 import bench_bag
 import bench_core
 import bench_node
-from steer_tyre_kinematics.sweep import write_atomically
+from steer_tyre_kinematics.files import write_atomically
 
 FULL = {
     'core': {'repeats': 7},

@@ -32,10 +32,11 @@ import sys
 import mujoco
 import numpy as np
 from steer_tyre_kinematics import figures
-from steer_tyre_kinematics.figures import paper_contact_drift_eq21
-from steer_tyre_kinematics.figures import small_angle_camber
+from steer_tyre_kinematics.files import write_atomically
 from steer_tyre_kinematics.kinematics import paper_camber_eq15
+from steer_tyre_kinematics.kinematics import paper_contact_drift_eq21
 from steer_tyre_kinematics.kinematics import paper_original_contact_height_eq18
+from steer_tyre_kinematics.kinematics import small_angle_camber
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.mujoco_reference import DEFAULT_DISC_HALF_THICKNESS
 from steer_tyre_kinematics.mujoco_reference import MujocoWheel
@@ -43,7 +44,6 @@ from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import mirrored
 from steer_tyre_kinematics.sweep import steering_angles
-from steer_tyre_kinematics.sweep import write_atomically
 
 DOCS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, 'docs')
 DOC_NAME = 'VALIDATION.md'

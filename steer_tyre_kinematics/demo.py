@@ -23,7 +23,6 @@ in a namespace of its own, /steer_tyre_demo_<pid>, so other nodes on the domain 
 
 import math
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -41,6 +40,7 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Float64
 
 from .cli import ArgumentParser
+from .files import find_executable
 from .interface import CAMBER_TOPIC
 from .interface import CONTACT_DRIFT_TOPIC
 from .interface import NODE_NAME
@@ -68,17 +68,6 @@ COLUMN_WIDTHS = tuple(max(len(column), 9) for column in COLUMNS)
 
 class DemoError(Exception):
     """The demo cannot go on; the message is one line."""
-
-
-def find_executable(name):
-    """Return the path of a console script: next to this Python, else on PATH."""
-    beside_python = os.path.join(os.path.dirname(sys.executable), name)
-    if os.access(beside_python, os.X_OK):
-        return beside_python
-    on_path = shutil.which(name)
-    if on_path is None:
-        raise FileNotFoundError(f'{name} is neither next to {sys.executable} nor on PATH')
-    return on_path
 
 
 class SweepClient:

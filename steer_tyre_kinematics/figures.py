@@ -29,13 +29,14 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 import numpy as np
 
+from .files import atomic_output
 from .kinematics import contact_drift
 from .kinematics import paper_camber_eq15
-from .kinematics import paper_cos_contact_drift_eq21
+from .kinematics import paper_contact_drift_eq21
 from .kinematics import paper_original_contact_height_eq18
+from .kinematics import small_angle_camber
 from .kinematics import solve
 from .mujoco_reference import MujocoWheel
-from .sweep import atomic_output
 
 FIGURE_FILES = ('contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
                 'camber_full_turn.png', 'steer_jacking.png')
@@ -45,23 +46,6 @@ MUJOCO_STYLE = {'linestyle': 'none', 'marker': 'o', 'markersize': 5, 'markerface
 
 # (phi, theta) in deg of the extra kingpin orientations of the camber figure.
 CAMBER_ORIENTATIONS_DEG = ((-15.0, 0.0), (0.0, 15.0), (-25.0, 25.0))
-
-
-def small_angle_camber(caster_angle, lean_angle, delta):
-    """
-    Return the classical small-angle camber, rad: the caster and lean effects superposed.
-
-    gamma ~= sin(phi) sin(delta) - sin(theta) cos(theta) (1 - cos(delta)); angles in rad.
-    """
-    return (np.sin(caster_angle) * np.sin(delta)
-            - np.sin(lean_angle) * np.cos(lean_angle) * (1.0 - np.cos(delta)))
-
-
-def paper_contact_drift_eq21(caster_angle, lean_angle, delta):
-    """Return |beta| = acos(eq. 21), rad; NaN where the printed cosine exceeds 1 in size."""
-    cosine = paper_cos_contact_drift_eq21(caster_angle, lean_angle, delta)
-    with np.errstate(invalid='ignore'):
-        return np.where(np.abs(cosine) <= 1.0, np.arccos(np.clip(cosine, -1.0, 1.0)), np.nan)
 
 
 def describe(geometry):

@@ -20,16 +20,15 @@ the node's defaults. Angles on this command line are in degrees and lengths in m
 in SI units (rad, m) with one row per steering angle.
 """
 
-from contextlib import contextmanager
 import importlib
 import math
 import os
 import sys
-import tempfile
 
 import numpy as np
 
 from .cli import ArgumentParser
+from .files import write_atomically
 from .kinematics import solve
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
@@ -147,41 +146,6 @@ def table_text(state, deltas):
     lines.extend(''.join(f'{value + 0.0:{width}.3f}' for value in row.round(3))
                  for row in columns)
     return '\n'.join(lines) + '\n'
-
-
-@contextmanager
-def atomic_output(path):
-    """
-    Yield a binary stream that replaces path with what was written, only if the block succeeds.
-
-    For a regular file (or a new one) the data goes to a temporary sibling, renamed over the file
-    at the end; a symbolic link is followed, and the new file gets the permissions the umask
-    gives. A path that is not a regular file (/dev/stdout, a pipe) is written directly.
-    Raises OSError.
-    """
-    if os.path.exists(path) and not os.path.isfile(path):
-        with open(path, 'wb') as stream:
-            yield stream
-        return
-    target = os.path.realpath(path)
-    descriptor, temporary = tempfile.mkstemp(
-        dir=os.path.dirname(target), prefix='.' + os.path.basename(target) + '.', suffix='.tmp')
-    try:
-        with os.fdopen(descriptor, 'wb') as stream:
-            yield stream
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)
-        os.replace(temporary, target)
-    except BaseException:
-        os.unlink(temporary)
-        raise
-
-
-def write_atomically(path, text):
-    """Write text (UTF-8) to path through atomic_output; raises OSError."""
-    with atomic_output(path) as stream:
-        stream.write(text.encode('utf-8'))
 
 
 def _figures_module():

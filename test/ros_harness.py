@@ -48,7 +48,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
-from steer_tyre_kinematics.demo import find_executable
+from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import NODE_NAME
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
