@@ -36,6 +36,10 @@ Sign conventions:
   right-handed rotation of the wheel plane about x: the top of the wheel leans towards -y.
 * contact drift beta (rad): signed angle in the wheel plane from the original contact point T0 to
   the contact point T, positive where T lies towards +x_w.
+* jacking height h (m): h = -R_w - z_T, how far frame C (the body at this wheel) must rise for the
+  steered wheel's lowest point to stay on the ground; positive: the body rises. h(0) = 0.
+* kingpin moment M (N m): moment about the kingpin axis of the ground's force and couple on the
+  tyre at T, right-handed about u: positive turns the wheel towards positive delta (left).
 
 All functions take delta as a Python float or as a numpy array of any shape; fields of the result
 have the shape of delta followed by their own. A float gives floats and costs no numpy call per
@@ -130,10 +134,12 @@ class WheelState(NamedTuple):
     """beta, rad: angle in the wheel plane from T0 to T, positive towards +x_w."""
     original_contact_point: np.ndarray
     """(..., 3): T0, the rim point (0, 0, -R_w) of W (eqs. 16-17)."""
+    jacking_height: object
+    """h, m: -R_w - z_T, the rise of frame C that keeps T on the ground; positive: body rises."""
 
 
 # The shape of each WheelState field after delta's own, in field order.
-_FIELD_SHAPES = ((3,), (3, 3), (4,), (), (3,), (), (3,))
+_FIELD_SHAPES = ((3,), (3, 3), (4,), (), (3,), (), (3,), ())
 
 
 def kingpin_axis(caster_angle, lean_angle):
@@ -247,7 +253,8 @@ def solve_float(geometry, delta):
     q_xyz = math.copysign(s, sc)    # sign(c) s: the quaternion's sign makes w >= 0
     return WheelState((w_x, w_y, w_z), ((r11, r12, r13), (r21, r22, r23), (r31, r32, r33)),
                       (u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c)),
-                      math.atan2(r32, n), contact, math.atan2(-r31, r33), original)
+                      math.atan2(r32, n), contact, math.atan2(-r31, r33), original,
+                      -geometry.wheel_radius - contact[2])
 
 
 def _check_out(out, shape):
@@ -295,14 +302,15 @@ def _solve_array(geometry, delta, out=None):
         return out
     state = WheelState(*(field.reshape(delta.shape + field.shape[1:]) for field in state))
     if delta.ndim == 0:
-        return state._replace(camber=state.camber[()], contact_drift=state.contact_drift[()])
+        return state._replace(camber=state.camber[()], contact_drift=state.contact_drift[()],
+                              jacking_height=state.jacking_height[()])
     return state
 
 
 def _solve_chunk(terms, radius, delta, rows, out):
     """Solve delta, rad, into out (slices of the fields); rows: (18, len(delta)) scratch."""
     ss, sc, _, a_ss, a_sc, a, b_ss, b_sc, b, q_xyz, q_w, neg_r31, r32, r33, s, c, n, tmp = rows
-    wheel_center, rotation, quaternion, camber, contact, drift, original = out
+    wheel_center, rotation, quaternion, camber, contact, drift, original, jacking = out
     np.multiply(delta, 0.5, out=tmp)
     np.sin(tmp, out=s)
     np.cos(tmp, out=c)
@@ -347,8 +355,70 @@ def _solve_chunk(terms, radius, delta, rows, out):
     np.matmul(rows[9:11].T, terms.quaternion, out=quaternion)
     if unusual:
         contact[np.isinf(n)] = original[np.isinf(n)]
+    np.subtract(-radius, contact[:, 2], out=jacking)
+    if unusual:
         for field in out:
             field[~np.isfinite(delta)] = np.nan
+
+
+def kingpin_moment(geometry, delta, force, torque=None):
+    """
+    Return the moment M, N m, about the kingpin axis of the ground's wrench on the tyre at T.
+
+    M = u . ((T - P) x F + tau): force F (N) and couple tau (N m) in C, exerted by the ground on
+    the tyre at the contact point T of the wheel steered by delta (rad). Positive M is
+    right-handed about u, i.e. it turns the wheel towards positive delta (steering left).
+    delta: a float or an array; force and torque (None: no couple): 3-sequences or arrays of
+    shape (..., 3), broadcast against delta. A float delta with 3-sequences gives a float and
+    calls no numpy per operation.
+
+    For a vertical force F = (0, 0, F_z), M = -F_z dh/d_delta, h the jacking height
+    (WheelState.jacking_height): by virtual work the load turns the wheel towards lower h, since
+    dz_T/d_delta is the z velocity of the rim point at T about the axis, u x (T - P).
+    """
+    if isinstance(delta, (int, float)) and not any(
+            isinstance(vector, np.ndarray) for vector in (force, torque)):
+        return kingpin_moment_at(geometry, solve_float(geometry, delta).contact_point, force,
+                                 torque)
+    return kingpin_moment_at(geometry, solve(geometry, np.asarray(delta, dtype=float))
+                             .contact_point, force, torque)
+
+
+def kingpin_moment_at(geometry, point, force, torque=None):
+    """
+    Return the moment, N m, about the kingpin axis of force F (N) at point and couple tau (N m).
+
+    M = u . ((point - P) x F + tau), every vector in C, m or N or N m; positive right-handed
+    about u (towards positive delta). point is T (WheelState.contact_point) for the exact
+    moment, or T0 (original_contact_point) for the usual fixed-contact-point assumption.
+    Float 3-sequences give a float without numpy; arrays (..., 3) broadcast.
+    """
+    (u1, u2, u3), (p1, p2, p3) = geometry.kingpin_axis, geometry.ground_point
+    if not any(isinstance(vector, np.ndarray) for vector in (point, force, torque)):
+        r1, r2, r3 = point[0] - p1, point[1] - p2, point[2] - p3
+        f1, f2, f3 = force
+        moment = (u1 * (r2 * f3 - r3 * f2) + u2 * (r3 * f1 - r1 * f3)
+                  + u3 * (r1 * f2 - r2 * f1))
+        if torque is not None:
+            moment += u1 * torque[0] + u2 * torque[1] + u3 * torque[2]
+        return moment
+    axis = np.array(geometry.kingpin_axis)
+    lever = np.asarray(point, dtype=float) - np.array(geometry.ground_point)
+    wrench = np.cross(lever, np.asarray(force, dtype=float))
+    if torque is not None:
+        wrench = wrench + np.asarray(torque, dtype=float)
+    return wrench @ axis
+
+
+def small_angle_camber(caster_angle, lean_angle, delta):
+    """
+    Return the classical small-angle camber, rad: the caster and lean effects superposed.
+
+    gamma ~= sin(phi) sin(delta) - sin(theta) cos(theta) (1 - cos(delta)); angles in rad. Not
+    the paper's; kept to show how far the usual approximation is from eq. (15).
+    """
+    return (np.sin(caster_angle) * np.sin(delta)
+            - np.sin(lean_angle) * np.cos(lean_angle) * (1.0 - np.cos(delta)))
 
 
 def contact_drift(caster_angle, lean_angle, delta):
@@ -412,3 +482,10 @@ def paper_cos_contact_drift_eq21(caster_angle, lean_angle, delta):
     camber = paper_camber_eq15(caster_angle, lean_angle, delta)
     u3 = kingpin_axis(caster_angle, lean_angle)[2]
     return np.cos(delta) / np.cos(camber) + u3 * u3 * (1.0 - np.cos(delta))
+
+
+def paper_contact_drift_eq21(caster_angle, lean_angle, delta):
+    """Return |beta| = acos(eq. 21), rad; NaN where the printed cosine exceeds 1 in size."""
+    cosine = paper_cos_contact_drift_eq21(caster_angle, lean_angle, delta)
+    with np.errstate(invalid='ignore'):
+        return np.where(np.abs(cosine) <= 1.0, np.arccos(np.clip(cosine, -1.0, 1.0)), np.nan)

@@ -251,7 +251,8 @@ FLAT_DISC_GEOMETRIES = [KingpinGeometry(math.radians(phi), math.radians(theta), 
                         for phi, theta in ((0.0, 45.0), (-5.0, 45.0), (20.0, -45.0))]
 CHUNK = kinematics._CHUNK
 FIELD_SHAPES = {'wheel_center': (3,), 'rotation': (3, 3), 'quaternion': (4,), 'camber': (),
-                'contact_point': (3,), 'contact_drift': (), 'original_contact_point': (3,)}
+                'contact_point': (3,), 'contact_drift': (), 'original_contact_point': (3,),
+                'jacking_height': ()}
 
 
 def flattest_angles(geometry):
