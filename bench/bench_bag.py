@@ -25,16 +25,16 @@ console script pays them; they take about 0.2 s in either):
 - floor: this script with --floor, which does with rosbags' public API only the I/O the tool
   must do. It opens the input with rosbags' Reader and iterates Reader.messages() over the
   steering connection (raw CDR bytes, not deserialised); for each message it calls rosbags'
-  Writer.write four times at the input's bag time, on the tool's four output topics (the same
-  names, types and offered QoS, taken from steer_tyre_kinematics.bag), with content serialised
-  once before the loop: a PoseStamped and a PointStamped with a zero stamp and the default
-  frame_id, and two Float64 0.0, so messages of the tool's sizes. There are no kinematics and
+  Writer.write once per output of interface.OUTPUTS at the input's bag time, on the tool's
+  output topics (the same names, types and offered QoS, taken from steer_tyre_kinematics.bag),
+  with content serialised once before the loop: stamped messages with a zero stamp and the
+  default frame_id, Float64 0.0, so messages of the tool's sizes. There are no kinematics and
   no per-message (de)serialisation.
 
 After each run the output's topics, types, QoS and message counts are checked to be those of
 every other run. Figures are medians over the repetitions; ratio is tool time over floor time.
-The tool writes through bulk storage writers (bag.BulkWriter), so it can beat the floor, which
-writes a message per call as rosbags' public API does.
+The tool writes through bulk storage writers (bag.storage.BulkWriter), so it can beat the floor,
+which writes a message per call as rosbags' public API does.
 
 Usage: python bench/bench_bag.py [--messages N] [--repeats N]
 """
@@ -53,11 +53,11 @@ import time
 
 from rosbags.rosbag2 import Reader
 from rosbags.rosbag2 import Writer
-from steer_tyre_kinematics.bag import CDR_LE_HEADER
-from steer_tyre_kinematics.bag import OUTPUT_QOS
-from steer_tyre_kinematics.bag import output_topics
-from steer_tyre_kinematics.bag import STORAGES
-from steer_tyre_kinematics.bag import TYPESTORE
+from steer_tyre_kinematics.bag.cdr import CDR_LE_HEADER
+from steer_tyre_kinematics.bag.cdr import TYPESTORE
+from steer_tyre_kinematics.bag.conversion import OUTPUT_QOS
+from steer_tyre_kinematics.bag.conversion import output_topics
+from steer_tyre_kinematics.bag.storage import STORAGES
 from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.parameters import DEFAULTS
 
@@ -98,22 +98,19 @@ def fixed_outputs():
 
 
 def floor(input_bag, output_bag, storage):
-    """Read input_bag and write its four fixed outputs per message (see the module docstring)."""
+    """Read input_bag and write its fixed outputs per message (see the module docstring)."""
     outputs = fixed_outputs()
     with Reader(input_bag) as reader, \
             Writer(output_bag, version=9, storage_plugin=STORAGES[storage]) as writer:
         connections = [c for c in reader.connections if c.topic == STEERING_TOPIC]
-        (pose, pose_cdr), (camber, camber_cdr), (drift, drift_cdr), (point, point_cdr) = [
-            (writer.add_connection(topic, msgtype, typestore=TYPESTORE,
-                                   offered_qos_profiles=[OUTPUT_QOS]), data)
-            for topic, (msgtype, data) in outputs.items()]
-        # Unrolled and bound once: the loop's own cost stays small beside rosbags' write.
+        written = [(writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+                                          offered_qos_profiles=[OUTPUT_QOS]), data)
+                   for topic, (msgtype, data) in outputs.items()]
+        # Bound once: the loop's own cost stays small beside rosbags' write.
         write = writer.write
         for _, timestamp, _ in reader.messages(connections=connections):
-            write(pose, timestamp, pose_cdr)
-            write(camber, timestamp, camber_cdr)
-            write(drift, timestamp, drift_cdr)
-            write(point, timestamp, point_cdr)
+            for connection, data in written:
+                write(connection, timestamp, data)
 
 
 def timed_run(command, output_bag):

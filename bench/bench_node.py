@@ -19,9 +19,9 @@ Every trial runs three processes besides this one: the subject (steer_tyre_node,
 floor bench/relay_node.py) in a namespace of its own, a receiver (bench/output_receiver.py) and
 a sender (bench/steering_sender.py). The sender publishes JointState inputs stamped with their
 send time at a fixed rate for a fixed time, then waits until the subject has acknowledged them
-all. Per input, latency is the arrival of the later of its two stamped outputs (wheel_pose,
-contact_point) minus its stamp; an input is lost unless all four outputs arrive (camber and
-contact_drift are counted). The subject's CPU time is summed over its threads
+all. Per input, latency is the arrival of the last of its stamped outputs (wheel_pose,
+contact_point) minus its stamp; an input is lost unless every output arrives (the Float64 ones
+are counted). The subject's CPU time is summed over its threads
 (/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the acknowledgement.
 
 For each executor, subject and rate the figures are the median over the repetitions (losses are
@@ -58,10 +58,6 @@ import rclpy  # noqa: E402
 from relay_node import RelayNode  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from steer_tyre_kinematics.files import find_executable  # noqa: E402
-from steer_tyre_kinematics.interface import CAMBER_TOPIC  # noqa: E402
-from steer_tyre_kinematics.interface import CONTACT_DRIFT_TOPIC  # noqa: E402
-from steer_tyre_kinematics.interface import CONTACT_POINT_TOPIC  # noqa: E402
-from steer_tyre_kinematics.interface import WHEEL_POSE_TOPIC  # noqa: E402
 from steer_tyre_kinematics.node import SteerTyreNode  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 
@@ -148,14 +144,14 @@ def run_trial(subject, rate, duration):
             receiver.send_signal(signal.SIGINT)
             receiver.wait(timeout=20)
         record = json.loads(record_path.read_text())
-    pose = dict(record['arrivals'][WHEEL_POSE_TOPIC])
-    point = dict(record['arrivals'][CONTACT_POINT_TOPIC])
-    stamps = pose.keys() & point.keys()
-    latencies_us = np.array([max(pose[stamp], point[stamp]) - stamp for stamp in stamps]) / 1e3
+    # Latency: the last of the stamped outputs of an input to arrive, minus its send stamp.
+    arrivals = [dict(pairs) for pairs in record['arrivals'].values()]
+    stamps = set.intersection(*(set(by_stamp) for by_stamp in arrivals))
+    latencies_us = np.array([max(by_stamp[stamp] for by_stamp in arrivals) - stamp
+                             for stamp in stamps]) / 1e3
     # Lost inputs in one run leave one long gap between the send stamps of delivered ones.
     gaps_ms = np.diff(np.sort(np.fromiter(stamps, dtype=np.int64, count=len(stamps)))) / 1e6
-    delivered = min(len(stamps), record['counts'][CAMBER_TOPIC],
-                    record['counts'][CONTACT_DRIFT_TOPIC])
+    delivered = min([len(stamps), *record['counts'].values()])
     return {
         'rate_hz': rate,
         'sent': sent['sent'],

@@ -15,10 +15,10 @@
 """
 Benchmark receiver: the arrival time of every output of the node (or of its relay floor).
 
-Subscribes raw (no deserialisation) to the four output topics under NAMESPACE with a deep
-reliable queue, so that it is not the bottleneck, on rclpy's EventsExecutor. Prints 'ready' once
-every topic has a publisher; on SIGINT writes a JSON file: for wheel_pose and contact_point the
-header stamps and wall-clock arrival times (ns), for camber and contact_drift the counts.
+Subscribes raw (no deserialisation) to the output topics of interface.OUTPUTS under NAMESPACE
+with a deep reliable queue, so that it is not the bottleneck, on rclpy's EventsExecutor. Prints
+'ready' once every topic has a publisher; on SIGINT writes a JSON file: for the stamped outputs
+the header stamps and wall-clock arrival times (ns), for the others (Float64) the counts.
 
 Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON
 """
@@ -28,19 +28,14 @@ import struct
 import sys
 import time
 
-from geometry_msgs.msg import PointStamped
-from geometry_msgs.msg import PoseStamped
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
-from std_msgs.msg import Float64
-from steer_tyre_kinematics.interface import CAMBER_TOPIC
-from steer_tyre_kinematics.interface import CONTACT_DRIFT_TOPIC
-from steer_tyre_kinematics.interface import CONTACT_POINT_TOPIC
-from steer_tyre_kinematics.interface import WHEEL_POSE_TOPIC
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.messages import message_class
 
 QUEUE_DEPTH = 10000
 # CDR: a 4-byte encapsulation header, then header.stamp as int32 sec, uint32 nanosec.
@@ -53,16 +48,15 @@ class OutputReceiver(Node):
     def __init__(self, namespace):
         super().__init__('output_receiver', namespace=namespace)
         qos = QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
-        self.arrivals = {WHEEL_POSE_TOPIC: [], CONTACT_POINT_TOPIC: []}
-        self.counts = {CAMBER_TOPIC: 0, CONTACT_DRIFT_TOPIC: 0}
+        stamped = {output.topic: hasattr(message_class(output), 'header') for output in OUTPUTS}
+        self.arrivals = {topic: [] for topic, has_header in stamped.items() if has_header}
+        self.counts = {topic: 0 for topic, has_header in stamped.items() if not has_header}
         self.subscriptions_by_topic = {
-            topic: self.create_subscription(
-                message_type, topic, self._stamped_callback(topic) if topic in self.arrivals
-                else self._counting_callback(topic), qos, raw=True)
-            for topic, message_type in ((WHEEL_POSE_TOPIC, PoseStamped),
-                                        (CAMBER_TOPIC, Float64),
-                                        (CONTACT_DRIFT_TOPIC, Float64),
-                                        (CONTACT_POINT_TOPIC, PointStamped))}
+            output.topic: self.create_subscription(
+                message_class(output), output.topic,
+                self._stamped_callback(output.topic) if output.topic in self.arrivals
+                else self._counting_callback(output.topic), qos, raw=True)
+            for output in OUTPUTS}
 
     def _stamped_callback(self, topic):
         append = self.arrivals[topic].append

@@ -16,7 +16,7 @@
 The floor of steer_tyre_node: its subscription and its publishers, no kinematics.
 
 For every sensor_msgs/msg/JointState on joint_states (the node's input QoS) the relay publishes
-the node's four output types, in the node's order, on its output topics with its output QoS:
+the node's output types, in the node's order (interface.OUTPUTS), with its output QoS:
 fixed content, except the header stamps, copied from the input as the node copies them, so that
 the same harness can time it. It spins on the executor named by its read-only parameter
 ``executor`` through the node's own spin(); it does not look up a joint or solve anything.
@@ -26,12 +26,11 @@ Usage: python bench/relay_node.py --ros-args -r __ns:=/relay -p executor:=events
 
 import sys
 
-from geometry_msgs.msg import PointStamped
-from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.messages import message_class
 from steer_tyre_kinematics.node import create_output_publishers
 from steer_tyre_kinematics.node import input_qos
 from steer_tyre_kinematics.node import main
@@ -51,26 +50,20 @@ class RelayNode(Node):
             self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec)).value)
         if reason:
             raise ParameterError(reason)
-        self._wheel_pose = PoseStamped()
-        self._wheel_pose.header.frame_id = DEFAULTS['frame_id']
-        self._wheel_pose.pose.orientation.w = 1.0
-        self._camber = Float64()
-        self._contact_drift = Float64()
-        self._contact_point = PointStamped()
-        self._contact_point.header.frame_id = DEFAULTS['frame_id']
-        self._contact_point.point.z = -DEFAULTS['wheel_radius']
-        (self._wheel_pose_publisher, self._camber_publisher, self._contact_drift_publisher,
-         self._contact_point_publisher) = create_output_publishers(self)
+        self._outputs = [(publisher, message_class(output)()) for output, publisher in
+                         zip(OUTPUTS, create_output_publishers(self), strict=True)]
+        self._headers = [message.header for _, message in self._outputs
+                         if hasattr(message, 'header')]
+        for header in self._headers:
+            header.frame_id = DEFAULTS['frame_id']
         self.create_subscription(JointState, JOINT_STATES_TOPIC, self._on_joint_state,
                                  input_qos(DEFAULTS['input_qos']))
 
     def _on_joint_state(self, message):
-        self._wheel_pose.header.stamp = message.header.stamp
-        self._contact_point.header.stamp = message.header.stamp
-        self._wheel_pose_publisher.publish(self._wheel_pose)
-        self._camber_publisher.publish(self._camber)
-        self._contact_drift_publisher.publish(self._contact_drift)
-        self._contact_point_publisher.publish(self._contact_point)
+        for header in self._headers:
+            header.stamp = message.header.stamp
+        for publisher, output in self._outputs:
+            publisher.publish(output)
 
 
 if __name__ == '__main__':

@@ -23,7 +23,7 @@ repetitions; the floors are measured in the same run, interleaved with what they
 * node: steer_tyre_node against a relay node with its interface and no kinematics, per
   executor, over DDS with sender, node and receiver in processes of their own (bench_node.py);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
-  four output topics with rosbags and no kinematics (bench_bag.py).
+  output topics with rosbags and no kinematics (bench_bag.py).
 
 Usage: python bench/run.py [--output REPORT.json] [--quick]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures.)

@@ -29,8 +29,6 @@ import sys
 import tempfile
 import time
 
-from geometry_msgs.msg import PointStamped
-from geometry_msgs.msg import PoseStamped
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -41,29 +39,25 @@ from std_msgs.msg import Float64
 
 from .cli import ArgumentParser
 from .files import find_executable
-from .interface import CAMBER_TOPIC
-from .interface import CONTACT_DRIFT_TOPIC
 from .interface import NODE_NAME
-from .interface import OUTPUT_TOPICS
+from .interface import OUTPUTS
 from .interface import STEERING_ANGLE_TOPIC
-from .interface import WHEEL_POSE_TOPIC
+from .messages import message_class
+from .messages import MESSAGE_TYPES
 from .parameters import DEFAULTS
+from .sweep import COLUMNS
 from .sweep import steering_angles
 from .sweep import SweepError
 
 PROGRAM = 'steer_tyre_demo'
 NODE_EXECUTABLE = 'steer_tyre_node'
-MESSAGE_CLASSES = {
-    'geometry_msgs/msg/PoseStamped': PoseStamped,
-    'geometry_msgs/msg/PointStamped': PointStamped,
-    'std_msgs/msg/Float64': Float64,
-}
-COLUMNS = ('delta [deg]', 'camber gamma [deg]', 'contact drift beta [deg]',
-           'wheel centre x [mm]', 'y [mm]', 'z [mm]')
+# The sweep's readable columns: delta, then those of interface.OUTPUTS with a title.
+SHOWN = [bool(column.title) for column in COLUMNS]
 # Until the node answers, probe it every PROBE_INTERVAL_S; then drop answers for PROBE_SETTLE_S.
 PROBE_INTERVAL_S = 0.25
 PROBE_SETTLE_S = 0.2
-COLUMN_WIDTHS = tuple(max(len(column), 9) for column in COLUMNS)
+COLUMN_WIDTHS = tuple(max(len(column.title), 9) for column, shown in zip(COLUMNS, SHOWN)
+                      if shown)
 
 
 class DemoError(Exception):
@@ -71,7 +65,7 @@ class DemoError(Exception):
 
 
 class SweepClient:
-    """Publishes steering angles to the node and gathers its four outputs, in its own context."""
+    """Publishes steering angles to the node and gathers its outputs, in its own context."""
 
     def __init__(self, namespace):
         self.context = Context()
@@ -82,11 +76,11 @@ class SweepClient:
         self.executor.add_node(self.node)
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.publisher = self.node.create_publisher(Float64, STEERING_ANGLE_TOPIC, qos)
-        self.received = {topic: [] for topic in OUTPUT_TOPICS}
+        self.received = {output.topic: [] for output in OUTPUTS}
         self.subscriptions = [
             self.node.create_subscription(
-                MESSAGE_CLASSES[OUTPUT_TOPICS[topic]], topic, messages.append, qos)
-            for topic, messages in self.received.items()]
+                message_class(output), output.topic, self.received[output.topic].append, qos)
+            for output in OUTPUTS]
 
     def close(self):
         """Destroy the client node and shut its context down."""
@@ -106,7 +100,7 @@ class SweepClient:
         return True
 
     def answered(self):
-        """Return whether each of the four outputs has a message waiting."""
+        """Return whether each output has a message waiting."""
         return all(self.received.values())
 
     def connect(self, timeout, node_process):
@@ -140,11 +134,11 @@ class SweepClient:
 
 
 def format_row(delta, answer):
-    """Return one table row: angles in deg, the wheel centre in mm."""
-    centre = answer[WHEEL_POSE_TOPIC].pose.position
-    values = (math.degrees(delta), math.degrees(answer[CAMBER_TOPIC].data),
-              math.degrees(answer[CONTACT_DRIFT_TOPIC].data),
-              1e3 * centre.x, 1e3 * centre.y, 1e3 * centre.z)
+    """Return one table row: the shown COLUMNS of delta and the answer, in their units."""
+    numbers = [delta] + [number for output in OUTPUTS for number in
+                         MESSAGE_TYPES[output.msgtype].read(answer[output.topic])]
+    values = [column.scale * number
+              for column, shown, number in zip(COLUMNS, SHOWN, numbers, strict=True) if shown]
     return '  '.join(f'{round(value, 3) + 0.0:>{width}.3f}'
                      for width, value in zip(COLUMN_WIDTHS, values))
 
@@ -180,7 +174,8 @@ def run_sweep(arguments, namespace, node_process):
               f's_a = {DEFAULTS["kingpin_offset_x"]:g} m, '
               f's_b = {DEFAULTS["kingpin_offset_y"]:g} m, '
               f'R_w = {DEFAULTS["wheel_radius"]:g} m; frame {DEFAULTS["frame_id"]}')
-        print('  '.join(f'{column:>{width}}' for column, width in zip(COLUMNS, COLUMN_WIDTHS)))
+        titles = [column.title for column, shown in zip(COLUMNS, SHOWN) if shown]
+        print('  '.join(f'{title:>{width}}' for title, width in zip(titles, COLUMN_WIDTHS)))
         for delta in arguments.deltas.tolist():
             answer = client.ask(delta, arguments.timeout, node_process)
             print(format_row(delta, answer), flush=True)

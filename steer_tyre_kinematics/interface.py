@@ -12,7 +12,21 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The node's ROS interface: topic names, message types and QoS depth, shared by the tools."""
+"""
+The node's ROS interface: names, message types, QoS depth and the table of its outputs.
+
+OUTPUTS is the one declaration of what the node publishes: per output its topic, message type,
+unit, meaning, the quantities that fill it and its columns in the sweep's CSV and tables. The
+node's publishers, the bag tool's topics and encoders, the sweep, the demo, the tests, the
+benchmark and the README's topic table all come from it. No rclpy: the tools import it too.
+"""
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .kinematics import WheelState
 
 NODE_NAME = 'steer_tyre_kinematics'
 
@@ -21,20 +35,89 @@ STEERING_ANGLE_TYPE = 'std_msgs/msg/Float64'
 JOINT_STATES_TOPIC = 'joint_states'
 JOINT_STATES_TYPE = 'sensor_msgs/msg/JointState'
 
-WHEEL_POSE_TOPIC = 'wheel_pose'
-CAMBER_TOPIC = 'camber'
-CONTACT_DRIFT_TOPIC = 'contact_drift'
-CONTACT_POINT_TOPIC = 'contact_point'
+FLOAT64 = 'std_msgs/msg/Float64'
+POINT_STAMPED = 'geometry_msgs/msg/PointStamped'
+POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 
-# Output topic -> message type, in the order the node publishes them.
-OUTPUT_TOPICS = {
-    WHEEL_POSE_TOPIC: 'geometry_msgs/msg/PoseStamped',
-    CAMBER_TOPIC: 'std_msgs/msg/Float64',
-    CONTACT_DRIFT_TOPIC: 'std_msgs/msg/Float64',
-    CONTACT_POINT_TOPIC: 'geometry_msgs/msg/PointStamped',
-}
+# What fills the outputs: the fields of kinematics.WheelState.
+QUANTITIES = WheelState._fields
 
 # Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth. 100 messages hold
 # 100 ms at 1 kHz: with 10, stalls of the shared machine lost inputs at 500 Hz (bench/run.py).
 OUTPUT_QOS_DEPTH = 100
 INPUT_QOS_DEPTH = 100
+
+DEGREES = 180.0 / math.pi
+MILLIMETRES = 1e3
+
+
+class Column(NamedTuple):
+    """One number of an output in the sweep's CSV (SI unit) and readable tables."""
+
+    csv: str
+    """CSV header, named with its SI unit: 'camber_rad'."""
+    title: str = ''
+    """Header in the readable tables of steer_tyre_sweep and steer_tyre_demo; '' = not shown."""
+    scale: float = 1.0
+    """Factor from the SI value to the readable table's unit."""
+
+
+class Output(NamedTuple):
+    """One output topic of the node, published once for every valid steering input."""
+
+    topic: str
+    """Relative topic name."""
+    msgtype: str
+    """ROS 2 message type, 'std_msgs/msg/Float64'."""
+    quantities: tuple
+    """Names in QUANTITIES that fill the message, in its field order."""
+    unit: str
+    """Unit of the content, as the README shows it."""
+    meaning: str
+    """What the content is, with its paper symbol and sign, as the README shows it."""
+    columns: tuple
+    """One Column per number of the content, in message order."""
+
+
+OUTPUTS = (
+    Output('camber', FLOAT64, ('camber',), 'rad',
+           'camber γ, positive when the top of the wheel leans towards −y',
+           (Column('camber_rad', 'camber[deg]', DEGREES),)),
+    Output('contact_drift', FLOAT64, ('contact_drift',), 'rad',
+           'contact drift β along the rim from T0 to T, positive towards +x_w',
+           (Column('contact_drift_rad', 'drift[deg]', DEGREES),)),
+    Output('wheel_pose', POSE_STAMPED, ('wheel_center', 'quaternion'), 'm, quaternion',
+           'wheel centre W and orientation of W in C (x, y, z, w), w ≥ 0',
+           (Column('wheel_x_m', 'wheel_x[mm]', MILLIMETRES),
+            Column('wheel_y_m', 'wheel_y[mm]', MILLIMETRES),
+            Column('wheel_z_m', 'wheel_z[mm]', MILLIMETRES),
+            Column('qx'), Column('qy'), Column('qz'), Column('qw'))),
+    Output('contact_point', POINT_STAMPED, ('contact_point',), 'm',
+           'contact point T, the lowest point of the rim, in C',
+           (Column('contact_x_m', 'contact_x[mm]', MILLIMETRES),
+            Column('contact_y_m', 'contact_y[mm]', MILLIMETRES),
+            Column('contact_z_m', 'contact_z[mm]', MILLIMETRES))),
+)
+
+# Output topic -> message type, in table order.
+OUTPUT_TOPICS = {output.topic: output.msgtype for output in OUTPUTS}
+
+
+def quantity_values(geometry, state):
+    """Return the tuple over QUANTITIES of a kinematics.WheelState of geometry."""
+    return tuple(state)
+
+
+def quantity_indices(output):
+    """Return the positions in QUANTITIES of the quantities that fill an Output."""
+    return tuple(QUANTITIES.index(name) for name in output.quantities)
+
+
+def output_numbers(output, values, shape=()):
+    """
+    Return the numbers of an Output, shape + (len(output.columns),), in its columns' order.
+
+    values: a tuple over QUANTITIES (quantity_values) of steering angles of this shape.
+    """
+    return np.concatenate([np.reshape(values[QUANTITIES.index(name)], shape + (-1,))
+                           for name in output.quantities], axis=-1)

@@ -20,9 +20,8 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
 * ``steering_angle`` (std_msgs/msg/Float64, delta in rad) when ``steering_joint`` is empty,
 * else ``joint_states`` (sensor_msgs/msg/JointState): the position of joint ``steering_joint``.
 
-Outputs, one of each for every valid input, in frame C (header frame_id = ``frame_id``):
-``wheel_pose`` (PoseStamped: wheel centre, m, and orientation of W), ``camber`` (Float64, gamma,
-rad), ``contact_drift`` (Float64, beta, rad), ``contact_point`` (PointStamped: T, m).
+Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
+(header frame_id = ``frame_id``), filled as messages.MESSAGE_TYPES says.
 
 The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
 ``single_threaded``: on this rclpy it costs about 40 % less CPU per input (bench/run.py).
@@ -31,8 +30,6 @@ The node spins on rclpy's EventsExecutor unless its read-only parameter ``execut
 import math
 import sys
 
-from geometry_msgs.msg import PointStamped
-from geometry_msgs.msg import PoseStamped
 from rcl_interfaces.msg import FloatingPointRange
 from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
@@ -49,16 +46,16 @@ from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from .interface import CAMBER_TOPIC
-from .interface import CONTACT_DRIFT_TOPIC
-from .interface import CONTACT_POINT_TOPIC
 from .interface import INPUT_QOS_DEPTH
 from .interface import JOINT_STATES_TOPIC
 from .interface import NODE_NAME
 from .interface import OUTPUT_QOS_DEPTH
+from .interface import OUTPUTS
+from .interface import quantity_indices
 from .interface import STEERING_ANGLE_TOPIC
-from .interface import WHEEL_POSE_TOPIC
 from .kinematics import solve_float
+from .messages import message_class
+from .messages import MESSAGE_TYPES
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
 from .parameters import ParameterError
@@ -79,11 +76,9 @@ OUTPUT_QOS = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RE
 
 
 def create_output_publishers(node):
-    """Return node's four output publishers, in the order of interface.OUTPUT_TOPICS."""
-    return (node.create_publisher(PoseStamped, WHEEL_POSE_TOPIC, OUTPUT_QOS),
-            node.create_publisher(Float64, CAMBER_TOPIC, OUTPUT_QOS),
-            node.create_publisher(Float64, CONTACT_DRIFT_TOPIC, OUTPUT_QOS),
-            node.create_publisher(PointStamped, CONTACT_POINT_TOPIC, OUTPUT_QOS))
+    """Return node's output publishers, one per entry of interface.OUTPUTS, in its order."""
+    return tuple(node.create_publisher(message_class(output), output.topic, OUTPUT_QOS)
+                 for output in OUTPUTS)
 
 
 def input_qos(reliability):
@@ -114,12 +109,11 @@ class SteerTyreNode(Node):
         for spec in PARAMETERS:
             self._declare(spec)
 
-        self._wheel_pose = PoseStamped()
-        self._camber = Float64()
-        self._contact_drift = Float64()
-        self._contact_point = PointStamped()
-        (self._wheel_pose_publisher, self._camber_publisher, self._contact_drift_publisher,
-         self._contact_point_publisher) = create_output_publishers(self)
+        # Per output: its publisher, its preallocated message, how to fill it and from what.
+        self._outputs = tuple(
+            (publisher, message_class(output)(), MESSAGE_TYPES[output.msgtype].fill,
+             quantity_indices(output))
+            for output, publisher in zip(OUTPUTS, create_output_publishers(self), strict=True))
         self._subscribe_input()
 
     def _declare(self, spec):
@@ -212,25 +206,12 @@ class SteerTyreNode(Node):
         self._publish(delta, stamp)
 
     def _publish(self, delta, stamp):
-        """Solve for delta (rad) and publish the four outputs with this header stamp."""
-        state = solve_float(self._geometry, delta)
+        """Solve for delta (rad) and publish every output with this header stamp."""
+        values = solve_float(self._geometry, delta)
         frame_id = self._values['frame_id']
-
-        pose = self._wheel_pose
-        pose.header.stamp, pose.header.frame_id = stamp, frame_id
-        position, orientation = pose.pose.position, pose.pose.orientation
-        position.x, position.y, position.z = state.wheel_center
-        orientation.x, orientation.y, orientation.z, orientation.w = state.quaternion
-        self._camber.data = state.camber
-        self._contact_drift.data = state.contact_drift
-        point = self._contact_point
-        point.header.stamp, point.header.frame_id = stamp, frame_id
-        point.point.x, point.point.y, point.point.z = state.contact_point
-
-        self._wheel_pose_publisher.publish(pose)
-        self._camber_publisher.publish(self._camber)
-        self._contact_drift_publisher.publish(self._contact_drift)
-        self._contact_point_publisher.publish(point)
+        for publisher, message, fill, indices in self._outputs:
+            fill(message, stamp, frame_id, values, indices)
+            publisher.publish(message)
 
 
 def spin(node, executor_name):

@@ -29,6 +29,11 @@ import numpy as np
 
 from .cli import ArgumentParser
 from .files import write_atomically
+from .interface import Column
+from .interface import DEGREES
+from .interface import output_numbers
+from .interface import OUTPUTS
+from .interface import quantity_values
 from .kinematics import solve
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
@@ -36,8 +41,10 @@ from .parameters import load_parameters_file
 from .parameters import ParameterError
 from .parameters import SPECS
 
-CSV_COLUMNS = ('delta_rad', 'camber_rad', 'contact_drift_rad', 'wheel_x_m', 'wheel_y_m',
-               'wheel_z_m', 'qx', 'qy', 'qz', 'qw', 'contact_x_m', 'contact_y_m', 'contact_z_m')
+# The steering angle, then the columns of interface.OUTPUTS in its order.
+COLUMNS = (Column('delta_rad', 'delta[deg]', DEGREES),) + tuple(
+    column for output in OUTPUTS for column in output.columns)
+CSV_COLUMNS = tuple(column.csv for column in COLUMNS)
 
 # Flag destination -> (parameter name, factor from the flag's unit to the parameter's SI unit).
 GEOMETRY_FLAGS = {
@@ -124,22 +131,25 @@ def geometry_from_arguments(arguments):
     return geometry_from_parameters(values)
 
 
-def csv_text(state, deltas):
+def sweep_numbers(geometry, deltas):
+    """Return the (n, len(COLUMNS)) numbers of a sweep over deltas (rad, (n,)), in SI units."""
+    values = quantity_values(geometry, solve(geometry, deltas))
+    return np.column_stack([deltas] + [output_numbers(output, values, deltas.shape)
+                                       for output in OUTPUTS])
+
+
+def csv_text(numbers):
     """Return the CSV document (header and one row per angle, floats as repr) of a sweep."""
-    columns = np.column_stack((deltas, state.camber, state.contact_drift, state.wheel_center,
-                               state.quaternion, state.contact_point))
     lines = [','.join(CSV_COLUMNS)]
-    lines.extend(','.join(repr(float(value)) for value in row) for row in columns)
+    lines.extend(','.join(repr(value) for value in row) for row in numbers.tolist())
     return '\n'.join(lines) + '\n'
 
 
-def table_text(state, deltas):
-    """Return a readable table of a sweep: angles in deg, positions in mm, all in frame C."""
-    header = ('delta[deg]', 'camber[deg]', 'drift[deg]', 'wheel_x[mm]', 'wheel_y[mm]',
-              'wheel_z[mm]', 'contact_x[mm]', 'contact_y[mm]', 'contact_z[mm]')
-    columns = np.column_stack((np.degrees(deltas), np.degrees(state.camber),
-                               np.degrees(state.contact_drift), 1e3 * state.wheel_center,
-                               1e3 * state.contact_point))
+def table_text(numbers):
+    """Return a readable table of a sweep: the COLUMNS with a title, in their units, frame C."""
+    shown = [index for index, column in enumerate(COLUMNS) if column.title]
+    header = [COLUMNS[index].title for index in shown]
+    columns = numbers[:, shown] * np.array([COLUMNS[index].scale for index in shown])
     width = max(len(title) for title in header) + 1
     lines = [''.join(title.rjust(width) for title in header)]
     # Adding 0.0 turns -0.0 into 0.0, so that the unsteered row reads 0.000, not -0.000.
@@ -180,10 +190,10 @@ def run(arguments):
     geometry = geometry_from_arguments(arguments)
     figures = _figures_module() if arguments.plot_dir else None
     _check_outputs(arguments)
-    state = solve(geometry, deltas)
+    numbers = sweep_numbers(geometry, deltas)
     if arguments.csv:
         try:
-            write_atomically(arguments.csv, csv_text(state, deltas))
+            write_atomically(arguments.csv, csv_text(numbers))
         except OSError as error:
             raise SweepError(f'cannot write --csv {arguments.csv}: '
                              f'{error.strerror or error}') from None
@@ -196,7 +206,7 @@ def run(arguments):
         for path in paths:
             print(f'wrote {path}')
     if not arguments.csv:
-        sys.stdout.write(table_text(state, deltas))
+        sys.stdout.write(table_text(numbers))
 
 
 def main(argv=None):

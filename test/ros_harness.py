@@ -33,8 +33,6 @@ import tempfile
 import time
 from typing import NamedTuple
 
-from geometry_msgs.msg import PointStamped
-from geometry_msgs.msg import PoseStamped
 from rcl_interfaces.srv import DescribeParameters
 from rcl_interfaces.srv import GetParameters
 from rcl_interfaces.srv import SetParameters
@@ -51,8 +49,9 @@ from std_msgs.msg import Float64
 from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import NODE_NAME
-from steer_tyre_kinematics.interface import OUTPUT_TOPICS
+from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
+from steer_tyre_kinematics.messages import message_class
 
 # Generous, for 2 shared cores: a node process takes about 1 s to start when the machine is idle.
 START_TIMEOUT_S = 20.0
@@ -150,20 +149,16 @@ class NodeProcess:
         return False
 
 
-class WheelOutputs(NamedTuple):
-    """The four messages the node publishes for one input."""
-
-    wheel_pose: PoseStamped
-    camber: Float64
-    contact_drift: Float64
-    contact_point: PointStamped
+# The messages the node publishes for one input, a field per entry of interface.OUTPUTS.
+WheelOutputs = NamedTuple('WheelOutputs', [(output.topic, message_class(output))
+                                           for output in OUTPUTS])
 
 
 class RosClient:
     """
     A client node in the test process, in the node's namespace, on its own rclpy Context.
 
-    It publishes steering_angle and joint_states, buffers the four outputs in arrival order
+    It publishes steering_angle and joint_states, buffers the outputs in arrival order
     and calls the node's parameter services. Every wait spins a SingleThreadedExecutor.
     ``node`` is the rclpy Node, for anything else (graph queries, more publishers).
     """
@@ -178,11 +173,11 @@ class RosClient:
         self.angle_publisher = self.node.create_publisher(Float64, STEERING_ANGLE_TOPIC, qos)
         self.joint_state_publisher = self.node.create_publisher(
             JointState, JOINT_STATES_TOPIC, qos)
-        self._received = {topic: [] for topic in OUTPUT_TOPICS}
+        self._received = {output.topic: [] for output in OUTPUTS}
         self._subscriptions = [
-            self.node.create_subscription(WheelOutputs.__annotations__[topic], topic,
-                                          self._received[topic].append, qos)
-            for topic in OUTPUT_TOPICS]
+            self.node.create_subscription(message_class(output), output.topic,
+                                          self._received[output.topic].append, qos)
+            for output in OUTPUTS]
         node_path = '/'.join((namespace.rstrip('/'), NODE_NAME))
         self.node_path = node_path if node_path.startswith('/') else '/' + node_path
         self._set_parameters = self.node.create_client(
@@ -224,7 +219,7 @@ class RosClient:
         """
         Wait until the node is discovered and, with probe, answers.
 
-        Discovered: its parameter services answer and its four outputs and the input its
+        Discovered: its parameter services answer and its outputs and the input its
         steering_joint parameter selects are matched with ours. A match seen from this side
         does not prove the node has matched us too, so probe then publishes steering angle 0
         (on the selected input) until an answer comes, waits PROBE_SETTLE_S for late answers
@@ -288,14 +283,14 @@ class RosClient:
         """
         Wait for, remove and return the next count WheelOutputs, oldest first.
 
-        The node publishes each of the four topics once per valid input, reliably and in
+        The node publishes each output topic once per valid input, reliably and in
         order, so the i-th message of every topic belongs to the i-th answered input.
         Raises TimeoutError saying how many messages each topic got.
         """
         if not self.spin_until(lambda: min(self.pending().values()) >= count, timeout):
             raise TimeoutError(f'expected {count} messages on each output within {timeout} s, '
                                f'got {self.pending()}')
-        groups = zip(*(self._received[topic][:count] for topic in OUTPUT_TOPICS))
+        groups = zip(*(self._received[topic][:count] for topic in WheelOutputs._fields))
         for messages in self._received.values():
             del messages[:count]
         return [WheelOutputs(*group) for group in groups]

@@ -38,10 +38,17 @@ from rosbags.rosbag2 import StoragePlugin
 from rosbags.rosbag2 import Writer
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
-from steer_tyre_kinematics import bag
+from steer_tyre_kinematics.bag import cdr
+from steer_tyre_kinematics.bag import command
+from steer_tyre_kinematics.bag import conversion
+from steer_tyre_kinematics.bag.storage import BulkWriter
+from steer_tyre_kinematics.interface import output_numbers
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import GEOMETRY_PARAMETERS
 import yaml
@@ -51,7 +58,6 @@ FLOAT64 = 'std_msgs/msg/Float64'
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 POINT_STAMPED = 'geometry_msgs/msg/PointStamped'
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
-OUTPUT_NAMES = ('wheel_pose', 'camber', 'contact_drift', 'contact_point')
 DEFAULT_GEOMETRY = KingpinGeometry(**{name: DEFAULTS[name] for name in GEOMETRY_PARAMETERS})
 # An arbitrary bag start time with non-zero nanoseconds, ns.
 START_NS = 1_700_000_000_123_456_789
@@ -116,34 +122,30 @@ def read_bag(path):
 def assert_outputs(path, angles, times, stamps, geometry=DEFAULT_GEOMETRY, namespace='',
                    frame_id='wheel_body'):
     """
-    Check the output bag: four messages per angle, in the node's order, at the bag times.
+    Check the output bag: one message per output and angle, in table order, at the bag times.
 
     angles: rad; times: bag times, ns; stamps: expected header (sec, nanosec) per angle.
     """
     metadata, connections, messages = read_bag(path)
-    topics = [f'{namespace}/{name}' for name in OUTPUT_NAMES]
+    topics = [f'{namespace}/{output.topic}' for output in OUTPUTS]
+    count = len(OUTPUTS)
     assert metadata['version'] == 9
     assert [(c.topic, c.msgtype) for c in connections] == [
-        (topic, msgtype) for topic, msgtype in zip(topics, bag.OUTPUT_TOPICS.values())]
-    assert [c.msgcount for c in connections] == [len(angles)] * 4
+        (topic, output.msgtype) for topic, output in zip(topics, OUTPUTS)]
+    assert [c.msgcount for c in connections] == [len(angles)] * count
     assert [(topic, t) for topic, t, _ in messages] == [
         (topic, t) for t in times for topic in topics]
     for index, (delta, stamp) in enumerate(zip(angles, stamps)):
-        state = solve(geometry, float(delta))
-        pose, camber, drift, point = (message for _, _, message in
-                                      messages[4 * index:4 * index + 4])
-        for header in (pose.header, point.header):
-            assert (header.stamp.sec, header.stamp.nanosec) == stamp
-            assert header.frame_id == frame_id
-        position, orientation = pose.pose.position, pose.pose.orientation
-        np.testing.assert_allclose([position.x, position.y, position.z], state.wheel_center,
-                                   rtol=0, atol=1e-12)
-        np.testing.assert_allclose([orientation.x, orientation.y, orientation.z, orientation.w],
-                                   state.quaternion, rtol=0, atol=1e-12)
-        assert camber.data == pytest.approx(state.camber, abs=1e-12)
-        assert drift.data == pytest.approx(state.contact_drift, abs=1e-12)
-        np.testing.assert_allclose([point.point.x, point.point.y, point.point.z],
-                                   state.contact_point, rtol=0, atol=1e-12)
+        values = quantity_values(geometry, solve(geometry, float(delta)))
+        row = [message for _, _, message in messages[count * index:count * (index + 1)]]
+        for output, message in zip(OUTPUTS, row, strict=True):
+            # rosbags' messages have the fields of rclpy's, so the node's readers read them.
+            np.testing.assert_allclose(MESSAGE_TYPES[output.msgtype].read(message),
+                                       output_numbers(output, values), rtol=0, atol=1e-12,
+                                       err_msg=output.topic)
+            if hasattr(message, 'header'):
+                assert (message.header.stamp.sec, message.header.stamp.nanosec) == stamp
+                assert message.header.frame_id == frame_id
 
 
 def stamp_of(nanoseconds):
@@ -151,8 +153,8 @@ def stamp_of(nanoseconds):
 
 
 def run_main(argv, capsys):
-    """Run bag.main in-process; return (exit status, stdout, stderr)."""
-    status = bag.main([str(argument) for argument in argv])
+    """Run command.main in-process; return (exit status, stdout, stderr)."""
+    status = command.main([str(argument) for argument in argv])
     captured = capsys.readouterr()
     return status, captured.out, captured.err
 
@@ -176,7 +178,7 @@ def special_floats(rng, count):
 
 def test_float64_cdr_is_rosbags_bytes():
     values = special_floats(np.random.default_rng(1), 2000)
-    messages = bag.cdr_float64(values)
+    messages = cdr.cdr_float64(values)
     for value, message in zip(values, messages):
         assert message.tobytes() == float64_cdr(value)
         decoded = TYPESTORE.deserialize_cdr(message.tobytes(), FLOAT64).data
@@ -194,8 +196,8 @@ def test_stamped_cdr_is_rosbags_bytes(frame_id):
     positions = special_floats(rng, 3 * count).reshape(count, 3)
     orientations = rng.standard_normal((count, 4))
     types = TYPESTORE.types
-    points = bag.cdr_point_stamped(sec, nanosec, frame_id, positions)
-    poses = bag.cdr_pose_stamped(sec, nanosec, frame_id, positions, orientations)
+    points = cdr.cdr_point_stamped(sec, nanosec, frame_id, positions)
+    poses = cdr.cdr_pose_stamped(sec, nanosec, frame_id, positions, orientations)
     for index in range(count):
         header = types['std_msgs/msg/Header'](
             stamp=types['builtin_interfaces/msg/Time'](sec=int(sec[index]),
@@ -225,9 +227,9 @@ def test_decode_float64_fast_and_fallback_paths():
     little = [float64_cdr(value) for value in values]
     big = [bytes(TYPESTORE.serialize_cdr(TYPESTORE.types[FLOAT64](data=float(value)), FLOAT64,
                                          little_endian=False)) for value in values[:50]]
-    assert big[0][:4] != bag.CDR_LE_HEADER
+    assert big[0][:4] != cdr.CDR_LE_HEADER
     malformed = [b'\x00\x01\x00\x00\x01', b'']
-    decoded, decodable = bag.decode_float64(little + big + malformed)
+    decoded, decodable = cdr.decode_float64(little + big + malformed)
     np.testing.assert_array_equal(decoded[:len(little) + len(big)],
                                   np.concatenate((values, values[:50])))
     assert decodable.tolist() == [True] * (len(little) + len(big)) + [False, False]
@@ -236,10 +238,10 @@ def test_decode_float64_fast_and_fallback_paths():
 
 @pytest.mark.parametrize('storage', sorted(STORAGE_PLUGINS))
 def test_bulk_writer_single_writes_mixed_with_rows(tmp_path, storage):
-    rows = bag.cdr_float64(np.array([0.5, 0.25]))
+    rows = cdr.cdr_float64(np.array([0.5, 0.25]))
     single = float64_cdr(-0.75)
     path = tmp_path / 'out'
-    with bag.BulkWriter(path, version=9, storage_plugin=STORAGE_PLUGINS[storage]) as writer:
+    with BulkWriter(path, version=9, storage_plugin=STORAGE_PLUGINS[storage]) as writer:
         connection = writer.add_connection('/camber', FLOAT64, typestore=TYPESTORE)
         writer.write(connection, START_NS, single)
         writer.write_rows(np.array([START_NS + 1, START_NS + 2]), [(connection, rows)])
@@ -277,15 +279,15 @@ def test_float64_bag(tmp_path, capsys, input_storage, version, output_storage):
             QosReliability.RELIABLE, QosDurability.VOLATILE, QosHistory.KEEP_LAST,
             OUTPUT_QOS_DEPTH)
     assert f'Read {len(angles)} messages' in out
-    assert f'wrote {4 * len(kept)}' in out
-    assert f'skipped 3 (3 {bag.SKIP_NON_FINITE})' in out
+    assert f'wrote {len(OUTPUTS) * len(kept)}' in out
+    assert f'skipped 3 (3 {conversion.SKIP_NON_FINITE})' in out
     assert sorted(os.listdir(tmp_path)) == ['in', 'out']
 
 
 @pytest.mark.parametrize('output_storage', ['mcap', 'sqlite3'])
 def test_many_chunks(tmp_path, capsys, output_storage):
     """More input than one solve chunk, more output than one mcap chunk."""
-    count = 2 * bag.CHUNK_MESSAGES + 1234
+    count = 2 * conversion.CHUNK_MESSAGES + 1234
     angles = np.random.default_rng(3).uniform(-1.0, 1.0, count)
     times = float64_bag(tmp_path / 'in', angles)
     status, _, err = run_main([tmp_path / 'in', tmp_path / 'out', '--storage', output_storage],
@@ -293,14 +295,18 @@ def test_many_chunks(tmp_path, capsys, output_storage):
     assert (status, err) == (0, '')
     _, connections, messages = read_bag(tmp_path / 'out')
     assert [topic for topic, _, _ in messages] == [c.topic for c in connections] * count
-    assert [t for _, t, _ in messages[::4]] == times
-    expected = solve(DEFAULT_GEOMETRY, angles)
-    np.testing.assert_allclose([m.data for _, _, m in messages[1::4]], expected.camber,
-                               rtol=0, atol=1e-12)
-    np.testing.assert_allclose([(m.point.x, m.point.y, m.point.z) for _, _, m in messages[3::4]],
-                               expected.contact_point, rtol=0, atol=1e-12)
-    assert [(m.header.stamp.sec, m.header.stamp.nanosec) for _, _, m in messages[::4]] == [
-        stamp_of(t) for t in times]
+    per_input = len(OUTPUTS)
+    assert [t for _, t, _ in messages[::per_input]] == times
+    values = quantity_values(DEFAULT_GEOMETRY, solve(DEFAULT_GEOMETRY, angles))
+    for column, output in enumerate(OUTPUTS):
+        written = [message for _, _, message in messages[column::per_input]]
+        np.testing.assert_allclose(
+            [MESSAGE_TYPES[output.msgtype].read(message) for message in written],
+            output_numbers(output, values, angles.shape), rtol=0, atol=1e-12,
+            err_msg=output.topic)
+        if hasattr(written[0], 'header'):
+            assert [(m.header.stamp.sec, m.header.stamp.nanosec) for m in written] == [
+                stamp_of(t) for t in times]
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -325,8 +331,8 @@ def test_joint_state_bag(tmp_path, capsys, storage):
     assert (status, err) == (0, '')
     assert_outputs(tmp_path / 'out', [0.2, 0.3, -0.4], [times[0], times[1], times[5]],
                    [(1234, 5678), stamp_of(times[1]), (0, 1)])
-    for reason in (bag.SKIP_JOINT_ABSENT, bag.SKIP_LENGTH_MISMATCH, bag.SKIP_NON_FINITE,
-                   bag.SKIP_UNDECODABLE):
+    for reason in (conversion.SKIP_JOINT_ABSENT, conversion.SKIP_LENGTH_MISMATCH,
+                   conversion.SKIP_NON_FINITE, conversion.SKIP_UNDECODABLE):
         assert f'1 {reason}' in out
     assert 'skipped 4' in out
 
@@ -370,8 +376,9 @@ def test_cli_summary_and_no_progress_bar_without_tty(tmp_path):
     assert (result.returncode, result.stderr) == (0, '')
     assert len(result.stdout.strip().splitlines()) == 1
     assert result.stdout.startswith('Read 3 messages on /steering_angle')
-    assert f'skipped 1 (1 {bag.SKIP_NON_FINITE})' in result.stdout
-    assert bag._seconds(times[0]) in result.stdout and bag._seconds(times[-1]) in result.stdout
+    assert f'skipped 1 (1 {conversion.SKIP_NON_FINITE})' in result.stdout
+    assert conversion._seconds(times[0]) in result.stdout
+    assert conversion._seconds(times[-1]) in result.stdout
     assert_outputs(tmp_path / 'out', [0.1, 0.2], times[:2], [stamp_of(t) for t in times[:2]])
 
 
@@ -392,7 +399,7 @@ def test_cli_progress_bar_on_tty(tmp_path):
         shown += data
     os.close(controller)
     assert process.wait(timeout=60) == 0
-    assert f'[{"#" * bag._ProgressBar.WIDTH}] 100.0% 50/50 messages'.encode() in shown
+    assert f'[{"#" * conversion._ProgressBar.WIDTH}] 100.0% 50/50 messages'.encode() in shown
 
 
 def bad_input_cases():
@@ -503,7 +510,7 @@ def test_existing_output_kept_without_force_and_replaced_with_force(tmp_path, ca
 def large_bag(tmp_path_factory):
     """Return a Float64 bag big enough to take a second or more to convert."""
     path = tmp_path_factory.mktemp('large') / 'in'
-    data = struct.pack('<4sd', bag.CDR_LE_HEADER, 0.25)
+    data = struct.pack('<4sd', cdr.CDR_LE_HEADER, 0.25)
     write_bag(path, '/steering_angle', FLOAT64,
               ((START_NS + 1000 * index, data) for index in range(400_000)))
     return path

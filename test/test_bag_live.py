@@ -42,13 +42,20 @@ from rosbags.rosbag2 import Writer
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from rosgraph_msgs.msg import Clock
-from steer_tyre_kinematics import bag
+from steer_tyre_kinematics.bag import command
+from steer_tyre_kinematics.bag import conversion
+from steer_tyre_kinematics.bag.cdr import ENCODERS
+from steer_tyre_kinematics.interface import output_numbers
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import quantity_indices
+from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TYPE
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import GEOMETRY_PARAMETERS
 
@@ -59,7 +66,7 @@ WAIT_S = 10.0
 
 
 class RawRecorder:
-    """Raw subscriptions to the node's four outputs: (receive time ns, CDR bytes) per topic."""
+    """Raw subscriptions to the node's outputs: (receive time ns, CDR bytes) per topic."""
 
     def __init__(self, client):
         self.client = client
@@ -123,7 +130,7 @@ def test_record_outputs_into_a_bag(tmp_path):
                 offered = rosbags_qos(publisher.qos_profile)
                 # What steer_tyre_bag records; history and depth are not discoverable.
                 assert offered._replace(history=QosHistory.KEEP_LAST,
-                                        depth=OUTPUT_QOS_DEPTH) == bag.OUTPUT_QOS
+                                        depth=OUTPUT_QOS_DEPTH) == conversion.OUTPUT_QOS
                 connection = writer.add_connection('/' + topic, msgtype, typestore=TYPESTORE,
                                                    offered_qos_profiles=[offered])
                 for timestamp, data in recorder.received[topic]:
@@ -142,36 +149,28 @@ def test_record_outputs_into_a_bag(tmp_path):
     assert {topic: len(messages) for topic, messages in recorded.items()} == {
         topic: len(angles) for topic in OUTPUT_TOPICS}
     for index, delta in enumerate(angles):
-        state = solve(GEOMETRY, float(delta))
-        pose_time, pose_data = recorded['wheel_pose'][index]
-        pose = TYPESTORE.deserialize_cdr(pose_data, OUTPUT_TOPICS['wheel_pose'])
-        stamp = pose.header.stamp
-        assert sent_ns <= stamp.sec * 1_000_000_000 + stamp.nanosec <= pose_time
-        assert pose.header.frame_id == DEFAULTS['frame_id']
-        position, orientation = pose.pose.position, pose.pose.orientation
-        np.testing.assert_allclose([position.x, position.y, position.z], state.wheel_center,
-                                   rtol=0, atol=TOLERANCE)
-        np.testing.assert_allclose([orientation.x, orientation.y, orientation.z, orientation.w],
-                                   state.quaternion, rtol=0, atol=TOLERANCE)
-        camber = TYPESTORE.deserialize_cdr(recorded['camber'][index][1], STEERING_ANGLE_TYPE)
-        drift = TYPESTORE.deserialize_cdr(recorded['contact_drift'][index][1],
-                                          STEERING_ANGLE_TYPE)
-        assert camber.data == pytest.approx(state.camber, abs=TOLERANCE)
-        assert drift.data == pytest.approx(state.contact_drift, abs=TOLERANCE)
-        point = TYPESTORE.deserialize_cdr(recorded['contact_point'][index][1],
-                                          OUTPUT_TOPICS['contact_point'])
-        assert (point.header.stamp.sec, point.header.stamp.nanosec) == (stamp.sec,
-                                                                        stamp.nanosec)
-        np.testing.assert_allclose([point.point.x, point.point.y, point.point.z],
-                                   state.contact_point, rtol=0, atol=TOLERANCE)
-
-        # The offline tool's serialisation, given the node's values, is the wire's bytes.
-        assert bag.cdr_pose_stamped(
-            [stamp.sec], [stamp.nanosec], pose.header.frame_id,
-            [[position.x, position.y, position.z]],
-            [[orientation.x, orientation.y, orientation.z, orientation.w]])[0].tobytes() == (
-            bytes(pose_data))
-        assert bag.cdr_float64([camber.data])[0].tobytes() == bytes(recorded['camber'][index][1])
+        values = quantity_values(GEOMETRY, solve(GEOMETRY, float(delta)))
+        stamps = set()
+        for output in OUTPUTS:
+            receive_time, data = recorded[output.topic][index]
+            message = TYPESTORE.deserialize_cdr(data, output.msgtype)
+            numbers = MESSAGE_TYPES[output.msgtype].read(message)
+            np.testing.assert_allclose(numbers, output_numbers(output, values), rtol=0,
+                                       atol=TOLERANCE, err_msg=output.topic)
+            sec = nanosec = 0
+            if hasattr(message, 'header'):
+                sec, nanosec = message.header.stamp.sec, message.header.stamp.nanosec
+                assert sent_ns <= sec * 1_000_000_000 + nanosec <= receive_time
+                assert message.header.frame_id == DEFAULTS['frame_id']
+                stamps.add((sec, nanosec))
+            # The tool's encoder, given the node's numbers, gives the wire's bytes.
+            remaining = iter(numbers)
+            quantities = [np.array([[next(remaining) for _ in range(np.size(values[position]))]])
+                          for position in quantity_indices(output)]
+            encoded = ENCODERS[output.msgtype]([sec], [nanosec], DEFAULTS['frame_id'], *(
+                quantity if quantity.size > 1 else quantity[0] for quantity in quantities))
+            assert encoded[0].tobytes() == bytes(data), output.topic
+        assert len(stamps) == 1, 'one header stamp for all outputs of an input'
 
 
 def steering_bag(path, angles, start_ns, seed=4):
@@ -197,7 +196,10 @@ def test_replay_a_steering_bag_with_sim_time(tmp_path, capsys):
             Clock, '/clock', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                                         durability=DurabilityPolicy.VOLATILE))
         steering = client.angle_publisher
+        recorder = RawRecorder(client)
         client.wait_for_node(process)
+        recorder.wait_for_publishers()
+        recorder.clear()  # the answers to the harness's probes
         assert client.spin_until(lambda: clock.get_subscription_count() > 0
                                  and steering.get_subscription_count() > 0, WAIT_S)
 
@@ -220,6 +222,7 @@ def test_replay_a_steering_bag_with_sim_time(tmp_path, capsys):
                 assert client.spin_until(lambda: min(client.pending().values()) >= played,
                                          WAIT_S)
         outputs = client.collect(len(angles), timeout=WAIT_S)
+        recorder.wait_for(len(angles))
         assert process.stop() == 0
 
     for delta, timestamp, output in zip(angles, times, outputs):
@@ -229,27 +232,22 @@ def test_replay_a_steering_bag_with_sim_time(tmp_path, capsys):
                                                    abs=TOLERANCE)
 
     # The offline tool on the same bag gives what the node published.
-    assert bag.main([str(tmp_path / 'steering'), str(tmp_path / 'offline')]) == 0
+    assert command.main([str(tmp_path / 'steering'), str(tmp_path / 'offline')]) == 0
     capsys.readouterr()
     with Reader(tmp_path / 'offline') as reader:
-        offline = [TYPESTORE.deserialize_cdr(data, connection.msgtype)
-                   for connection, _, data in reader.messages()]
-    assert len(offline) == 4 * len(outputs)
-    for index, output in enumerate(outputs):
-        pose, camber, drift, point = offline[4 * index:4 * index + 4]
-        assert (pose.header.stamp.sec, pose.header.stamp.nanosec) == (
-            output.wheel_pose.header.stamp.sec, output.wheel_pose.header.stamp.nanosec)
-        assert pose.header.frame_id == output.wheel_pose.header.frame_id
-        live = output.wheel_pose.pose
-        np.testing.assert_allclose(
-            [pose.pose.position.x, pose.pose.position.y, pose.pose.position.z,
-             pose.pose.orientation.x, pose.pose.orientation.y, pose.pose.orientation.z,
-             pose.pose.orientation.w],
-            [live.position.x, live.position.y, live.position.z, live.orientation.x,
-             live.orientation.y, live.orientation.z, live.orientation.w], rtol=0, atol=TOLERANCE)
-        assert camber.data == pytest.approx(output.camber.data, abs=TOLERANCE)
-        assert drift.data == pytest.approx(output.contact_drift.data, abs=TOLERANCE)
-        np.testing.assert_allclose(
-            [point.point.x, point.point.y, point.point.z],
-            [output.contact_point.point.x, output.contact_point.point.y,
-             output.contact_point.point.z], rtol=0, atol=TOLERANCE)
+        offline = [bytes(data) for _, _, data in reader.messages()]
+    count = len(OUTPUTS)
+    assert len(offline) == count * len(outputs)
+    for index in range(len(outputs)):
+        # What the node published, every output: the same stamps (the bag times), frame and
+        # layout; the same numbers to round-off, as the node solves with math's sin and cos and
+        # the tool with numpy's (which differ by an ulp on some CPUs).
+        for output, data in zip(OUTPUTS, offline[count * index:count * (index + 1)]):
+            live = recorder.received[output.topic][index][1]
+            assert len(data) == len(live)
+            written = TYPESTORE.deserialize_cdr(data, output.msgtype)
+            published = TYPESTORE.deserialize_cdr(live, output.msgtype)
+            read = MESSAGE_TYPES[output.msgtype].read
+            np.testing.assert_allclose(read(written), read(published), rtol=0, atol=TOLERANCE)
+            if hasattr(written, 'header'):
+                assert written.header == published.header

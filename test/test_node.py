@@ -31,16 +31,22 @@ from ros_harness import WheelOutputs
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import JOINT_STATES_TYPE
 from steer_tyre_kinematics.interface import NODE_NAME
+from steer_tyre_kinematics.interface import output_numbers
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TYPE
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import GEOMETRY_PARAMETERS
 from steer_tyre_kinematics.parameters import PARAMETERS
 from steer_tyre_kinematics.parameters import SPECS
+from steer_tyre_kinematics.sweep import COLUMNS as SWEEP_COLUMNS
+from steer_tyre_kinematics.sweep import sweep_numbers
 
 JOINT = 'front_left_steer'
 NAMESPACE = '/front_left'
@@ -83,22 +89,17 @@ def ask_angle(client, delta):
 
 
 def assert_outputs_match(outputs, geometry, delta, frame_id):
-    """Check the four messages against solve(geometry, delta), computed here."""
-    state = solve(geometry, delta)
-    pose = outputs.wheel_pose.pose
-    np.testing.assert_allclose(
-        [pose.position.x, pose.position.y, pose.position.z], state.wheel_center,
-        rtol=0.0, atol=TOLERANCE)
-    np.testing.assert_allclose(
-        [pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w],
-        state.quaternion, rtol=0.0, atol=TOLERANCE)
-    assert outputs.camber.data == pytest.approx(state.camber, abs=TOLERANCE)
-    assert outputs.contact_drift.data == pytest.approx(state.contact_drift, abs=TOLERANCE)
-    point = outputs.contact_point.point
-    np.testing.assert_allclose([point.x, point.y, point.z], state.contact_point,
-                               rtol=0.0, atol=TOLERANCE)
-    assert outputs.wheel_pose.header.frame_id == frame_id
-    assert outputs.contact_point.header == outputs.wheel_pose.header
+    """Check every output message against solve(geometry, delta), computed here."""
+    values = quantity_values(geometry, solve(geometry, delta))
+    headers = []
+    for output, message in zip(OUTPUTS, outputs, strict=True):
+        np.testing.assert_allclose(MESSAGE_TYPES[output.msgtype].read(message),
+                                   output_numbers(output, values), rtol=0.0, atol=TOLERANCE,
+                                   err_msg=output.topic)
+        if hasattr(message, 'header'):
+            headers.append(message.header)
+    assert headers and all(header == headers[0] for header in headers)
+    assert headers[0].frame_id == frame_id
 
 
 def nanoseconds(stamp):
@@ -390,13 +391,11 @@ def test_demo_prints_what_solve_gives():
     rows = parse_demo_rows(completed.stdout)
     degrees = [-30.0, -17.5, -5.0, 7.5, 20.0]
     assert [row[0] for row in rows] == degrees
-    geometry = geometry_from_parameters(DEFAULTS)
-    for row, delta_degrees in zip(rows, degrees):
-        state = solve(geometry, math.radians(delta_degrees))
-        expected = [delta_degrees, math.degrees(state.camber), math.degrees(state.contact_drift),
-                    *(1e3 * state.wheel_center)]
-        # Printed with 3 decimals.
-        np.testing.assert_allclose(row, expected, rtol=0.0, atol=0.0005 + 1e-9)
+    numbers = sweep_numbers(geometry_from_parameters(DEFAULTS), np.radians(degrees))
+    shown = [index for index, column in enumerate(SWEEP_COLUMNS) if column.title]
+    expected = numbers[:, shown] * [SWEEP_COLUMNS[index].scale for index in shown]
+    # Printed with 3 decimals.
+    np.testing.assert_allclose(rows, expected, rtol=0.0, atol=0.0005 + 1e-9)
 
 
 def test_demo_gives_up_in_one_line_when_the_node_does_not_answer_in_time():

@@ -23,6 +23,8 @@ import sys
 import pytest
 
 from steer_tyre_kinematics import kinematics
+from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
+from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
 
 README = (Path(__file__).resolve().parents[1] / 'README.md').read_text(encoding='utf-8')
@@ -45,6 +47,19 @@ def test_parameter_table(spec):
         assert f'`{spec.default}`' in cells[3]
     else:
         assert cells[3] == 'empty'
+
+
+@pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
+def test_topic_table(output):
+    assert table_row(f'`{output.topic}`') == [
+        f'`{output.topic}`', output.msgtype, 'out', output.unit, output.meaning,
+        f'reliable, volatile, depth {OUTPUT_QOS_DEPTH}']
+
+
+def test_topic_table_lists_the_outputs_in_table_order():
+    rows = [line.split('|')[1].strip() for line in README.splitlines()
+            if line.endswith(f'| reliable, volatile, depth {OUTPUT_QOS_DEPTH} |')]
+    assert rows == [f'`{output.topic}`' for output in OUTPUTS]
 
 
 def test_eq21_table():

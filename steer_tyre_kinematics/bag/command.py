@@ -1,0 +1,132 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The command line of steer_tyre_bag: arguments, path checks, one-line errors, exit status.
+
+``steer_tyre_bag INPUT_BAG OUTPUT_BAG`` reads the steering angle (std_msgs/msg/Float64 on
+/steering_angle, or with ``--joint NAME`` that joint's position in sensor_msgs/msg/JointState on
+/joint_states) from a rosbag2 directory (sqlite3 or mcap, metadata version 8 or 9) and writes
+every output of interface.OUTPUTS, each message stamped and valued as the live node would
+publish it, at the input's bag time. No ROS installation or graph is needed.
+"""
+
+from pathlib import Path
+import re
+import signal
+import sys
+
+from .conversion import BagError
+from .conversion import convert
+from .storage import STORAGES
+from ..cli import ArgumentParser
+from ..interface import JOINT_STATES_TOPIC
+from ..interface import OUTPUTS
+from ..interface import STEERING_ANGLE_TOPIC
+from ..parameters import DEFAULTS
+from ..parameters import load_parameters_file
+from ..parameters import ParameterError
+
+PROGRAM = 'steer_tyre_bag'
+ROS_NAMESPACE = re.compile(r'/?([A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*)?/?')
+
+
+def _argument_parser():
+    parser = ArgumentParser(
+        prog=PROGRAM,
+        description='Compute the steer_tyre_kinematics outputs ('
+                    + ', '.join(output.topic for output in OUTPUTS) + ') of every steering '
+                    'message in a rosbag2 and write them to a new rosbag2, at the input bag '
+                    'times.')
+    parser.add_argument('input_bag', type=Path, help='input rosbag2 directory (sqlite3 or mcap)')
+    parser.add_argument('output_bag', type=Path, help='output rosbag2 directory to create')
+    parser.add_argument('--params-file', type=Path,
+                        help='ROS 2 params YAML file with the wheel geometry (default: the '
+                             "node's defaults)")
+    parser.add_argument('--topic', help=f'steering topic (default /{STEERING_ANGLE_TOPIC}, or '
+                                        f'/{JOINT_STATES_TOPIC} with --joint)')
+    parser.add_argument('--joint', help='read the steering angle as the position of this joint '
+                                        'in sensor_msgs/msg/JointState messages')
+    parser.add_argument('--storage', choices=sorted(STORAGES), default='mcap',
+                        help='output storage (default mcap)')
+    parser.add_argument('--namespace', default='/',
+                        help='namespace of the output topics and of the node in the params '
+                             'file (default /)')
+    parser.add_argument('--frame-id', help='header frame_id of the outputs (default: from the '
+                                           f"params file, else {DEFAULTS['frame_id']!r})")
+    parser.add_argument('--force', action='store_true',
+                        help='replace OUTPUT_BAG if it exists (only once the new one is complete)')
+    return parser
+
+
+def _values_from_arguments(arguments):
+    """Return the parameter values: params file or defaults, --frame-id over them."""
+    if ROS_NAMESPACE.fullmatch(arguments.namespace) is None:
+        raise BagError(f'invalid namespace {arguments.namespace!r}: expected names of letters, '
+                       'digits and underscores separated by /')
+    if arguments.params_file is None:
+        values = dict(DEFAULTS)
+    else:
+        values = load_parameters_file(arguments.params_file, namespace=arguments.namespace)
+    if arguments.frame_id is not None:
+        values['frame_id'] = arguments.frame_id
+    return values
+
+
+def _check_paths(arguments):
+    input_path, output_path = arguments.input_bag, arguments.output_bag
+    if output_path.exists() or output_path.is_symlink():
+        if not arguments.force:
+            raise BagError(f'output bag {output_path} exists; pass --force to replace it')
+        if not output_path.is_dir():
+            raise BagError(f'output bag {output_path} exists and is not a directory')
+        if input_path.exists() and output_path.resolve() == input_path.resolve():
+            raise BagError(f'output bag {output_path} is the input bag')
+    if not output_path.parent.is_dir():
+        raise BagError(f'directory {output_path.parent} of the output bag does not exist')
+
+
+def _raise_keyboard_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(argv=None):
+    """Run the command line; return the exit status (0 ok, 1 error, 2 usage, 130 interrupted)."""
+    arguments = _argument_parser().parse_args(argv)
+    topic = arguments.topic or '/' + (JOINT_STATES_TOPIC if arguments.joint is not None
+                                      else STEERING_ANGLE_TOPIC)
+    previous_sigterm = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+    try:
+        values = _values_from_arguments(arguments)
+        _check_paths(arguments)
+        summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
+                          arguments.joint, arguments.storage, arguments.namespace, sys.stderr)
+    except (BagError, ParameterError) as error:
+        print(f'{PROGRAM}: error: {error}', file=sys.stderr)
+        return 1
+    except OSError as error:
+        print(f'{PROGRAM}: error: {error.filename or ""}: {error.strerror or error}',
+              file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f'{PROGRAM}: interrupted; no output written', file=sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous_sigterm)
+    print(summary)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,196 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+rosbags' storage writers extended with a bulk write of fixed-size messages.
+
+The only code on rosbags internals (0.11.9's McapWriter and Sqlite3Writer, pinned in
+requirements.txt and in the bag extra): BulkWriter.write_rows() writes many rows of messages per
+call, a row holding one message of each of several connections at one bag time.
+"""
+
+from collections import defaultdict
+from io import BytesIO
+import json
+
+import numpy as np
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer
+from rosbags.rosbag2.storage_mcap import McapWriter
+from rosbags.rosbag2.storage_mcap import PendingChunk
+from rosbags.rosbag2.storage_mcap import write_record
+from rosbags.rosbag2.storage_mcap import write_string
+from rosbags.rosbag2.storage_mcap import write_uint16
+from rosbags.rosbag2.storage_mcap import write_uint32
+from rosbags.rosbag2.storage_mcap import write_uint64
+from rosbags.rosbag2.storage_sqlite3 import Sqlite3Writer
+
+STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+
+# rosbags' McapWriter closes a chunk once it holds this many bytes.
+MCAP_CHUNK_BYTES = 2 ** 20
+MCAP_MESSAGE_OPCODE = 0x05
+MCAP_MESSAGE_INDEX_OPCODE = 0x07
+MCAP_CHUNK_OPCODE = 0x06
+
+
+class _McapBulkStorage(McapWriter):
+    """McapWriter whose chunks and message indexes are built as numpy arrays."""
+
+    def write_rows(self, timestamps, columns):
+        """
+        Write row i of every column at timestamps[i] (ns), in column order.
+
+        timestamps: (n,) int64. columns: list of (connection, payload), payload (n,) numpy void,
+        one message per row.
+        """
+        fields = []
+        for column, (_, payload) in enumerate(columns):
+            fields += [(f'opcode{column}', 'u1'), (f'length{column}', '<u8'),
+                       (f'channel{column}', '<u2'), (f'sequence{column}', '<u4'),
+                       (f'log_time{column}', '<u8'), (f'publish_time{column}', '<u8'),
+                       (f'data{column}', payload.dtype)]
+        row_dtype = np.dtype(fields)
+        start = 0
+        while start < len(timestamps):
+            room = max(1, (MCAP_CHUNK_BYTES - self.chunk.bio.tell()) // row_dtype.itemsize)
+            stop = min(len(timestamps), start + room)
+            self._write_rows_into_chunk(timestamps, columns, row_dtype, start, stop)
+            if self.chunk.bio.tell() >= MCAP_CHUNK_BYTES:
+                self.close_chunk()
+            start = stop
+
+    def _write_rows_into_chunk(self, timestamps, columns, row_dtype, start, stop):
+        times = timestamps[start:stop].astype('<u8')
+        rows = np.empty(stop - start, row_dtype)
+        chunk_offset = self.chunk.bio.tell()
+        row_offsets = chunk_offset + np.arange(stop - start, dtype='<u8') * row_dtype.itemsize
+        for column, (connection, payload) in enumerate(columns):
+            rows[f'opcode{column}'] = MCAP_MESSAGE_OPCODE
+            rows[f'length{column}'] = 22 + payload.dtype.itemsize
+            rows[f'channel{column}'] = connection.id
+            rows[f'sequence{column}'] = 0
+            rows[f'log_time{column}'] = times
+            rows[f'publish_time{column}'] = times
+            rows[f'data{column}'] = payload[start:stop]
+            record_offsets = row_offsets + row_dtype.fields[f'opcode{column}'][1]
+            self.chunk.msgs[connection.id].append(np.stack((times, record_offsets), axis=1))
+            self.channel_stats[connection.id] += stop - start
+        self.chunk.bio.write(rows.tobytes())
+        first, last = int(times.min()), int(times.max())
+        self.chunk.message_start_time = min(first, self.chunk.message_start_time)
+        self.chunk.message_end_time = max(last, self.chunk.message_end_time)
+        self.message_start_time = min(first, self.message_start_time)
+        self.message_end_time = max(last, self.message_end_time)
+
+    def close_chunk(self):
+        """Close the pending chunk: the chunk record, its message indexes, its chunk index."""
+        chunk_data = self.chunk.bio.getvalue()
+        rec = BytesIO()
+        write_uint64(rec, self.chunk.message_start_time)
+        write_uint64(rec, self.chunk.message_end_time)
+        write_uint64(rec, len(chunk_data))
+        write_uint32(rec, 0)
+        compressed = self.compressor(chunk_data)
+        write_string(rec, self.compression)
+        write_uint64(rec, len(compressed))
+        rec.write(compressed)
+
+        chunk_start = self.bio.tell()
+        write_record(self.bio, MCAP_CHUNK_OPCODE, rec)
+        chunk_end = self.bio.tell()
+
+        index_offsets = []
+        for channel_id, parts in self.chunk.msgs.items():
+            entries = np.concatenate(parts).astype('<u8')
+            index_offsets.append((channel_id, self.bio.tell()))
+            rec = BytesIO()
+            write_uint16(rec, channel_id)
+            write_uint32(rec, entries.nbytes)
+            rec.write(entries.tobytes())
+            write_record(self.bio, MCAP_MESSAGE_INDEX_OPCODE, rec)
+
+        rec = BytesIO()
+        write_uint64(rec, self.chunk.message_start_time)
+        write_uint64(rec, self.chunk.message_end_time)
+        write_uint64(rec, chunk_start)
+        write_uint64(rec, chunk_end - chunk_start)
+        write_uint32(rec, len(index_offsets) * 10)
+        for channel_id, offset in index_offsets:
+            write_uint16(rec, channel_id)
+            write_uint64(rec, offset)
+        write_uint64(rec, self.bio.tell() - chunk_end)
+        write_string(rec, self.compression)
+        write_uint64(rec, len(compressed))
+        write_uint64(rec, len(chunk_data))
+        self.chunks.append(rec)
+
+        self.chunk = PendingChunk(2**63 - 1, 0, BytesIO(), defaultdict(list))
+
+
+class _Sqlite3BulkStorage(Sqlite3Writer):
+    """Sqlite3Writer with one INSERT per column and batch; the timestamp index is built last."""
+
+    # Row i of a batch: bag time i of a JSON array, bytes [i size, (i + 1) size) of one blob.
+    INSERT_ROWS = ('INSERT INTO messages (topic_id, timestamp, data) '
+                   'SELECT ?1, times.value, substr(?2, times.key * ?3 + 1, ?3) '
+                   'FROM json_each(?4) AS times')
+
+    def __init__(self, path, compression):
+        super().__init__(path, compression)
+        # Sorting once is cheaper than updating the index for every row.
+        self.conn.execute('DROP INDEX timestamp_idx')
+
+    def write_rows(self, timestamps, columns):
+        """
+        Write row i of every column at timestamps[i] (ns) (see _McapBulkStorage.write_rows).
+
+        The rows of a column get consecutive ids, so readers, which order by the timestamp
+        index, return the messages of one bag time in column order.
+        """
+        times = json.dumps(timestamps.tolist())
+        for connection, payload in columns:
+            self.cursor.execute(self.INSERT_ROWS, (connection.id, payload.tobytes(),
+                                                   payload.dtype.itemsize, times))
+
+    def close(self, version, metadata):
+        """Build the timestamp index, then close as rosbags does."""
+        self.conn.execute('CREATE INDEX timestamp_idx ON messages (timestamp ASC)')
+        super().close(version, metadata)
+
+
+class BulkWriter(Writer):
+    """rosbags Writer with write_rows(): many fixed-size messages per call."""
+
+    STORAGE_PLUGINS = {StoragePlugin.SQLITE3: _Sqlite3BulkStorage,
+                       StoragePlugin.MCAP: _McapBulkStorage}
+
+    def write(self, connection, timestamp, data):
+        """Write one message at timestamp, ns, as a batch of one row: the storages take rows."""
+        payload = np.frombuffer(bytes(data), np.uint8).view(f'V{len(data)}')
+        self.write_rows(np.array([timestamp], dtype=np.int64), [(connection, payload)])
+
+    def write_rows(self, timestamps, columns):
+        """
+        Write row i of every column at bag time timestamps[i], ns, in column order.
+
+        timestamps: (n,) int64. columns: list of (connection, payload (n,) numpy void).
+        """
+        if not len(timestamps):
+            return
+        self.storage.write_rows(timestamps, columns)
+        for connection, _ in columns:
+            self.counts[connection.id] += len(timestamps)
+        self.min_timestamp = min(self.min_timestamp, int(timestamps.min()))
+        self.max_timestamp = max(self.max_timestamp, int(timestamps.max()))

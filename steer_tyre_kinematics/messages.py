@@ -1,0 +1,90 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The rclpy messages of the outputs: per message type its class, how to fill it and to read it.
+
+The node fills its preallocated messages with fill(message, stamp, frame_id, values, indices):
+values is a tuple over interface.QUANTITIES, indices (interface.quantity_indices) the positions
+of the output's quantities in it. The demo, the tests and the benchmark read them back with
+read(message): the numbers in the order of the output's interface.Column entries.
+"""
+
+from typing import Callable
+from typing import NamedTuple
+
+from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PoseStamped
+from std_msgs.msg import Float64
+
+from .interface import FLOAT64
+from .interface import OUTPUTS
+from .interface import POINT_STAMPED
+from .interface import POSE_STAMPED
+
+
+class MessageType(NamedTuple):
+    """How one ROS message type carries an output."""
+
+    message_class: type
+    fill: Callable
+    read: Callable
+
+
+def _fill_float64(message, stamp, frame_id, values, indices):
+    message.data = values[indices[0]]
+
+
+def _read_float64(message):
+    return (message.data,)
+
+
+def _fill_point_stamped(message, stamp, frame_id, values, indices):
+    message.header.stamp, message.header.frame_id = stamp, frame_id
+    point = message.point
+    point.x, point.y, point.z = values[indices[0]]
+
+
+def _read_point_stamped(message):
+    point = message.point
+    return (point.x, point.y, point.z)
+
+
+def _fill_pose_stamped(message, stamp, frame_id, values, indices):
+    message.header.stamp, message.header.frame_id = stamp, frame_id
+    position, orientation = message.pose.position, message.pose.orientation
+    position.x, position.y, position.z = values[indices[0]]
+    orientation.x, orientation.y, orientation.z, orientation.w = values[indices[1]]
+
+
+def _read_pose_stamped(message):
+    position, orientation = message.pose.position, message.pose.orientation
+    return (position.x, position.y, position.z,
+            orientation.x, orientation.y, orientation.z, orientation.w)
+
+
+MESSAGE_TYPES = {
+    FLOAT64: MessageType(Float64, _fill_float64, _read_float64),
+    POINT_STAMPED: MessageType(PointStamped, _fill_point_stamped, _read_point_stamped),
+    POSE_STAMPED: MessageType(PoseStamped, _fill_pose_stamped, _read_pose_stamped),
+}
+
+_missing = sorted({output.msgtype for output in OUTPUTS} - MESSAGE_TYPES.keys())
+if _missing:
+    raise ImportError(f'interface.OUTPUTS uses message types without a MessageType: {_missing}')
+
+
+def message_class(output):
+    """Return the rclpy message class of an interface.Output."""
+    return MESSAGE_TYPES[output.msgtype].message_class

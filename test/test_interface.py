@@ -1,0 +1,78 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The table of outputs: consistent in itself and with the state that fills it."""
+
+import math
+
+import numpy as np
+import pytest
+from steer_tyre_kinematics.bag.cdr import ENCODERS
+from steer_tyre_kinematics.interface import output_numbers
+from steer_tyre_kinematics.interface import OUTPUT_TOPICS
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import QUANTITIES
+from steer_tyre_kinematics.interface import quantity_values
+from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.messages import MESSAGE_TYPES
+from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import geometry_from_parameters
+from steer_tyre_kinematics.sweep import CSV_COLUMNS
+
+GEOMETRY = geometry_from_parameters(DEFAULTS)
+
+
+def test_topics_and_csv_columns_are_unique():
+    assert len(OUTPUT_TOPICS) == len(OUTPUTS)
+    assert len(set(CSV_COLUMNS)) == len(CSV_COLUMNS)
+
+
+@pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
+def test_every_output_has_its_quantities_a_message_type_and_an_encoder(output):
+    assert output.quantities and set(output.quantities) <= set(QUANTITIES)
+    assert output.msgtype in MESSAGE_TYPES and output.msgtype in ENCODERS
+    assert output.unit and output.meaning
+
+
+@pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
+def test_columns_count_the_numbers_of_the_quantities(output):
+    values = quantity_values(GEOMETRY, solve(GEOMETRY, 0.3))
+    assert output_numbers(output, values).shape == (len(output.columns),)
+    deltas = np.linspace(-1.0, 1.0, 7).reshape(7, 1)
+    array_values = quantity_values(GEOMETRY, solve(GEOMETRY, deltas))
+    numbers = output_numbers(output, array_values, deltas.shape)
+    assert numbers.shape == (7, 1, len(output.columns))
+    one = quantity_values(GEOMETRY, solve(GEOMETRY, float(deltas[2, 0])))
+    np.testing.assert_allclose(numbers[2, 0], output_numbers(output, one), rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
+def test_a_filled_message_reads_back_the_numbers(output):
+    values = quantity_values(GEOMETRY, solve(GEOMETRY, -0.45))
+    kind = MESSAGE_TYPES[output.msgtype]
+    message = kind.message_class()
+    stamp = message.header.stamp.__class__(sec=3, nanosec=4) if hasattr(message, 'header') \
+        else None
+    indices = tuple(QUANTITIES.index(name) for name in output.quantities)
+    kind.fill(message, stamp, 'frame', values, indices)
+    np.testing.assert_array_equal(kind.read(message), output_numbers(output, values))
+    if stamp is not None:
+        assert message.header.frame_id == 'frame' and message.header.stamp == stamp
+
+
+def test_readable_columns_convert_angles_to_degrees():
+    for output in OUTPUTS:
+        for column in output.columns:
+            if column.csv.endswith('_rad'):
+                assert column.scale == pytest.approx(180.0 / math.pi)
