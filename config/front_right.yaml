@@ -12,6 +12,10 @@
     kingpin_offset_y: 0.02
     # Radius of the rigid wheel disc; the ground is at z_c = -R_w [m], paper symbol R_w
     wheel_radius: 0.3
+    # Vertical load of the ground on the tyre at T, used for kingpin_moment while no tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on the front axle) [N], paper symbol F_z
+    vertical_load: 4000.0
+    # Age on the node clock after which the last tyre_wrench no longer applies and the static vertical_load does again; 0: it never expires [s]
+    tyre_wrench_timeout: 0.5
     # Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel centre
     frame_id: 'wheel_body'
     # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead

@@ -26,6 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .kinematics import kingpin_moment_at
 from .kinematics import WheelState
 
 NODE_NAME = 'steer_tyre_kinematics'
@@ -34,13 +35,15 @@ STEERING_ANGLE_TOPIC = 'steering_angle'
 STEERING_ANGLE_TYPE = 'std_msgs/msg/Float64'
 JOINT_STATES_TOPIC = 'joint_states'
 JOINT_STATES_TYPE = 'sensor_msgs/msg/JointState'
+TYRE_WRENCH_TOPIC = 'tyre_wrench'
+TYRE_WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
 
 FLOAT64 = 'std_msgs/msg/Float64'
 POINT_STAMPED = 'geometry_msgs/msg/PointStamped'
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 
-# What fills the outputs: the fields of kinematics.WheelState.
-QUANTITIES = WheelState._fields
+# What fills the outputs: the fields of kinematics.WheelState, then those computed beside it.
+QUANTITIES = WheelState._fields + ('kingpin_moment',)
 
 # Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth. 100 messages hold
 # 100 ms at 1 kHz: with 10, stalls of the shared machine lost inputs at 500 Hz (bench/run.py).
@@ -97,15 +100,30 @@ OUTPUTS = (
            (Column('contact_x_m', 'contact_x[mm]', MILLIMETRES),
             Column('contact_y_m', 'contact_y[mm]', MILLIMETRES),
             Column('contact_z_m', 'contact_z[mm]', MILLIMETRES))),
+    Output('jacking_height', FLOAT64, ('jacking_height',), 'm',
+           'steer jacking h = −R_w − z_T: how far the body at this wheel must rise to keep T '
+           'on the ground; positive: it rises',
+           (Column('jacking_height_m', 'jacking[mm]', MILLIMETRES),)),
+    Output('kingpin_moment', FLOAT64, ('kingpin_moment',), 'N·m',
+           "moment M = û·((T − P) × F + τ) about the kingpin of the ground's force F and couple "
+           'τ on the tyre at T (`tyre_wrench`, else F = (0, 0, `vertical_load`)); positive '
+           'turns the wheel towards positive δ',
+           (Column('kingpin_moment_nm', 'moment[Nm]'),)),
 )
 
 # Output topic -> message type, in table order.
 OUTPUT_TOPICS = {output.topic: output.msgtype for output in OUTPUTS}
 
 
-def quantity_values(geometry, state):
-    """Return the tuple over QUANTITIES of a kinematics.WheelState of geometry."""
-    return tuple(state)
+def quantity_values(geometry, state, force, torque=None):
+    """
+    Return the tuple over QUANTITIES of a kinematics.WheelState of geometry.
+
+    force (N) and torque (N m, None: no couple), in C: the ground's wrench on the tyre at the
+    contact point, for kingpin_moment. Floats and 3-sequences for a float state (no numpy),
+    arrays (..., 3) broadcast against an array state.
+    """
+    return (*state, kingpin_moment_at(geometry, state.contact_point, force, torque))
 
 
 def quantity_indices(output):

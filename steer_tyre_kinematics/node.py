@@ -19,6 +19,10 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
 
 * ``steering_angle`` (std_msgs/msg/Float64, delta in rad) when ``steering_joint`` is empty,
 * else ``joint_states`` (sensor_msgs/msg/JointState): the position of joint ``steering_joint``.
+* ``tyre_wrench`` (geometry_msgs/msg/WrenchStamped, optional): the ground's force (N) and couple
+  (N m) on the tyre at the contact point, in frame C (header frame_id empty or ``frame_id``), for
+  the kingpin moment of the following steering inputs, until it is older than
+  ``tyre_wrench_timeout`` s on the node's clock; else the static load (0, 0, ``vertical_load``).
 
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
 (header frame_id = ``frame_id``), filled as messages.MESSAGE_TYPES says.
@@ -30,6 +34,7 @@ The node spins on rclpy's EventsExecutor unless its read-only parameter ``execut
 import math
 import sys
 
+from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import FloatingPointRange
 from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
@@ -52,7 +57,9 @@ from .interface import NODE_NAME
 from .interface import OUTPUT_QOS_DEPTH
 from .interface import OUTPUTS
 from .interface import quantity_indices
+from .interface import quantity_values
 from .interface import STEERING_ANGLE_TOPIC
+from .interface import TYRE_WRENCH_TOPIC
 from .kinematics import solve_float
 from .messages import message_class
 from .messages import MESSAGE_TYPES
@@ -104,7 +111,10 @@ class SteerTyreNode(Node):
         # Accepted parameter values; the callback checks new ones against them and the specs.
         self._values = dict(DEFAULTS)
         self._geometry = geometry_from_parameters(self._values)
+        self._static_force = (0.0, 0.0, self._values['vertical_load'])
         self._input_subscription = None
+        # The last valid tyre_wrench: (force, torque, receipt time on the node clock, ns).
+        self._wrench = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in PARAMETERS:
             self._declare(spec)
@@ -115,6 +125,8 @@ class SteerTyreNode(Node):
              quantity_indices(output))
             for output, publisher in zip(OUTPUTS, create_output_publishers(self), strict=True))
         self._subscribe_input()
+        self.create_subscription(WrenchStamped, TYRE_WRENCH_TOPIC, self._on_tyre_wrench,
+                                 input_qos(self._values['input_qos']))
 
     def _declare(self, spec):
         """Declare one parameter; raise ParameterError naming it if its value is refused."""
@@ -158,6 +170,7 @@ class SteerTyreNode(Node):
         input_changed = (self._input_subscription is not None and
                          bool(values['steering_joint']) != bool(self._values['steering_joint']))
         self._values, self._geometry = values, geometry
+        self._static_force = (0.0, 0.0, values['vertical_load'])
         if input_changed:
             self._subscribe_input()
         return SetParametersResult(successful=True)
@@ -205,9 +218,39 @@ class SteerTyreNode(Node):
             stamp = self.get_clock().now().to_msg()
         self._publish(delta, stamp)
 
+    def _on_tyre_wrench(self, message):
+        frame_id = self._values['frame_id']
+        if message.header.frame_id not in ('', frame_id):
+            self.get_logger().warning(
+                f'ignoring a {TYRE_WRENCH_TOPIC} in frame {message.header.frame_id!r}: it must '
+                f'be in frame_id {frame_id!r} (or have an empty frame_id)',
+                throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        force, torque = message.wrench.force, message.wrench.torque
+        components = (force.x, force.y, force.z, torque.x, torque.y, torque.z)
+        if not all(map(math.isfinite, components)):
+            self.get_logger().warning(
+                f'ignoring a {TYRE_WRENCH_TOPIC} with a non-finite component: force '
+                f'{components[:3]}, torque {components[3:]}',
+                throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        self._wrench = (components[:3], components[3:], self.get_clock().now().nanoseconds)
+
+    def _wrench_in_force(self):
+        """Return (force, torque) for the kingpin moment: the tyre wrench, or the static load."""
+        if self._wrench is not None:
+            force, torque, received_ns = self._wrench
+            timeout = self._values['tyre_wrench_timeout']
+            if (timeout == 0.0 or
+                    self.get_clock().now().nanoseconds - received_ns <= timeout * 1e9):
+                return force, torque
+            self._wrench = None
+        return self._static_force, None
+
     def _publish(self, delta, stamp):
         """Solve for delta (rad) and publish every output with this header stamp."""
-        values = solve_float(self._geometry, delta)
+        values = quantity_values(self._geometry, solve_float(self._geometry, delta),
+                                 *self._wrench_in_force())
         frame_id = self._values['frame_id']
         for publisher, message, fill, indices in self._outputs:
             fill(message, stamp, frame_id, values, indices)

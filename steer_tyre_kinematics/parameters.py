@@ -55,9 +55,10 @@ class ParameterSpec:
     @property
     def description(self):
         """Return the ParameterDescriptor description: meaning, unit and paper symbol."""
-        if not self.symbol:
+        if not self.unit:
             return self.meaning
-        return f'{self.meaning} [{self.unit}], paper symbol {self.symbol}'
+        symbol = f', paper symbol {self.symbol}' if self.symbol else ''
+        return f'{self.meaning} [{self.unit}]{symbol}'
 
     def allowed(self):
         """Return the allowed values in words, e.g. 'a double in [-1.5, 1.5] rad'."""
@@ -100,6 +101,15 @@ PARAMETERS = (
     ParameterSpec(
         'wheel_radius', 0.3,
         'Radius of the rigid wheel disc; the ground is at z_c = -R_w', 'm', 'R_w', 0.01, 5.0),
+    ParameterSpec(
+        'vertical_load', 4000.0,
+        'Vertical load of the ground on the tyre at T, used for kingpin_moment while no '
+        'tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on '
+        'the front axle)', 'N', 'F_z', 0.0, 200000.0),
+    ParameterSpec(
+        'tyre_wrench_timeout', 0.5,
+        'Age on the node clock after which the last tyre_wrench no longer applies and the '
+        'static vertical_load does again; 0: it never expires', 's', '', 0.0, 3600.0),
     ParameterSpec(
         'frame_id', 'wheel_body',
         'Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel '

@@ -47,12 +47,13 @@ COLUMNS = (Column('delta_rad', 'delta[deg]', DEGREES),) + tuple(
 CSV_COLUMNS = tuple(column.csv for column in COLUMNS)
 
 # Flag destination -> (parameter name, factor from the flag's unit to the parameter's SI unit).
-GEOMETRY_FLAGS = {
+PARAMETER_FLAGS = {
     'caster': ('caster_angle', math.pi / 180.0),
     'lean': ('lean_angle', math.pi / 180.0),
     'offset_x': ('kingpin_offset_x', 1.0),
     'offset_y': ('kingpin_offset_y', 1.0),
     'radius': ('wheel_radius', 1.0),
+    'vertical_load': ('vertical_load', 1.0),
 }
 
 VALIDATION_EXTRA = 'pip install steer_tyre_kinematics[validation]'
@@ -75,6 +76,9 @@ def build_parser():
     parser.add_argument('--offset-x', type=float, metavar='M', help='kingpin offset s_a, m')
     parser.add_argument('--offset-y', type=float, metavar='M', help='kingpin offset s_b, m')
     parser.add_argument('--radius', type=float, metavar='M', help='wheel radius R_w, m')
+    parser.add_argument('--vertical-load', type=float, metavar='N',
+                        help='vertical load F_z on the tyre for the kingpin moment, N '
+                             f"(default: the node's, {DEFAULTS['vertical_load']:g})")
     parser.add_argument('--from', dest='start', type=float, default=-45.0, metavar='DEG',
                         help='first steering angle delta, deg (default: -45)')
     parser.add_argument('--to', dest='stop', type=float, default=45.0, metavar='DEG',
@@ -117,23 +121,28 @@ def steering_angles(start_deg, stop_deg, step_deg):
     return np.radians(start_deg * (1.0 - fractions) + last_deg * fractions)
 
 
-def geometry_from_arguments(arguments):
-    """Return the KingpinGeometry: params file, then flags, then the node's defaults."""
+def values_from_arguments(arguments):
+    """Return the parameter values: params file, then flags, then the node's defaults."""
     values = (load_parameters_file(arguments.params_file) if arguments.params_file
               else dict(DEFAULTS))
-    for flag, (name, factor) in GEOMETRY_FLAGS.items():
+    for flag, (name, factor) in PARAMETER_FLAGS.items():
         value = getattr(arguments, flag)
         if value is not None:
             reason = SPECS[name].reason_to_reject(value * factor)
             if reason:
                 raise SweepError(f'--{flag.replace("_", "-")} {value!r}: {reason}')
             values[name] = value * factor
-    return geometry_from_parameters(values)
+    geometry_from_parameters(values)
+    return values
 
 
-def sweep_numbers(geometry, deltas):
-    """Return the (n, len(COLUMNS)) numbers of a sweep over deltas (rad, (n,)), in SI units."""
-    values = quantity_values(geometry, solve(geometry, deltas))
+def sweep_numbers(geometry, deltas, vertical_load):
+    """
+    Return the (n, len(COLUMNS)) numbers of a sweep over deltas (rad, (n,)), in SI units.
+
+    The kingpin moment is that of the vertical load (N) alone, as the node's without a wrench.
+    """
+    values = quantity_values(geometry, solve(geometry, deltas), (0.0, 0.0, vertical_load))
     return np.column_stack([deltas] + [output_numbers(output, values, deltas.shape)
                                        for output in OUTPUTS])
 
@@ -187,10 +196,11 @@ def _check_outputs(arguments):
 def run(arguments):
     """Run the sweep the parsed arguments describe; raises SweepError or ParameterError."""
     deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
-    geometry = geometry_from_arguments(arguments)
+    values = values_from_arguments(arguments)
+    geometry = geometry_from_parameters(values)
     figures = _figures_module() if arguments.plot_dir else None
     _check_outputs(arguments)
-    numbers = sweep_numbers(geometry, deltas)
+    numbers = sweep_numbers(geometry, deltas, values['vertical_load'])
     if arguments.csv:
         try:
             write_atomically(arguments.csv, csv_text(numbers))

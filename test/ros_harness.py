@@ -33,6 +33,7 @@ import tempfile
 import time
 from typing import NamedTuple
 
+from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.srv import DescribeParameters
 from rcl_interfaces.srv import GetParameters
 from rcl_interfaces.srv import SetParameters
@@ -51,6 +52,7 @@ from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import NODE_NAME
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
+from steer_tyre_kinematics.interface import TYRE_WRENCH_TOPIC
 from steer_tyre_kinematics.messages import message_class
 
 # Generous, for 2 shared cores: a node process takes about 1 s to start when the machine is idle.
@@ -173,6 +175,7 @@ class RosClient:
         self.angle_publisher = self.node.create_publisher(Float64, STEERING_ANGLE_TOPIC, qos)
         self.joint_state_publisher = self.node.create_publisher(
             JointState, JOINT_STATES_TOPIC, qos)
+        self.wrench_publisher = self.node.create_publisher(WrenchStamped, TYRE_WRENCH_TOPIC, qos)
         self._received = {output.topic: [] for output in OUTPUTS}
         self._subscriptions = [
             self.node.create_subscription(message_class(output), output.topic,
@@ -267,6 +270,15 @@ class RosClient:
     def publish_angle(self, delta):
         """Publish a steering angle delta, rad, on steering_angle."""
         self.angle_publisher.publish(Float64(data=float(delta)))
+
+    def publish_wrench(self, force, torque=(0.0, 0.0, 0.0), frame_id=''):
+        """Publish a tyre_wrench: force (N) and couple (N m) as 3-sequences, in frame_id."""
+        message = WrenchStamped()
+        message.header.frame_id = frame_id
+        wrench = message.wrench
+        wrench.force.x, wrench.force.y, wrench.force.z = map(float, force)
+        wrench.torque.x, wrench.torque.y, wrench.torque.z = map(float, torque)
+        self.wrench_publisher.publish(message)
 
     def publish_joint_state(self, names, positions, stamp=None):
         """Publish a JointState; stamp: builtin_interfaces Time, or None for a zero stamp."""

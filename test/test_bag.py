@@ -59,6 +59,7 @@ JOINT_STATE = 'sensor_msgs/msg/JointState'
 POINT_STAMPED = 'geometry_msgs/msg/PointStamped'
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 DEFAULT_GEOMETRY = KingpinGeometry(**{name: DEFAULTS[name] for name in GEOMETRY_PARAMETERS})
+STATIC_FORCE = (0.0, 0.0, DEFAULTS['vertical_load'])
 # An arbitrary bag start time with non-zero nanoseconds, ns.
 START_NS = 1_700_000_000_123_456_789
 STORAGE_PLUGINS = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
@@ -120,11 +121,12 @@ def read_bag(path):
 
 
 def assert_outputs(path, angles, times, stamps, geometry=DEFAULT_GEOMETRY, namespace='',
-                   frame_id='wheel_body'):
+                   frame_id='wheel_body', wrenches=None):
     """
     Check the output bag: one message per output and angle, in table order, at the bag times.
 
-    angles: rad; times: bag times, ns; stamps: expected header (sec, nanosec) per angle.
+    angles: rad; times: bag times, ns; stamps: expected header (sec, nanosec) per angle;
+    wrenches: (force, torque) in force per angle, or None for the default static load.
     """
     metadata, connections, messages = read_bag(path)
     topics = [f'{namespace}/{output.topic}' for output in OUTPUTS]
@@ -136,7 +138,8 @@ def assert_outputs(path, angles, times, stamps, geometry=DEFAULT_GEOMETRY, names
     assert [(topic, t) for topic, t, _ in messages] == [
         (topic, t) for t in times for topic in topics]
     for index, (delta, stamp) in enumerate(zip(angles, stamps)):
-        values = quantity_values(geometry, solve(geometry, float(delta)))
+        values = quantity_values(geometry, solve(geometry, float(delta)), *(
+            wrenches[index] if wrenches else (STATIC_FORCE, None)))
         row = [message for _, _, message in messages[count * index:count * (index + 1)]]
         for output, message in zip(OUTPUTS, row, strict=True):
             # rosbags' messages have the fields of rclpy's, so the node's readers read them.
@@ -297,7 +300,7 @@ def test_many_chunks(tmp_path, capsys, output_storage):
     assert [topic for topic, _, _ in messages] == [c.topic for c in connections] * count
     per_input = len(OUTPUTS)
     assert [t for _, t, _ in messages[::per_input]] == times
-    values = quantity_values(DEFAULT_GEOMETRY, solve(DEFAULT_GEOMETRY, angles))
+    values = quantity_values(DEFAULT_GEOMETRY, solve(DEFAULT_GEOMETRY, angles), STATIC_FORCE)
     for column, output in enumerate(OUTPUTS):
         written = [message for _, _, message in messages[column::per_input]]
         np.testing.assert_allclose(

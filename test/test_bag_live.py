@@ -149,7 +149,8 @@ def test_record_outputs_into_a_bag(tmp_path):
     assert {topic: len(messages) for topic, messages in recorded.items()} == {
         topic: len(angles) for topic in OUTPUT_TOPICS}
     for index, delta in enumerate(angles):
-        values = quantity_values(GEOMETRY, solve(GEOMETRY, float(delta)))
+        values = quantity_values(GEOMETRY, solve(GEOMETRY, float(delta)),
+                                 (0.0, 0.0, DEFAULTS['vertical_load']))
         stamps = set()
         for output in OUTPUTS:
             receive_time, data = recorded[output.topic][index]

@@ -31,6 +31,7 @@ from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.sweep import CSV_COLUMNS
 
 GEOMETRY = geometry_from_parameters(DEFAULTS)
+FORCE = (0.0, 0.0, DEFAULTS['vertical_load'])
 
 
 def test_topics_and_csv_columns_are_unique():
@@ -47,19 +48,19 @@ def test_every_output_has_its_quantities_a_message_type_and_an_encoder(output):
 
 @pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
 def test_columns_count_the_numbers_of_the_quantities(output):
-    values = quantity_values(GEOMETRY, solve(GEOMETRY, 0.3))
+    values = quantity_values(GEOMETRY, solve(GEOMETRY, 0.3), FORCE)
     assert output_numbers(output, values).shape == (len(output.columns),)
     deltas = np.linspace(-1.0, 1.0, 7).reshape(7, 1)
-    array_values = quantity_values(GEOMETRY, solve(GEOMETRY, deltas))
+    array_values = quantity_values(GEOMETRY, solve(GEOMETRY, deltas), FORCE)
     numbers = output_numbers(output, array_values, deltas.shape)
     assert numbers.shape == (7, 1, len(output.columns))
-    one = quantity_values(GEOMETRY, solve(GEOMETRY, float(deltas[2, 0])))
-    np.testing.assert_allclose(numbers[2, 0], output_numbers(output, one), rtol=0, atol=1e-15)
+    one = quantity_values(GEOMETRY, solve(GEOMETRY, float(deltas[2, 0])), FORCE)
+    np.testing.assert_allclose(numbers[2, 0], output_numbers(output, one), rtol=1e-14, atol=1e-15)
 
 
 @pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
 def test_a_filled_message_reads_back_the_numbers(output):
-    values = quantity_values(GEOMETRY, solve(GEOMETRY, -0.45))
+    values = quantity_values(GEOMETRY, solve(GEOMETRY, -0.45), FORCE, (1.0, 2.0, 3.0))
     kind = MESSAGE_TYPES[output.msgtype]
     message = kind.message_class()
     stamp = message.header.stamp.__class__(sec=3, nanosec=4) if hasattr(message, 'header') \

@@ -52,6 +52,7 @@ JOINT = 'front_left_steer'
 NAMESPACE = '/front_left'
 # The node computes with the same float64 formulas; only the transport could change a value.
 TOLERANCE = 1e-12
+STATIC_FORCE = (0.0, 0.0, DEFAULTS['vertical_load'])
 
 
 @pytest.fixture(scope='module')
@@ -88,9 +89,9 @@ def ask_angle(client, delta):
     return outputs
 
 
-def assert_outputs_match(outputs, geometry, delta, frame_id):
+def assert_outputs_match(outputs, geometry, delta, frame_id, force=STATIC_FORCE, torque=None):
     """Check every output message against solve(geometry, delta), computed here."""
-    values = quantity_values(geometry, solve(geometry, delta))
+    values = quantity_values(geometry, solve(geometry, delta), force, torque)
     headers = []
     for output, message in zip(OUTPUTS, outputs, strict=True):
         np.testing.assert_allclose(MESSAGE_TYPES[output.msgtype].read(message),
@@ -391,7 +392,8 @@ def test_demo_prints_what_solve_gives():
     rows = parse_demo_rows(completed.stdout)
     degrees = [-30.0, -17.5, -5.0, 7.5, 20.0]
     assert [row[0] for row in rows] == degrees
-    numbers = sweep_numbers(geometry_from_parameters(DEFAULTS), np.radians(degrees))
+    numbers = sweep_numbers(geometry_from_parameters(DEFAULTS), np.radians(degrees),
+                            DEFAULTS['vertical_load'])
     shown = [index for index, column in enumerate(SWEEP_COLUMNS) if column.title]
     expected = numbers[:, shown] * [SWEEP_COLUMNS[index].scale for index in shown]
     # Printed with 3 decimals.

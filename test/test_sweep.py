@@ -22,13 +22,16 @@ import sys
 
 import numpy as np
 import pytest
+from steer_tyre_kinematics.kinematics import kingpin_moment
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.sweep import main
 
+# The columns of the first release, then those appended since, in their order.
 COLUMNS = ['delta_rad', 'camber_rad', 'contact_drift_rad', 'wheel_x_m', 'wheel_y_m', 'wheel_z_m',
-           'qx', 'qy', 'qz', 'qw', 'contact_x_m', 'contact_y_m', 'contact_z_m']
+           'qx', 'qy', 'qz', 'qw', 'contact_x_m', 'contact_y_m', 'contact_z_m',
+           'jacking_height_m', 'kingpin_moment_nm']
 DEFAULT_GEOMETRY = {'caster_angle': DEFAULTS['caster_angle'],
                     'lean_angle': DEFAULTS['lean_angle'],
                     'kingpin_offset_x': DEFAULTS['kingpin_offset_x'],
@@ -53,11 +56,12 @@ def read_csv(path):
     return rows[0], np.array([[float(value) for value in row] for row in rows[1:]])
 
 
-def expected_columns(geometry, deltas):
+def expected_columns(geometry, deltas, vertical_load=DEFAULTS['vertical_load']):
     """Return the CSV columns of a sweep computed directly with solve, one row per delta."""
     state = solve(geometry, deltas)
     return np.column_stack((deltas, state.camber, state.contact_drift, state.wheel_center,
-                            state.quaternion, state.contact_point))
+                            state.quaternion, state.contact_point, state.jacking_height,
+                            kingpin_moment(geometry, deltas, (0.0, 0.0, vertical_load))))
 
 
 def write_params(path, text):
@@ -81,7 +85,21 @@ def test_csv_columns_and_values_equal_solve(capsys, tmp_path):
     for row in rows:
         state = solve(geometry, float(row[0]))
         assert row[1] == pytest.approx(state.camber, abs=1e-15)
-        assert row[10:] == pytest.approx(state.contact_point, abs=1e-15)
+        assert row[10:13] == pytest.approx(state.contact_point, abs=1e-15)
+
+
+def test_vertical_load_sets_the_kingpin_moment_column(capsys, tmp_path):
+    output = tmp_path / 'sweep.csv'
+    status, _, err = run_sweep(capsys, '--vertical-load', 6200, '--step', 5, '--csv', output)
+    assert (status, err) == (0, '')
+    _, rows = read_csv(output)
+    geometry = KingpinGeometry(**DEFAULT_GEOMETRY)
+    np.testing.assert_allclose(rows, expected_columns(geometry, rows[:, 0], 6200.0), rtol=1e-14,
+                               atol=1e-15)
+    status, _, err = run_sweep(capsys, '--vertical-load', -1, '--csv', output)
+    assert status == 1
+    assert err == ('steer_tyre_sweep: error: --vertical-load -1.0: vertical_load must be a '
+                   'double in [0.0, 200000.0] N, got -1.0\n')
 
 
 @pytest.mark.parametrize('start, stop, step, expected', [
@@ -106,13 +124,16 @@ def test_table_on_stdout_in_degrees_and_millimetres(capsys):
     lines = out.splitlines()
     assert lines[0].split() == ['delta[deg]', 'camber[deg]', 'drift[deg]', 'wheel_x[mm]',
                                 'wheel_y[mm]', 'wheel_z[mm]', 'contact_x[mm]', 'contact_y[mm]',
-                                'contact_z[mm]']
+                                'contact_z[mm]', 'jacking[mm]', 'moment[Nm]']
     table = np.array([[float(value) for value in line.split()] for line in lines[1:]])
     deltas = np.radians([-20.0, 0.0, 20.0, 40.0])
-    state = solve(KingpinGeometry(**DEFAULT_GEOMETRY), deltas)
+    geometry = KingpinGeometry(**DEFAULT_GEOMETRY)
+    state = solve(geometry, deltas)
     expected = np.column_stack((np.degrees(deltas), np.degrees(state.camber),
                                 np.degrees(state.contact_drift), 1e3 * state.wheel_center,
-                                1e3 * state.contact_point))
+                                1e3 * state.contact_point, 1e3 * state.jacking_height,
+                                kingpin_moment(geometry, deltas,
+                                               (0.0, 0.0, DEFAULTS['vertical_load']))))
     np.testing.assert_allclose(table, expected, rtol=0, atol=0.0005 + 1e-9)
     assert '-0.000' not in out
 

@@ -34,9 +34,11 @@ from ..cli import ArgumentParser
 from ..interface import JOINT_STATES_TOPIC
 from ..interface import OUTPUTS
 from ..interface import STEERING_ANGLE_TOPIC
+from ..interface import TYRE_WRENCH_TOPIC
 from ..parameters import DEFAULTS
 from ..parameters import load_parameters_file
 from ..parameters import ParameterError
+from ..parameters import SPECS
 
 PROGRAM = 'steer_tyre_bag'
 ROS_NAMESPACE = re.compile(r'/?([A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*)?/?')
@@ -58,6 +60,14 @@ def _argument_parser():
                                         f'/{JOINT_STATES_TOPIC} with --joint)')
     parser.add_argument('--joint', help='read the steering angle as the position of this joint '
                                         'in sensor_msgs/msg/JointState messages')
+    parser.add_argument('--wrench-topic', default='/' + TYRE_WRENCH_TOPIC,
+                        help='topic of geometry_msgs/msg/WrenchStamped tyre wrenches for the '
+                             'kingpin moment, applied as the node does if the bag has it '
+                             f'(default /{TYRE_WRENCH_TOPIC})')
+    parser.add_argument('--vertical-load', type=float, metavar='N',
+                        help='vertical load F_z, N, for the kingpin moment without a wrench '
+                             "(default: from the params file, else the node's "
+                             f"{DEFAULTS['vertical_load']:g})")
     parser.add_argument('--storage', choices=sorted(STORAGES), default='mcap',
                         help='output storage (default mcap)')
     parser.add_argument('--namespace', default='/',
@@ -71,7 +81,7 @@ def _argument_parser():
 
 
 def _values_from_arguments(arguments):
-    """Return the parameter values: params file or defaults, --frame-id over them."""
+    """Return the parameter values: params file or defaults, --frame-id and --vertical-load."""
     if ROS_NAMESPACE.fullmatch(arguments.namespace) is None:
         raise BagError(f'invalid namespace {arguments.namespace!r}: expected names of letters, '
                        'digits and underscores separated by /')
@@ -81,6 +91,11 @@ def _values_from_arguments(arguments):
         values = load_parameters_file(arguments.params_file, namespace=arguments.namespace)
     if arguments.frame_id is not None:
         values['frame_id'] = arguments.frame_id
+    if arguments.vertical_load is not None:
+        reason = SPECS['vertical_load'].reason_to_reject(arguments.vertical_load)
+        if reason:
+            raise BagError(f'--vertical-load {arguments.vertical_load!r}: {reason}')
+        values['vertical_load'] = arguments.vertical_load
     return values
 
 
@@ -111,7 +126,8 @@ def main(argv=None):
         values = _values_from_arguments(arguments)
         _check_paths(arguments)
         summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
-                          arguments.joint, arguments.storage, arguments.namespace, sys.stderr)
+                          arguments.joint, arguments.storage, arguments.namespace, sys.stderr,
+                          arguments.wrench_topic)
     except (BagError, ParameterError) as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)
         return 1

@@ -16,7 +16,8 @@
 The conversion: steering messages of an input bag in, the node's outputs out, in bulk.
 
 convert() reads the steering angle (std_msgs/msg/Float64, or one joint's position in
-sensor_msgs/msg/JointState), skips what the node would ignore and counts why, solves a chunk of
+sensor_msgs/msg/JointState) and the tyre wrenches (geometry_msgs/msg/WrenchStamped) if the bag
+has them, skips what the node would ignore and counts why, solves a chunk of
 angles at a time with the vectorised kinematics.solve, encodes every output of
 interface.OUTPUTS as whole arrays of CDR and writes them through storage.BulkWriter, at the
 input's bag times, into a staging directory renamed into place once complete.
@@ -50,6 +51,7 @@ from ..interface import OUTPUTS
 from ..interface import quantity_indices
 from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TYPE
+from ..interface import TYRE_WRENCH_TYPE
 from ..kinematics import solve
 from ..parameters import geometry_from_parameters
 
@@ -68,6 +70,10 @@ SKIP_UNDECODABLE = 'not decodable as CDR'
 SKIP_LENGTH_MISMATCH = 'name/position length mismatch'
 SKIP_JOINT_ABSENT = 'joint absent'
 SKIP_NON_FINITE = 'non-finite steering angle'
+# Why a tyre wrench is ignored, in the node's order of checks.
+IGNORE_UNDECODABLE = 'not decodable as CDR'
+IGNORE_FRAME = 'in another frame'
+IGNORE_NON_FINITE = 'non-finite'
 
 
 class BagError(Exception):
@@ -160,6 +166,60 @@ class _Steering:
         return (message.header.stamp.sec, message.header.stamp.nanosec)
 
 
+class _TyreWrenches:
+    """
+    The tyre wrenches of a bag, applied to the steering messages by bag time as the node does.
+
+    A wrench applies to the steering messages at its bag time and after, until one more recent
+    replaces it or it is older than the timeout (0: never); else the static vertical load.
+    """
+
+    def __init__(self, frame_id, timeout_s, vertical_load):
+        self.frame_id = frame_id
+        self.timeout_ns = round(timeout_s * NANOSECONDS_PER_SECOND)
+        self.static_force = np.array([0.0, 0.0, vertical_load])
+        self.applied = 0
+        self.ignored = Counter()
+        # Bag times (ns), forces (N) and couples (N m) of the valid wrenches of this chunk, after
+        # the last valid one of the chunks before.
+        self._times, self._forces, self._torques = [], [], []
+
+    def add(self, timestamp, raw):
+        """Take the wrench message raw at bag time timestamp, ns, or count why it is ignored."""
+        try:
+            message = TYPESTORE.deserialize_cdr(raw, TYRE_WRENCH_TYPE)
+        except Exception:  # noqa: B902 rosbags raises any error on malformed bytes
+            self.ignored[IGNORE_UNDECODABLE] += 1
+            return
+        if message.header.frame_id not in ('', self.frame_id):
+            self.ignored[IGNORE_FRAME] += 1
+            return
+        force, torque = message.wrench.force, message.wrench.torque
+        force, torque = (force.x, force.y, force.z), (torque.x, torque.y, torque.z)
+        if not all(map(math.isfinite, force + torque)):
+            self.ignored[IGNORE_NON_FINITE] += 1
+            return
+        self.applied += 1
+        self._times.append(timestamp)
+        self._forces.append(force)
+        self._torques.append(torque)
+
+    def in_force(self, timestamps):
+        """Return (forces, torques), (n, 3), in force at bag times timestamps (ns, (n,))."""
+        forces = np.broadcast_to(self.static_force, (len(timestamps), 3)).copy()
+        torques = np.zeros((len(timestamps), 3))
+        if self._times:
+            times = np.array(self._times, dtype=np.int64)
+            latest = np.searchsorted(times, timestamps, side='right') - 1
+            valid = latest >= 0
+            if self.timeout_ns:
+                valid &= timestamps - times[np.maximum(latest, 0)] <= self.timeout_ns
+            forces[valid] = np.array(self._forces)[latest[valid]]
+            torques[valid] = np.array(self._torques)[latest[valid]]
+            del self._times[:-1], self._forces[:-1], self._torques[:-1]
+        return forces, torques
+
+
 def _open_input(path, topic, expected_type):
     """Open the input bag; return (reader, connections of topic). Raises BagError."""
     if not path.exists():
@@ -188,20 +248,29 @@ def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
 
 
-def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream):
+def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
+            wrench_topic=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
-    values: parameter values (geometry and frame_id). The output is written in a temporary
-    sibling directory and moved to output_path only once complete; an existing output_path
-    is replaced then. Raises BagError.
+    values: parameter values (geometry, frame_id, vertical_load, tyre_wrench_timeout).
+    wrench_topic: the topic of the tyre wrenches, if the bag has it. The output is written in a
+    temporary sibling directory and moved to output_path only once complete; an existing
+    output_path is replaced then. Raises BagError.
     """
     geometry = geometry_from_parameters(values)
     frame_id = values['frame_id']
     expected_type = STEERING_ANGLE_TYPE if joint is None else JOINT_STATES_TYPE
     reader, connections = _open_input(input_path, topic, expected_type)
-    total = sum(connection.msgcount for connection in connections)
+    wrench_connections = [c for c in reader.connections if c.topic == wrench_topic]
+    wrong = sorted({c.msgtype for c in wrench_connections if c.msgtype != TYRE_WRENCH_TYPE})
+    if wrong:
+        reader.close()
+        raise BagError(f'topic {wrench_topic} in {input_path} has type {", ".join(wrong)}, '
+                       f'expected {TYRE_WRENCH_TYPE}')
+    total = sum(connection.msgcount for connection in connections + wrench_connections)
     steering = _Steering(joint)
+    wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
     output_indices = [quantity_indices(output) for output in OUTPUTS]
     read = written = 0
     first_time = last_time = None
@@ -215,7 +284,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, msgtype in output_topics(namespace).items()]
-            messages = reader.messages(connections=connections)
+            messages = reader.messages(connections=connections + wrench_connections)
             while True:
                 try:
                     chunk = list(islice(messages, CHUNK_MESSAGES))
@@ -224,21 +293,29 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                                    f'{_one_line(error)}') from None
                 if not chunk:
                     break
+                progress_done = read + len(chunk)
+                for connection, timestamp, raw in chunk:
+                    if connection.topic == wrench_topic:
+                        wrenches.add(timestamp, raw)
+                chunk = [message for message in chunk if message[0].topic != wrench_topic]
+                if not chunk:
+                    continue
                 _, times, raws = zip(*chunk)
                 timestamps = np.array(times, dtype=np.int64)
                 read += len(chunk)
                 first_time = times[0] if first_time is None else first_time
                 last_time = times[-1]
                 keep, delta, sec, nanosec = steering.decode(timestamps, raws)
-                values = quantity_values(geometry, solve(geometry, delta))
+                quantities = quantity_values(geometry, solve(geometry, delta),
+                                             *wrenches.in_force(timestamps[keep]))
                 writer.write_rows(timestamps[keep], [
                     (connection, ENCODERS[output.msgtype](
-                        sec, nanosec, frame_id, *(values[index] for index in indices)))
+                        sec, nanosec, frame_id, *(quantities[index] for index in indices)))
                     for connection, output, indices in zip(
                         connections_out, OUTPUTS, output_indices, strict=True)])
                 written += len(delta)
-                progress.update(read)
-        progress.close(read)
+                progress.update(progress_done)
+        progress.close(total)
         if output_path.exists():
             os.rename(output_path, replaced)
         os.rename(staged, output_path)
@@ -247,21 +324,35 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         if replaced.exists() and not output_path.exists():
             os.rename(replaced, output_path)  # interrupted between the two renames
         shutil.rmtree(scratch, ignore_errors=True)
-    return _summary(input_path, output_path, topic, read, written, steering.skipped, storage,
-                    namespace, first_time, last_time)
+    summary = _summary(input_path, output_path, topic, read, written, steering.skipped,
+                       storage, namespace, first_time, last_time)
+    if wrench_connections:
+        summary += ' ' + _wrench_summary(wrench_topic, wrenches, values)
+    return summary
+
+
+def _reasons(counts):
+    """Return ' (2 joint absent, 1 non-finite ...)' of a Counter of reasons, '' if none."""
+    reasons = ', '.join(f'{count} {reason}' for reason, count in counts.items() if count)
+    return f' ({reasons})' if reasons else ''
 
 
 def _summary(input_path, output_path, topic, read, written, skipped, storage, namespace,
              first_time, last_time):
-    skipped_total = sum(skipped.values())
-    reasons = ', '.join(f'{count} {reason}' for reason, count in skipped.items() if count)
     span = ('no messages' if first_time is None else
             f'bag time {_seconds(first_time)} s to {_seconds(last_time)} s, '
             f'a span of {_seconds(last_time - first_time)} s')
     return (f'Read {read} messages on {topic} from {input_path}; wrote {len(OUTPUTS) * written} '
             f'({written} on each of {", ".join(output_topics(namespace))}) to {output_path} '
-            f'({storage}); skipped {skipped_total}' + (f' ({reasons})' if reasons else '')
-            + f'; {span}.')
+            f'({storage}); skipped {sum(skipped.values())}{_reasons(skipped)}; {span}.')
+
+
+def _wrench_summary(wrench_topic, wrenches, values):
+    timeout = values['tyre_wrench_timeout']
+    expiry = f'each for {timeout:g} s' if timeout else 'none expiring'
+    return (f'Tyre wrenches on {wrench_topic}: applied {wrenches.applied} ({expiry}; else the '
+            f"vertical load {values['vertical_load']:g} N), ignored "
+            f'{sum(wrenches.ignored.values())}{_reasons(wrenches.ignored)}.')
 
 
 def _seconds(nanoseconds):
