@@ -21,6 +21,8 @@ import sys
 import mujoco  # noqa: F401  a missing MuJoCo fails this module rather than skipping it
 import numpy as np
 import pytest
+from steer_tyre_kinematics.kinematics import kingpin_moment
+from steer_tyre_kinematics.kinematics import kingpin_moment_at
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.mujoco_reference import MujocoWheel
@@ -31,7 +33,10 @@ from steer_tyre_kinematics.mujoco_reference import MujocoWheel
 POSE_TOLERANCE = 1e-13
 """m and (dimensionless) rotation entries."""
 CONTACT_TOLERANCE = 1e-12
-"""m for T, rad for gamma and beta."""
+"""m for T and h, rad for gamma and beta."""
+MOMENT_TOLERANCE = 1e-9
+"""Kingpin moments, relative to abs(F) R_w; the differences are round-off, ~1e-15."""
+RNG = np.random.default_rng(20260009)
 
 GRID_ANGLES_DEG = (-30.0, -5.0, 0.0, 13.0, 30.0)
 GRID_OFFSETS = ((0.03, -0.02), (0.03, 0.02), (-0.06, 0.05), (0.0, 0.0))
@@ -57,10 +62,73 @@ def test_solve_matches_mujoco(geometry):
     np.testing.assert_allclose(state.rotation, reference.rotation, rtol=0, atol=POSE_TOLERANCE)
     np.testing.assert_allclose(state.contact_point, reference.contact_point, rtol=0,
                                atol=CONTACT_TOLERANCE)
+    np.testing.assert_allclose(state.original_contact_point, reference.original_contact_point,
+                               rtol=0, atol=POSE_TOLERANCE)
+    np.testing.assert_allclose(state.jacking_height, reference.jacking_height, rtol=0,
+                               atol=CONTACT_TOLERANCE)
     np.testing.assert_allclose(state.camber, reference.camber, rtol=0, atol=CONTACT_TOLERANCE)
     np.testing.assert_allclose(
         np.angle(np.exp(1j * (state.contact_drift - reference.contact_drift))), 0.0, rtol=0,
         atol=CONTACT_TOLERANCE)
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::7], ids=geometry_id)
+def test_kingpin_moment_is_mujocos_generalised_force_of_a_random_wrench(geometry):
+    wheel = MujocoWheel(geometry)
+    forces = RNG.normal(scale=3000.0, size=FULL_TURNS.shape + (3,))
+    torques = RNG.normal(scale=300.0, size=FULL_TURNS.shape + (3,))
+    scale = np.linalg.norm(forces, axis=-1) * geometry.wheel_radius
+    at_contact = wheel.kingpin_moment_many(FULL_TURNS, forces, torques)
+    np.testing.assert_allclose(
+        (kingpin_moment(geometry, FULL_TURNS, forces, torques) - at_contact) / scale, 0.0,
+        rtol=0, atol=MOMENT_TOLERANCE)
+    reference = wheel.solve_many(FULL_TURNS)
+    at_rim_point = wheel.kingpin_moment_many(FULL_TURNS, forces, torques,
+                                             reference.original_contact_point)
+    np.testing.assert_allclose(
+        (kingpin_moment_at(geometry, solve(geometry, FULL_TURNS).original_contact_point, forces,
+                           torques) - at_rim_point) / scale, 0.0, rtol=0, atol=MOMENT_TOLERANCE)
+    # The contact point moves along the rim: where it has left T0, so has the moment.
+    assert np.max(np.abs(at_contact - at_rim_point) / scale) > 1e-3 or (
+        geometry.caster_angle == geometry.lean_angle == 0.0)
+
+
+def test_mujoco_moment_of_a_couple_about_the_axis_is_the_couple():
+    """Right-handed about u: a couple along u turns the wheel towards positive delta."""
+    geometry = GRID_GEOMETRIES[31]
+    wheel = MujocoWheel(geometry)
+    for delta in (-2.0, 0.0, 0.7):
+        assert wheel.kingpin_moment(delta, (0.0, 0.0, 0.0), geometry.kingpin_axis) == (
+            pytest.approx(1.0, abs=1e-15))
+        assert wheel.kingpin_moment(delta, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0)) == (
+            pytest.approx(geometry.kingpin_axis[2], abs=1e-15))
+
+
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[3::11], ids=geometry_id)
+def test_mujoco_moment_of_a_vertical_load_is_the_virtual_work_of_the_jacking(geometry):
+    """M = -F_z dh/d(delta), h by central differences in MuJoCo, error O(step^2)."""
+    wheel, step, load = MujocoWheel(geometry), 1e-4, 4000.0
+    slope = (wheel.solve_many(FULL_TURNS + step).jacking_height
+             - wheel.solve_many(FULL_TURNS - step).jacking_height) / (2.0 * step)
+    moment = wheel.kingpin_moment_many(FULL_TURNS, (0.0, 0.0, load))
+    np.testing.assert_allclose((moment + load * slope) / (load * geometry.wheel_radius), 0.0,
+                               rtol=0, atol=1e-7)
+
+
+def test_kingpin_moment_and_kingpin_moment_many_agree():
+    wheel = MujocoWheel(GRID_GEOMETRIES[12])
+    deltas = np.radians([[-100.0, 0.0, 35.0], [200.0, -5.0, 361.0]])
+    forces = RNG.normal(scale=3000.0, size=(2, 3, 3))
+    points = RNG.normal(scale=0.3, size=(3,))
+    many = wheel.kingpin_moment_many(deltas, forces, (1.0, -2.0, 3.0), points)
+    assert many.shape == (2, 3)
+    for index in np.ndindex(deltas.shape):
+        single = wheel.kingpin_moment(float(deltas[index]), forces[index], (1.0, -2.0, 3.0),
+                                      points)
+        assert type(single) is float and single == many[index]
+    assert wheel.kingpin_moment_many(deltas, (0.0, 0.0, 1.0)).tolist() == [
+        [wheel.kingpin_moment(delta, (0.0, 0.0, 1.0)) for delta in row]
+        for row in deltas.tolist()]
 
 
 def test_paper_example_in_mujoco():
@@ -105,8 +173,11 @@ def test_solve_and_solve_many_agree():
 
 @pytest.mark.parametrize('bad_delta', [math.nan, math.inf])
 def test_non_finite_delta_is_rejected(bad_delta):
+    wheel = MujocoWheel(GRID_GEOMETRIES[0])
     with pytest.raises(ValueError, match='delta must be finite'):
-        MujocoWheel(GRID_GEOMETRIES[0]).solve(bad_delta)
+        wheel.solve(bad_delta)
+    with pytest.raises(ValueError, match='delta must be finite'):
+        wheel.kingpin_moment(bad_delta, (0.0, 0.0, 1.0))
 
 
 @pytest.mark.parametrize('bad_thickness', [0.0, -1e-3, math.nan])
