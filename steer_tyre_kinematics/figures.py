@@ -16,9 +16,11 @@
 Figures of the steered wheel (PNG, matplotlib without pyplot, Agg canvas).
 
 The paper's Fig. 5 (contact drift beta against delta), Fig. 6 (beta over caster and lean), Fig. 7
-(camber over a full turn, against a multibody model) and the steer jacking of the wheel centre
-and contact point. The multibody reference is MuJoCo (mujoco_reference.MujocoWheel). Needs the
-validation extra: pip install steer_tyre_kinematics[validation].
+(camber over a full turn, against a multibody model), the steer jacking of the wheel centre and
+contact point, the moment of a vertical load about the kingpin at T against the fixed contact
+point T0, and the jacking height. The multibody reference is MuJoCo
+(mujoco_reference.MujocoWheel). Needs the validation extra: pip install
+steer_tyre_kinematics[validation].
 """
 
 from dataclasses import replace
@@ -31,6 +33,7 @@ import numpy as np
 
 from .files import atomic_output
 from .kinematics import contact_drift
+from .kinematics import kingpin_moment_at
 from .kinematics import paper_camber_eq15
 from .kinematics import paper_contact_drift_eq21
 from .kinematics import paper_original_contact_height_eq18
@@ -39,7 +42,11 @@ from .kinematics import solve
 from .mujoco_reference import MujocoWheel
 
 FIGURE_FILES = ('contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
-                'camber_full_turn.png', 'steer_jacking.png')
+                'camber_full_turn.png', 'steer_jacking.png', 'kingpin_moment_vertical_load.png',
+                'jacking_height.png')
+
+DEFAULT_VERTICAL_LOAD = 4000.0
+"""N: F_z of the kingpin-moment figure, the ground's vertical force on the tyre (upwards)."""
 
 MUJOCO_STYLE = {'linestyle': 'none', 'marker': 'o', 'markersize': 5, 'markerfacecolor': 'none',
                 'color': 'black', 'label': 'MuJoCo reference'}
@@ -173,11 +180,106 @@ def steer_jacking(geometry, deltas, path):
     return save_figure(figure, path)
 
 
-def write_sweep_figures(geometry, deltas, directory):
-    """Write the four figures of a sweep (deltas in rad) into directory; return their paths."""
+def _check_vertical_load(vertical_load):
+    """Raise ValueError unless vertical_load (N) is a finite number > 0."""
+    if not (math.isfinite(vertical_load) and vertical_load > 0.0):
+        raise ValueError(f'vertical_load must be a finite number > 0 N, got {vertical_load!r}')
+
+
+def kingpin_moment_of_load(geometry, deltas, path, vertical_load=DEFAULT_VERTICAL_LOAD):
+    """
+    Plot the moment about the kingpin of a vertical load at T and at T0 against delta.
+
+    The load F = (0, 0, vertical_load) (N, > 0: the ground pushes the tyre up) acts at the
+    contact point T (exact) or at the rim point T0 carried with the wheel (the fixed-contact
+    assumption); moments in N m, right-handed about u (positive towards positive delta), over
+    deltas (rad), with MuJoCo's generalised forces; below, their difference, also as a lever
+    arm in mm. Return path.
+    """
+    _check_vertical_load(vertical_load)
+    load = (0.0, 0.0, vertical_load)
+    state = solve(geometry, deltas)
+    exact = kingpin_moment_at(geometry, state.contact_point, load)
+    fixed = kingpin_moment_at(geometry, state.original_contact_point, load)
+    marker_deltas = _marker_angles(deltas)
+    wheel = MujocoWheel(geometry)
+    reference = wheel.solve_many(marker_deltas)
+    reference_exact = wheel.kingpin_moment_many(marker_deltas, load,
+                                                points=reference.contact_point)
+    reference_fixed = wheel.kingpin_moment_many(marker_deltas, load,
+                                                points=reference.original_contact_point)
+    degrees, marker_degrees = np.degrees(deltas), np.degrees(marker_deltas)
+    figure = Figure(figsize=(8, 7.5))
+    moments, difference = figure.subplots(2, 1, sharex=True, height_ratios=(2, 1))
+    moments.plot(degrees, exact, label='load at the contact point T (this model)')
+    moments.plot(degrees, fixed, linestyle='--',
+                 label='load at the fixed rim point T0 (this model)')
+    moments.plot(marker_degrees, reference_exact, **MUJOCO_STYLE)
+    moments.plot(marker_degrees, reference_fixed, **{**MUJOCO_STYLE, 'label': None})
+    moments.axhline(0.0, color='grey', linewidth=0.5)
+    moments.set_title(f'Moment of a vertical load of {vertical_load:g} N about the kingpin\n'
+                      f'{describe(geometry)}', fontsize=10)
+    moments.set_ylabel('kingpin moment M [N m], positive towards +delta')
+    moments.grid(True, alpha=0.3)
+    moments.legend()
+    difference.plot(degrees, exact - fixed, color='tab:red', label='M(T) - M(T0) (this model)')
+    difference.plot(marker_degrees, reference_exact - reference_fixed, **MUJOCO_STYLE)
+    difference.axhline(0.0, color='grey', linewidth=0.5)
+    difference.secondary_yaxis('right', functions=(
+        lambda moment: 1e3 * moment / vertical_load, lambda arm: 1e-3 * arm * vertical_load)
+    ).set_ylabel('lever arm [mm]')
+    difference.set_xlabel('steering angle delta [deg], positive steers left')
+    difference.set_ylabel('difference [N m]')
+    difference.grid(True, alpha=0.3)
+    difference.legend()
+    figure.tight_layout()
+    return save_figure(figure, path)
+
+
+def jacking_height(geometry, deltas, path):
+    """
+    Plot the jacking height h = -R_w - z_T (mm, positive: the body rises) against delta.
+
+    With the height -R_w - z_T0 of the fixed rim point T0 (paper eq. 18), and MuJoCo's h and
+    -R_w - z_T0 of its pose, over deltas (rad). Return path.
+    """
+    state = solve(geometry, deltas)
+    radius = geometry.wheel_radius
+    marker_deltas = _marker_angles(deltas)
+    reference = MujocoWheel(geometry).solve_many(marker_deltas)
+    degrees, marker_degrees = np.degrees(deltas), np.degrees(marker_deltas)
+    figure = Figure(figsize=(8, 5.5))
+    axes = figure.add_subplot()
+    axes.plot(degrees, 1e3 * state.jacking_height, label='contact point T: h (this model)')
+    axes.plot(degrees, -1e3 * (radius + paper_original_contact_height_eq18(geometry, deltas)),
+              linestyle='--', label='fixed rim point T0: -R_w - z_T0 (paper eq. 18)')
+    axes.plot(marker_degrees, 1e3 * reference.jacking_height, **MUJOCO_STYLE)
+    axes.plot(marker_degrees, -1e3 * (radius + reference.original_contact_point[:, 2]),
+              **{**MUJOCO_STYLE, 'label': None})
+    axes.axhline(0.0, color='grey', linewidth=0.5)
+    axes.set_title('Jacking height h = -R_w - z_T, the rise of the body at this wheel; a vertical '
+                   f'load F_z has\nthe kingpin moment -F_z dh/d(delta)\n{describe(geometry)}',
+                   fontsize=10)
+    axes.set_xlabel('steering angle delta [deg], positive steers left')
+    axes.set_ylabel('jacking height h [mm], positive: the body rises')
+    axes.grid(True, alpha=0.3)
+    axes.legend()
+    return save_figure(figure, path)
+
+
+def write_sweep_figures(geometry, deltas, directory, vertical_load=DEFAULT_VERTICAL_LOAD):
+    """
+    Write the figures of FIGURE_FILES into directory; return their paths.
+
+    deltas: the steering angles of the sweep, rad; vertical_load: F_z of the kingpin-moment
+    figure, N (> 0; checked before any figure is written).
+    """
+    _check_vertical_load(vertical_load)
     paths = [os.path.join(directory, name) for name in FIGURE_FILES]
     contact_drift_vs_steering(geometry, deltas, paths[0])
     contact_drift_over_kingpin(geometry, paths[1])
     camber_full_turn(geometry, paths[2])
     steer_jacking(geometry, deltas, paths[3])
+    kingpin_moment_of_load(geometry, deltas, paths[4], vertical_load)
+    jacking_height(geometry, deltas, paths[5])
     return paths

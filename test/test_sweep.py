@@ -215,7 +215,7 @@ def test_missing_validation_extra_is_named(tmp_path):
         assert os.listdir(tmp_path) == []
 
 
-def test_plot_dir_gets_the_four_figures(capsys, tmp_path):
+def test_plot_dir_gets_the_six_figures(capsys, tmp_path):
     pytest.importorskip('matplotlib')
     pytest.importorskip('mujoco')
     plots = tmp_path / 'plots'
@@ -224,7 +224,8 @@ def test_plot_dir_gets_the_four_figures(capsys, tmp_path):
     assert (status, err) == (0, '')
     names = sorted(os.listdir(plots))
     assert names == sorted(['contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
-                            'camber_full_turn.png', 'steer_jacking.png'])
+                            'camber_full_turn.png', 'steer_jacking.png',
+                            'kingpin_moment_vertical_load.png', 'jacking_height.png'])
     for name in names:
         data = (plots / name).read_bytes()
         assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
