@@ -33,6 +33,8 @@ import mujoco
 import numpy as np
 from steer_tyre_kinematics import figures
 from steer_tyre_kinematics.files import write_atomically
+from steer_tyre_kinematics.kinematics import kingpin_moment
+from steer_tyre_kinematics.kinematics import kingpin_moment_at
 from steer_tyre_kinematics.kinematics import paper_camber_eq15
 from steer_tyre_kinematics.kinematics import paper_contact_drift_eq21
 from steer_tyre_kinematics.kinematics import paper_original_contact_height_eq18
@@ -63,6 +65,19 @@ ROUNDOFF = 1e-13
 EQ21_TABLE_DEG = (-45.0, -30.0, -15.0, -5.0, 5.0, 15.0, 30.0, 45.0)
 PAPER_EXAMPLE_DELTA_DEG = 30.0
 FIGURE_STEERING_DEG = (-45.0, 45.0, 1.0)
+# The kingpin moment check: random wrenches on the tyre at T, every component normal with zero
+# mean and these standard deviations, drawn in grid order from one generator of this seed.
+WRENCH_SEED = 9
+FORCE_SCALE_N = 3000.0
+TORQUE_SCALE_NM = 300.0
+# Steps of the central differences of MuJoCo's jacking height in the virtual-work check, rad.
+JACKING_STEPS_RAD = (1e-3, 1e-4)
+# The fixed-contact-point table: steering locks, deg, and lever arms abs(M) / F_z, m, below which
+# a moment's sign is not compared (SIGN_FLOOR_M, a noise floor ten orders of magnitude above the
+# round-off of M / F_z) and it is too small for a percentage (PERCENT_FLOOR_M).
+FIXED_CONTACT_LOCKS_DEG = (15.0, 30.0, 45.0)
+SIGN_FLOOR_M = 1e-6
+PERCENT_FLOOR_M = 1e-3
 
 QUANTITIES = ('wheel centre', 'rotation', 'camber', 'T0 height', 'contact point', 'beta')
 UNITS = {'wheel centre': 'm', 'rotation': '-', 'camber': 'rad', 'T0 height': 'm',
@@ -76,6 +91,25 @@ MODELS = {
     'contact point fixed on the rim: T = T0': ('contact point',),
     'contact point R_w straight below the centre: T = W - R_w K': ('contact point',),
 }
+# The checks of the jacking height and the kingpin moment: (what is compared, against what, unit).
+JACKING_CHECK = ('jacking height h, `WheelState.jacking_height`', "-R_w - z_T of MuJoCo's T",
+                 'm')
+WRENCH_CHECK = ('moment of a random wrench at T, `kingpin_moment`',
+                "MuJoCo's generalised force of the wrench at its T", 'relative to abs(F) R_w')
+FIXED_POINT_CHECK = ('moment of a vertical load at T0, `kingpin_moment_at`',
+                     "MuJoCo's generalised force of the load at W - R_w k",
+                     'relative to F_z R_w')
+
+
+def virtual_work_check(step):
+    """Return the check of M = -F_z dh/d(delta) with central differences of step (rad)."""
+    return ("MuJoCo's moment M of a vertical load at T",
+            f"-F_z dh/d(delta), central differences of MuJoCo's h, step {step:g} rad",
+            'relative to F_z R_w')
+
+
+MOMENT_CHECKS = (JACKING_CHECK, WRENCH_CHECK, FIXED_POINT_CHECK) + tuple(
+    virtual_work_check(step) for step in JACKING_STEPS_RAD)
 
 
 def grid_geometries():
@@ -105,21 +139,20 @@ def _distance(a, b):
     return np.linalg.norm(a - b, axis=-1)
 
 
-def geometry_errors(geometry, deltas):
+def geometry_errors(geometry, deltas, reference):
     """
     Return the errors of one geometry against MuJoCo at each of deltas, and where eq. 21 fails.
 
-    Errors: {model: {quantity: (n,) error}}, 0 where eq. (21) is undefined; the second value is
-    the (n,) boolean array of the steering angles at which it is.
+    reference: MuJoCo's MujocoWheelState at deltas (rad). Errors: {model: {quantity: (n,)
+    error}}, 0 where eq. (21) is undefined; the second value is the (n,) boolean array of the
+    steering angles at which it is.
     """
     phi, theta = geometry.caster_angle, geometry.lean_angle
     radius = geometry.wheel_radius
     model = solve(geometry, deltas)
-    reference = MujocoWheel(geometry).solve_many(deltas)
-    reference_t0_height = reference.wheel_center[:, 2] - radius * reference.rotation[:, 2, 2]
+    reference_t0_height = reference.original_contact_point[:, 2]
     eq21 = paper_contact_drift_eq21(phi, theta, deltas)
     eq21_undefined = ~np.isfinite(eq21)
-    fixed_rim_point = reference.wheel_center - radius * reference.rotation[:, :, 2]
     straight_below = reference.wheel_center - np.array([0.0, 0.0, radius])
     errors = dict.fromkeys(MODELS)
     errors['this model (`kinematics.solve`)'] = {
@@ -139,25 +172,68 @@ def geometry_errors(geometry, deltas):
     errors['small-angle camber, sin(phi) sin(delta) - sin(theta) cos(theta) vers(delta)'] = {
         'camber': np.abs(small_angle_camber(phi, theta, deltas) - reference.camber)}
     errors['contact point fixed on the rim: T = T0'] = {
-        'contact point': _distance(fixed_rim_point, reference.contact_point)}
+        'contact point': _distance(reference.original_contact_point, reference.contact_point)}
     errors['contact point R_w straight below the centre: T = W - R_w K'] = {
         'contact point': _distance(straight_below, reference.contact_point)}
     return errors, eq21_undefined
 
 
+def geometry_moments(geometry, deltas, wheel, reference, rng):
+    """
+    Return the jacking-height and kingpin-moment errors of one geometry, and its lever arms.
+
+    wheel: the geometry's MujocoWheel; reference: its MujocoWheelState at deltas (rad); rng:
+    the numpy Generator of the random wrenches. Errors: {check: (n,) error} for MOMENT_CHECKS.
+    Lever arms: the moments per unit vertical load M / F_z (m, i.e. N m per N, positive towards
+    positive delta) of F = (0, 0, F_z) at MuJoCo's T and at its T0 carried with the wheel, both
+    MuJoCo's generalised force on the hinge.
+    """
+    radius = geometry.wheel_radius
+    model = solve(geometry, deltas)
+    forces = rng.normal(scale=FORCE_SCALE_N, size=deltas.shape + (3,))
+    torques = rng.normal(scale=TORQUE_SCALE_NM, size=deltas.shape + (3,))
+    wrench_moment = wheel.kingpin_moment_many(deltas, forces, torques, reference.contact_point)
+    unit_load = (0.0, 0.0, 1.0)
+    exact = wheel.kingpin_moment_many(deltas, unit_load, points=reference.contact_point)
+    fixed = wheel.kingpin_moment_many(deltas, unit_load, points=reference.original_contact_point)
+    errors = {
+        JACKING_CHECK: np.abs(model.jacking_height - reference.jacking_height),
+        WRENCH_CHECK: np.abs(kingpin_moment(geometry, deltas, forces, torques) - wrench_moment)
+        / (np.linalg.norm(forces, axis=-1) * radius),
+        FIXED_POINT_CHECK: np.abs(
+            kingpin_moment_at(geometry, model.original_contact_point, unit_load) - fixed) / radius,
+    }
+    for step in JACKING_STEPS_RAD:
+        slope = (wheel.solve_many(deltas + step).jacking_height
+                 - wheel.solve_many(deltas - step).jacking_height) / (2.0 * step)
+        errors[virtual_work_check(step)] = np.abs(exact + slope) / radius
+    return errors, exact, fixed
+
+
 def grid_results(deltas, selections):
     """
-    Return, for each selection of deltas (rad), the max errors over the grid, and counts.
+    Return, per selection of deltas (rad), the max errors over the grid and counts; and moments.
 
     selections: boolean arrays over deltas. Each result is ({model: {quantity: error}},
-    {'geometries', 'angles', 'points', 'eq21_undefined'}); MuJoCo runs once per geometry.
+    {'geometries', 'angles', 'points', 'eq21_undefined'}). The moments, over all of deltas, are
+    ({check: error} of MOMENT_CHECKS, exact, fixed): the lever arms of geometry_moments stacked
+    into (geometries, n) arrays, m. MuJoCo builds one model per geometry.
     """
     results = [({model: dict.fromkeys(quantities, 0.0) for model, quantities in MODELS.items()},
                 {'geometries': 0, 'angles': int(np.count_nonzero(selection)), 'points': 0,
                  'eq21_undefined': 0})
                for selection in selections]
+    moment_errors = dict.fromkeys(MOMENT_CHECKS, 0.0)
+    lever_arms = []
+    rng = np.random.default_rng(WRENCH_SEED)
     for _, geometry in grid_geometries():
-        errors, eq21_undefined = geometry_errors(geometry, deltas)
+        wheel = MujocoWheel(geometry)
+        reference = wheel.solve_many(deltas)
+        errors, eq21_undefined = geometry_errors(geometry, deltas, reference)
+        checks, exact, fixed = geometry_moments(geometry, deltas, wheel, reference, rng)
+        for check, values in checks.items():
+            moment_errors[check] = max(moment_errors[check], float(values.max()))
+        lever_arms.append((exact, fixed))
         for selection, (totals, counts) in zip(selections, results):
             for model, quantities in errors.items():
                 for quantity, values in quantities.items():
@@ -166,7 +242,62 @@ def grid_results(deltas, selections):
             counts['geometries'] += 1
             counts['points'] += counts['angles']
             counts['eq21_undefined'] += int(np.count_nonzero(eq21_undefined[selection]))
-    return results
+    exact, fixed = (np.array(arms) for arms in zip(*lever_arms))
+    return results, (moment_errors, exact, fixed)
+
+
+def fixed_contact_rows(deltas, exact, fixed):
+    """
+    Return the rows of the fixed-contact-point tables, one dict per FIXED_CONTACT_LOCKS_DEG.
+
+    exact, fixed: (geometries, len(deltas)) lever arms M / F_z (m) of a vertical load at T and
+    at T0 (geometry_moments), deltas in rad. Each row has the 'lock' (deg) and, over the
+    'poses' with abs(delta) <= lock: 'lever_error', the largest abs(exact - fixed), m;
+    'signed', how many have abs(exact) >= SIGN_FLOOR_M; of these, 'opposite', how many have
+    abs(fixed) >= SIGN_FLOOR_M of the other sign, and 'vanishing', how many abs(fixed) <
+    SIGN_FLOOR_M. Over the 'poses_at_lock' with abs(delta) = lock, of which 'measurable' have
+    abs(exact) >= PERCENT_FLOOR_M: 'median_ratio' and 'largest_ratio' of abs(exact - fixed) /
+    abs(exact) over the measurable ones.
+    """
+    rows = []
+    for lock in FIXED_CONTACT_LOCKS_DEG:
+        within = np.abs(deltas) <= math.radians(lock) + 1e-12
+        exact_within, fixed_within = exact[:, within], fixed[:, within]
+        signed = np.abs(exact_within) >= SIGN_FLOOR_M
+        fixed_signed = np.abs(fixed_within) >= SIGN_FLOOR_M
+        at_lock = np.abs(np.abs(deltas) - math.radians(lock)) < 1e-12
+        exact_at, fixed_at = exact[:, at_lock], fixed[:, at_lock]
+        measurable = np.abs(exact_at) >= PERCENT_FLOOR_M
+        ratios = np.abs(exact_at - fixed_at)[measurable] / np.abs(exact_at[measurable])
+        rows.append({
+            'lock': lock,
+            'poses': exact_within.size,
+            'lever_error': float(np.abs(exact_within - fixed_within).max()),
+            'signed': int(np.count_nonzero(signed)),
+            'opposite': int(np.count_nonzero(
+                signed & fixed_signed & (np.sign(exact_within) != np.sign(fixed_within)))),
+            'vanishing': int(np.count_nonzero(signed & ~fixed_signed)),
+            'poses_at_lock': exact_at.size,
+            'measurable': int(np.count_nonzero(measurable)),
+            'median_ratio': float(np.median(ratios)),
+            'largest_ratio': float(ratios.max()),
+        })
+    return rows
+
+
+def example_moments(geometry, deltas_deg, vertical_load):
+    """
+    Return rows (delta deg, M at T, M at T0) of a vertical load (N) in MuJoCo, moments in N m.
+
+    Both are MuJoCo's generalised force on the hinge, positive towards positive delta.
+    """
+    deltas = np.radians(np.array(deltas_deg))
+    wheel = MujocoWheel(geometry)
+    reference = wheel.solve_many(deltas)
+    load = (0.0, 0.0, vertical_load)
+    return [tuple(float(value) for value in row) for row in np.column_stack((
+        deltas_deg, wheel.kingpin_moment_many(deltas, load, points=reference.contact_point),
+        wheel.kingpin_moment_many(deltas, load, points=reference.original_contact_point)))]
 
 
 def paper_geometry():
@@ -213,6 +344,45 @@ def _eq21_table(rows):
     return '\n'.join(lines)
 
 
+def _moment_table(errors):
+    lines = ['| quantity | against | unit | largest error |', '| --- | --- | --- | --- |']
+    lines.extend(f'| {quantity} | {against} | {unit} | {_error(errors[quantity, against, unit])} |'
+                 for quantity, against, unit in MOMENT_CHECKS)
+    return '\n'.join(lines)
+
+
+def _millimetres(length):
+    return f'{1e3 * length:g} mm'
+
+
+def _percentage(part, whole):
+    return f'{100.0 * part / whole:.1f} %'
+
+
+def _fixed_contact_table(rows):
+    lines = ['| steering within [deg] | largest abs(M - M_T0) / F_z [mm] '
+             f'| poses with abs(M) / F_z >= {_millimetres(SIGN_FLOOR_M)} '
+             '| of these, M_T0 of the opposite sign | M_T0 below it: no moment |',
+             '| ---: | ---: | ---: | ---: | ---: |']
+    lines.extend(f"| +-{row['lock']:g} | {1e3 * row['lever_error']:.1f} "
+                 f"| {row['signed']} of {row['poses']} "
+                 f"| {row['opposite']} ({_percentage(row['opposite'], row['signed'])}) "
+                 f"| {row['vanishing']} ({_percentage(row['vanishing'], row['signed'])}) |"
+                 for row in rows)
+    return '\n'.join(lines)
+
+
+def _fixed_contact_ratio_table(rows):
+    lines = ['| abs(delta) [deg] '
+             f'| poses with abs(M) / F_z >= {_millimetres(PERCENT_FLOOR_M)} '
+             '| median abs(M - M_T0) / abs(M) | largest |',
+             '| ---: | ---: | ---: | ---: |']
+    lines.extend(f"| {row['lock']:g} | {row['measurable']} of {row['poses_at_lock']} "
+                 f"| {100.0 * row['median_ratio']:.0f} % | {100.0 * row['largest_ratio']:.0f} % |"
+                 for row in rows)
+    return '\n'.join(lines)
+
+
 def _degrees_list(values):
     return ', '.join(f'{value:g}' for value in values)
 
@@ -221,11 +391,17 @@ def render_document():
     """Compute every number and return the text of docs/VALIDATION.md."""
     deltas = grid_steering_angles()
     practical = np.abs(deltas) <= math.radians(PRACTICAL_LOCK_DEG) + 1e-12
-    (totals, counts), (practical_totals, practical_counts) = grid_results(
-        deltas, (np.ones_like(practical), practical))
+    ((totals, counts), (practical_totals, practical_counts)), (
+        moment_errors, exact, fixed) = grid_results(deltas, (np.ones_like(practical), practical))
+    fixed_rows = fixed_contact_rows(deltas, exact, fixed)
+    coarse_step_error, fine_step_error = (
+        moment_errors[virtual_work_check(step)] for step in JACKING_STEPS_RAD)
     geometry = paper_geometry()
     (_, example_camber, example_beta, example_mujoco_beta, example_eq21, _), = eq21_rows(
         geometry, (PAPER_EXAMPLE_DELTA_DEG,))
+    (_, example_right_exact, example_right_fixed), (_, example_left_exact, example_left_fixed) = (
+        example_moments(geometry, (-PAPER_EXAMPLE_DELTA_DEG, PAPER_EXAMPLE_DELTA_DEG),
+                        figures.DEFAULT_VERTICAL_LOAD))
     first, last, step = GRID_STEERING_DEG
     fields = {
         'mujoco_version': mujoco.__version__,
@@ -259,9 +435,31 @@ def render_document():
         'example_gap': f'{example_eq21 - abs(example_beta):.3f}',
         'eq21_table': _eq21_table(eq21_rows(geometry, EQ21_TABLE_DEG)),
         'figure_steering': '{:g} to {:g} deg'.format(*FIGURE_STEERING_DEG),
+        'force_scale': f'{FORCE_SCALE_N:g}',
+        'torque_scale': f'{TORQUE_SCALE_NM:g}',
+        'wrench_seed': WRENCH_SEED,
+        'moment_table': _moment_table(moment_errors),
+        'jacking_steps': ' and '.join(f'{step:g}' for step in JACKING_STEPS_RAD),
+        'step_ratio': f'{JACKING_STEPS_RAD[0] / JACKING_STEPS_RAD[1]:g}',
+        'virtual_work_ratio': f'{coarse_step_error / fine_step_error:.0f}',
+        'vertical_load': f'{figures.DEFAULT_VERTICAL_LOAD:g}',
+        'example_left_exact': f'{example_left_exact:+.2f}',
+        'example_left_fixed': f'{example_left_fixed:+.2f}',
+        'example_right_exact': f'{example_right_exact:+.2f}',
+        'example_right_fixed': f'{example_right_fixed:+.2f}',
+        'example_right_signs': ('the same sign' if np.sign(example_right_exact) == np.sign(
+            example_right_fixed) else 'of opposite signs'),
+        'axis_through_t0': sum(candidate.kingpin_offset_x == candidate.kingpin_offset_y == 0.0
+                               for _, candidate in grid_geometries()),
+        'sign_floor': _millimetres(SIGN_FLOOR_M),
+        'sign_floor_load': f'{1e3 * SIGN_FLOOR_M * figures.DEFAULT_VERTICAL_LOAD:g}',
+        'percent_floor': _millimetres(PERCENT_FLOOR_M),
+        'percent_floor_load': f'{PERCENT_FLOOR_M * figures.DEFAULT_VERTICAL_LOAD:g}',
+        'fixed_contact_table': _fixed_contact_table(fixed_rows),
+        'fixed_contact_ratio_table': _fixed_contact_ratio_table(fixed_rows),
     }
-    fields.update(zip(('figure_drift', 'figure_kingpin', 'figure_camber', 'figure_jacking'),
-                      figures.FIGURE_FILES))
+    fields.update(zip(('figure_drift', 'figure_kingpin', 'figure_camber', 'figure_jacking',
+                       'figure_moment', 'figure_jacking_height'), figures.FIGURE_FILES))
     return string.Template(TEMPLATE).substitute(fields)
 
 
@@ -385,6 +583,49 @@ exact beta = atan2(-r31, r33) (`kinematics.contact_drift`).
 
 $eq21_table
 
+## Jacking height and kingpin moment against MuJoCo
+
+The jacking height h = -R_w - z_T is how far the body must rise for the steered wheel's lowest
+point to stay on the ground. The moment about the kingpin of the ground's force F and couple
+tau on the tyre at T is M = u . ((T - P) x F + tau) (`kinematics.kingpin_moment`); the
+fixed-contact-point assumption puts the force at T0 instead (`kinematics.kingpin_moment_at`).
+MuJoCo's moment is its generalised force on the hinge: after `mj_kinematics` and `mj_comPos`,
+`mj_applyFT` maps the force at a point of the wheel body and the couple through the body's
+Jacobian into joint space (`MujocoWheel.kingpin_moment`); its T is MuJoCo's own contact point,
+its T0 the rim point W - R_w k of its pose. Over the whole grid, a full turn each way, with a
+random wrench at every pose (each component of F normal with standard deviation $force_scale N,
+of tau $torque_scale N m; numpy generator seed $wrench_seed):
+
+$moment_table
+
+For a vertical load F = (0, 0, F_z), virtual work gives M = -F_z dh/d(delta): the load turns
+the wheel towards lower h. The last rows check it with central differences of MuJoCo's h
+(steps $jacking_steps rad): the error falls $virtual_work_ratio-fold for a $step_ratio-fold smaller
+step, as the second-order truncation error of the difference quotient does.
+
+## The fixed-contact-point assumption
+
+The paper's premise is that the contact point moves along the rim as the wheel steers; the
+usual model keeps it at T0, the rim point below the centre at delta = 0, carried with the
+wheel. For the load's moment about the kingpin the difference is a lever arm,
+abs(M - M_T0) / F_z. For the paper's example geometry and F_z = $vertical_load N, MuJoCo gives
+M = $example_left_exact N m at delta = +$example_delta deg (M_T0 = $example_left_fixed N m) and
+M = $example_right_exact N m at delta = -$example_delta deg (M_T0 = $example_right_fixed N m),
+$example_right_signs. Over the grid, the moments of a vertical load at MuJoCo's T and at its
+T0, both MuJoCo's generalised force, differ by:
+
+$fixed_contact_table
+
+Signs are compared where abs(M) / F_z >= $sign_floor ($sign_floor_load mN m at
+$vertical_load N), ten orders of magnitude above round-off. Where the kingpin meets the ground
+at T0 (s_a = s_b = 0: $axis_through_t0 of the $geometries geometries), T0 lies on the axis and
+M_T0 vanishes at every delta: the assumption predicts no moment at all, and misses all of it.
+As a share of the moment, at the lock, over the poses where abs(M) / F_z >= $percent_floor
+($percent_floor_load N m at $vertical_load N; the share grows without bound where M crosses
+zero):
+
+$fixed_contact_ratio_table
+
 ## Sign conventions
 
 Frames C (fixed to the car at the centre of the unsteered wheel) and W (fixed to the wheel
@@ -425,11 +666,14 @@ plane z_c = -R_w; P = (s_a, s_b, -R_w) is where the kingpin meets it. The node p
 * gamma, camber: asin(j . K), positive when the spin axis y_w points upwards, i.e. the top of
   the wheel leans towards -y (inwards on a left wheel, outwards on a right one).
 * beta, contact drift: signed angle in the wheel plane from T0 to T, positive towards +x_w.
+* h, jacking height: -R_w - z_T; positive: the body rises.
+* M, moment about the kingpin: right-handed about u, positive towards positive delta.
 
 ## Figures
 
 Written by the same script for the paper's example geometry; the sweep tool draws them for any
-geometry (`steer_tyre_sweep --plot-dir DIR`). Steering range of Figs. 1 and 4: $figure_steering.
+geometry (`steer_tyre_sweep --plot-dir DIR`). Steering range of Figs. 1, 4, 5 and 6:
+$figure_steering.
 
 **Fig. 1** Contact drift beta against delta (the paper's Fig. 5): this model, eq. (21) and
 MuJoCo.
@@ -449,6 +693,16 @@ model, eq. (15), the small-angle superposition and MuJoCo.
 relative to the unsteered wheel, with MuJoCo.
 
 ![Steer jacking]($figure_jacking)
+
+**Fig. 5** The moment about the kingpin of a vertical load of $vertical_load N at the contact
+point T and at the fixed rim point T0, and their difference, with MuJoCo's generalised forces.
+
+![Kingpin moment of the vertical load]($figure_moment)
+
+**Fig. 6** The jacking height h = -R_w - z_T, and -R_w - z_T0 of the fixed rim point, with
+MuJoCo.
+
+![Jacking height]($figure_jacking_height)
 """
 
 

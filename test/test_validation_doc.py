@@ -89,7 +89,22 @@ def test_grid_is_as_documented():
 
 def test_documented_figures_are_committed(fresh_document):
     names = re.findall(r'!\[[^\]]*\]\(([^)]+)\)', fresh_document)
-    assert len(names) == 4
+    assert names == list(validate.figures.FIGURE_FILES)
     for name in names:
         data = (DOCS / name).read_bytes()
         assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
+
+
+def test_moments_and_jacking_height_agree_with_mujoco_to_rounding(fresh_document):
+    rows = {}
+    for quantity, against, unit in validate.MOMENT_CHECKS:
+        match = re.search(rf'^\| {re.escape(quantity)} \| {re.escape(against)} \| '
+                          rf'{re.escape(unit)} \| (\S+(?: \S+)?) \|$', fresh_document, re.M)
+        rows[quantity, against] = match.group(1)
+    assert [rows[check[:2]] for check in validate.MOMENT_CHECKS[:3]] == [
+        f'< {validate.ROUNDOFF:.0e}'] * 3
+    coarse, fine = (float(rows[validate.virtual_work_check(step)[:2]])
+                    for step in validate.JACKING_STEPS_RAD)
+    assert validate.JACKING_STEPS_RAD == (1e-3, 1e-4)
+    # Truncation error of central differences, O(step^2): a hundredth for a tenth of the step.
+    assert 1e-9 < fine < 1e-7 and 80.0 < coarse / fine < 120.0
