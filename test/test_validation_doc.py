@@ -26,6 +26,7 @@ pytest.importorskip('matplotlib')
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / 'docs'
+README = (ROOT / 'README.md').read_text(encoding='utf-8')
 
 
 def _load_validate():
@@ -108,3 +109,39 @@ def test_moments_and_jacking_height_agree_with_mujoco_to_rounding(fresh_document
     assert validate.JACKING_STEPS_RAD == (1e-3, 1e-4)
     # Truncation error of central differences, O(step^2): a hundredth for a tenth of the step.
     assert 1e-9 < fine < 1e-7 and 80.0 < coarse / fine < 120.0
+
+
+def fixed_contact_numbers(document):
+    """Return {lock deg: (lever-arm error mm, median share %, opposite sign %)} of the doc."""
+    lever = {int(lock): (error, opposite) for lock, error, opposite in re.findall(
+        r'^\| \+-(\d+) \| ([\d.]+) \| \d+ of \d+ \| \d+ \(([\d.]+) %\) \| \d+ \([\d.]+ %\) \|$',
+        document, re.M)}
+    share = {int(lock): median for lock, median in re.findall(
+        r'^\| (\d+) \| \d+ of \d+ \| (\d+) % \| \d+ % \|$', document, re.M)}
+    assert sorted(lever) == sorted(share) == [15, 30, 45]
+    return {lock: (lever[lock][0], share[lock], lever[lock][1]) for lock in lever}
+
+
+def _phrase(text):
+    """Return a regex of text (groups as given) that lets any whitespace wrap its lines."""
+    return r'\s+'.join(text.split(' '))
+
+
+def test_readme_quotes_the_fixed_contact_numbers_of_the_document(fresh_document):
+    numbers = fixed_contact_numbers(fresh_document)
+    intro = README.split('\n## ')[0]
+    match = re.search(_phrase(
+        r'by up to ([\d.]+) mm within ±30° of steering \(a median (\d+) % of the moment at ±30°\),'
+        r" and within that range gets the moment's sign wrong at ([\d.]+) % of the poses and"
+        r' predicts no moment at ([\d.]+) %'), intro)
+    vanishing = re.search(r'^\| \+-30 \| .* \| \d+ \(([\d.]+) %\) \|$', fresh_document, re.M)
+    assert match.groups() == numbers[30] + (vanishing.group(1),)
+    section = README.split('\n## Sweeps, figures and validation\n')[1].split('\n## ')[0]
+    match = re.search(_phrase(
+        r'by up to ([\d.]+), ([\d.]+) and ([\d.]+) mm within ±15°, ±30° and ±45° of steering, a'
+        r' median (\d+), (\d+) and (\d+) % of the moment at 15°, 30° and 45°; within those'
+        r' ranges the moment at T0 has the wrong sign at ([\d.]+), ([\d.]+) and ([\d.]+) %'),
+        section)
+    assert match.groups() == tuple(numbers[lock][column] for column in range(3)
+                                   for lock in (15, 30, 45))
+    assert f'< {validate.ROUNDOFF:.0e} relative to |F| R_w' in section
