@@ -199,6 +199,9 @@ def run(arguments):
     values = values_from_arguments(arguments)
     geometry = geometry_from_parameters(values)
     figures = _figures_module() if arguments.plot_dir else None
+    if figures and not values['vertical_load'] > 0.0:
+        raise SweepError('--plot-dir needs a vertical load > 0 N: the moment figure shows its '
+                         f"lever arm, got {values['vertical_load']!r}")
     _check_outputs(arguments)
     numbers = sweep_numbers(geometry, deltas, values['vertical_load'])
     if arguments.csv:
@@ -209,7 +212,8 @@ def run(arguments):
                              f'{error.strerror or error}') from None
     if figures:
         try:
-            paths = figures.write_sweep_figures(geometry, deltas, arguments.plot_dir)
+            paths = figures.write_sweep_figures(geometry, deltas, arguments.plot_dir,
+                                                values['vertical_load'])
         except OSError as error:
             raise SweepError(f'cannot write figures into --plot-dir {arguments.plot_dir}: '
                              f'{error.strerror or error}') from None

@@ -100,6 +100,11 @@ def test_vertical_load_sets_the_kingpin_moment_column(capsys, tmp_path):
     assert status == 1
     assert err == ('steer_tyre_sweep: error: --vertical-load -1.0: vertical_load must be a '
                    'double in [0.0, 200000.0] N, got -1.0\n')
+    status, _, err = run_sweep(capsys, '--vertical-load', 0, '--plot-dir', tmp_path / 'plots')
+    assert status == 1
+    assert err == ('steer_tyre_sweep: error: --plot-dir needs a vertical load > 0 N: the moment '
+                   'figure shows its lever arm, got 0.0\n')
+    assert not (tmp_path / 'plots').exists()
 
 
 @pytest.mark.parametrize('start, stop, step, expected', [
@@ -236,7 +241,7 @@ def test_missing_validation_extra_is_named(tmp_path):
         assert os.listdir(tmp_path) == []
 
 
-def test_plot_dir_gets_the_four_figures(capsys, tmp_path):
+def test_plot_dir_gets_the_six_figures(capsys, tmp_path):
     pytest.importorskip('matplotlib')
     pytest.importorskip('mujoco')
     plots = tmp_path / 'plots'
@@ -245,7 +250,8 @@ def test_plot_dir_gets_the_four_figures(capsys, tmp_path):
     assert (status, err) == (0, '')
     names = sorted(os.listdir(plots))
     assert names == sorted(['contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
-                            'camber_full_turn.png', 'steer_jacking.png'])
+                            'camber_full_turn.png', 'steer_jacking.png',
+                            'kingpin_moment_vertical_load.png', 'jacking_height.png'])
     for name in names:
         data = (plots / name).read_bytes()
         assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
