@@ -20,6 +20,8 @@
     frame_id: 'wheel_body'
     # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead
     steering_joint: ''
+    # What the steering input is: kingpin (delta [rad], the rotation about the kingpin axis) or road_wheel (psi [rad], the heading of the wheel in the ground plane, positive left; the node solves delta from it)
+    input_angle: 'kingpin'
     # Reliability of the input subscription, reliable or best_effort; read-only
     input_qos: 'reliable'
     # Executor the node spins on: events (rclpy.experimental.EventsExecutor) or single_threaded (rclpy's SingleThreadedExecutor); read-only

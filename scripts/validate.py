@@ -459,7 +459,8 @@ def render_document():
         'fixed_contact_ratio_table': _fixed_contact_ratio_table(fixed_rows),
     }
     fields.update(zip(('figure_drift', 'figure_kingpin', 'figure_camber', 'figure_jacking',
-                       'figure_moment', 'figure_jacking_height'), figures.FIGURE_FILES))
+                       'figure_moment', 'figure_jacking_height', 'figure_road_wheel'),
+                      figures.FIGURE_FILES, strict=True))
     return string.Template(TEMPLATE).substitute(fields)
 
 
@@ -703,6 +704,12 @@ point T and at the fixed rim point T0, and their difference, with MuJoCo's gener
 MuJoCo.
 
 ![Jacking height]($figure_jacking_height)
+
+**Fig. 7** The road-wheel angle psi = atan2(r21, r11) over a turn of the steering, for this
+geometry (psi reaches every heading) and a steep kingpin (its rising branch through 0 ends where
+psi turns back, which bounds the reach of the inverse), with MuJoCo's heading of x_w.
+
+![Road-wheel angle]($figure_road_wheel)
 """
 
 

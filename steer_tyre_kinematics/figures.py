@@ -37,6 +37,7 @@ from .kinematics import kingpin_moment_at
 from .kinematics import paper_camber_eq15
 from .kinematics import paper_contact_drift_eq21
 from .kinematics import paper_original_contact_height_eq18
+from .kinematics import road_wheel_angle_reach
 from .kinematics import small_angle_camber
 from .kinematics import solve
 from .mujoco_reference import MujocoWheel
@@ -44,7 +45,10 @@ from .parameters import DEFAULTS
 
 FIGURE_FILES = ('contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
                 'camber_full_turn.png', 'steer_jacking.png', 'kingpin_moment_vertical_load.png',
-                'jacking_height.png')
+                'jacking_height.png', 'road_wheel_angle.png')
+
+# (phi, theta) in deg of the steep kingpin of the road-wheel figure, whose psi has a reach.
+STEEP_KINGPIN_DEG = (-60.0, 20.0)
 
 # N: F_z of the kingpin-moment figure, the ground's vertical force on the tyre (upwards).
 DEFAULT_VERTICAL_LOAD = DEFAULTS['vertical_load']
@@ -268,6 +272,50 @@ def jacking_height(geometry, deltas, path):
     return save_figure(figure, path)
 
 
+def road_wheel_angle(geometry, path):
+    """
+    Plot the road-wheel angle psi against delta over a turn: this geometry and a steep kingpin.
+
+    psi = atan2(r21, r11), the heading of the wheel in the ground plane, with MuJoCo's heading of
+    its x_w; for the steep kingpin (STEEP_KINGPIN_DEG) the branch through 0 on which psi rises
+    and the reach of steering_angle_from_road_wheel_angle are marked. Return path.
+    """
+    deltas = np.radians(np.arange(-180.0, 180.1, 0.5))
+    marker_deltas = np.radians(np.arange(-180.0, 180.1, 15.0))
+    steep = replace(geometry, caster_angle=math.radians(STEEP_KINGPIN_DEG[0]),
+                    lean_angle=math.radians(STEEP_KINGPIN_DEG[1]))
+    figure = Figure(figsize=(8, 6))
+    axes = figure.add_subplot()
+    for kingpin, label in ((geometry, f'this geometry: {describe(geometry)}'),
+                           (steep, f'steep kingpin: phi = {STEEP_KINGPIN_DEG[0]:g} deg, '
+                                   f'theta = {STEEP_KINGPIN_DEG[1]:g} deg')):
+        psi = np.unwrap(solve(kingpin, deltas).road_wheel_angle)
+        psi -= 2.0 * np.pi * np.round(psi[len(psi) // 2] / (2.0 * np.pi))
+        line, = axes.plot(np.degrees(deltas), np.degrees(psi), label=label)
+        rotation = MujocoWheel(kingpin).solve_many(marker_deltas).rotation
+        heading = np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0])
+        nearest = np.interp(marker_deltas, deltas, psi)
+        heading += 2.0 * np.pi * np.round((nearest - heading) / (2.0 * np.pi))
+        axes.plot(np.degrees(marker_deltas), np.degrees(heading),
+                  **{**MUJOCO_STYLE, 'label': 'MuJoCo: heading of x_w' if kingpin is steep
+                     else None})
+    low, high = road_wheel_angle_reach(steep)
+    branch = steep._road_wheel_terms.branch
+    for psi_end, delta_end in zip((low, high), branch):
+        axes.plot(math.degrees(delta_end), math.degrees(psi_end), 'o', color=line.get_color())
+    axes.axhspan(math.degrees(low), math.degrees(high), color=line.get_color(), alpha=0.1,
+                 label=f'reach of the steep kingpin: {math.degrees(low):.2f} to '
+                       f'{math.degrees(high):.2f} deg')
+    axes.set_title('Road-wheel angle psi = atan2(r21, r11): the heading of the wheel in the '
+                   'ground plane', fontsize=10)
+    axes.set_xlabel('steering angle delta about the kingpin [deg], positive steers left')
+    axes.set_ylabel('road-wheel angle psi [deg], positive left')
+    axes.set_xticks(np.arange(-180, 181, 45))
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=8)
+    return save_figure(figure, path)
+
+
 def write_sweep_figures(geometry, deltas, directory, vertical_load=DEFAULT_VERTICAL_LOAD):
     """
     Write the figures of FIGURE_FILES into directory; return their paths.
@@ -283,4 +331,5 @@ def write_sweep_figures(geometry, deltas, directory, vertical_load=DEFAULT_VERTI
     steer_jacking(geometry, deltas, paths[3])
     kingpin_moment_of_load(geometry, deltas, paths[4], vertical_load)
     jacking_height(geometry, deltas, paths[5])
+    road_wheel_angle(geometry, paths[6])
     return paths

@@ -109,6 +109,10 @@ OUTPUTS = (
            'τ on the tyre at T (`tyre_wrench`, else F = (0, 0, `vertical_load`)); positive '
            'turns the wheel towards positive δ',
            (Column('kingpin_moment_nm', 'moment[Nm]'),)),
+    Output('road_wheel_angle', FLOAT64, ('road_wheel_angle',), 'rad',
+           'road-wheel angle ψ = atan2(r21, r11): the heading of the wheel in the ground plane, '
+           'positive left',
+           (Column('road_wheel_angle_rad', 'psi[deg]', DEGREES),)),
 )
 
 # Output topic -> message type, in table order.

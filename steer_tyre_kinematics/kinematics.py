@@ -36,6 +36,9 @@ Sign conventions:
   right-handed rotation of the wheel plane about x: the top of the wheel leans towards -y.
 * contact drift beta (rad): signed angle in the wheel plane from the original contact point T0 to
   the contact point T, positive where T lies towards +x_w.
+* road-wheel angle psi (rad): the heading of the wheel in the ground plane, the angle about z_c
+  from x_c to the projection of x_w, psi = atan2(r21, r11); positive left, psi(0) = 0 and
+  dpsi/ddelta = u3 > 0 at delta = 0. What vehicle stacks call the steering (tire) angle.
 * jacking height h (m): h = -R_w - z_T, how far frame C (the body at this wheel) must rise for the
   steered wheel's lowest point to stay on the ground; positive: the body rises. h(0) = 0.
 * kingpin moment M (N m): moment about the kingpin axis of the ground's force and couple on the
@@ -112,6 +115,11 @@ class KingpinGeometry:
         return (self.kingpin_offset_x, self.kingpin_offset_y, -self.wheel_radius)
 
     @cached_property
+    def _road_wheel_terms(self):
+        """Return the _RoadWheelTerms of this geometry, for the inverse of the road-wheel angle."""
+        return _road_wheel_terms(self.kingpin_axis)
+
+    @cached_property
     def _terms(self):
         """Return the _SteeringTerms of this geometry, which solve uses for every angle."""
         return _steering_terms(self.kingpin_axis, self.ground_point, self.wheel_radius)
@@ -136,10 +144,12 @@ class WheelState(NamedTuple):
     """(..., 3): T0, the rim point (0, 0, -R_w) of W (eqs. 16-17)."""
     jacking_height: object
     """h, m: -R_w - z_T, the rise of frame C that keeps T on the ground; positive: body rises."""
+    road_wheel_angle: object
+    """psi, rad, in (-pi, pi]: atan2(r21, r11), the heading of x_w in the ground plane."""
 
 
 # The shape of each WheelState field after delta's own, in field order.
-_FIELD_SHAPES = ((3,), (3, 3), (4,), (), (3,), (), (3,), ())
+_FIELD_SHAPES = ((3,), (3, 3), (4,), (), (3,), (), (3,), (), ())
 
 
 def kingpin_axis(caster_angle, lean_angle):
@@ -254,7 +264,7 @@ def solve_float(geometry, delta):
     return WheelState((w_x, w_y, w_z), ((r11, r12, r13), (r21, r22, r23), (r31, r32, r33)),
                       (u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c)),
                       math.atan2(r32, n), contact, math.atan2(-r31, r33), original,
-                      -geometry.wheel_radius - contact[2])
+                      -geometry.wheel_radius - contact[2], math.atan2(r21, r11))
 
 
 def _check_out(out, shape):
@@ -303,14 +313,15 @@ def _solve_array(geometry, delta, out=None):
     state = WheelState(*(field.reshape(delta.shape + field.shape[1:]) for field in state))
     if delta.ndim == 0:
         return state._replace(camber=state.camber[()], contact_drift=state.contact_drift[()],
-                              jacking_height=state.jacking_height[()])
+                              jacking_height=state.jacking_height[()],
+                              road_wheel_angle=state.road_wheel_angle[()])
     return state
 
 
 def _solve_chunk(terms, radius, delta, rows, out):
     """Solve delta, rad, into out (slices of the fields); rows: (18, len(delta)) scratch."""
     ss, sc, _, a_ss, a_sc, a, b_ss, b_sc, b, q_xyz, q_w, neg_r31, r32, r33, s, c, n, tmp = rows
-    wheel_center, rotation, quaternion, camber, contact, drift, original, jacking = out
+    wheel_center, rotation, quaternion, camber, contact, drift, original, jacking, heading = out
     np.multiply(delta, 0.5, out=tmp)
     np.sin(tmp, out=s)
     np.cos(tmp, out=c)
@@ -321,6 +332,7 @@ def _solve_chunk(terms, radius, delta, rows, out):
     np.matmul(linear, terms.linear[:, :9], out=rotation.reshape(-1, 9))
     np.matmul(linear, terms.linear[:, 9:12], out=wheel_center)
     np.matmul(linear, terms.linear[:, 12:], out=original)
+    np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0], out=heading)
 
     # Row 3 of R again, term by term as the float path forms it: beta and T divide by n, which
     # is small near a flat disc, so both paths must agree on it to the last bit.
@@ -419,6 +431,127 @@ def small_angle_camber(caster_angle, lean_angle, delta):
     """
     return (np.sin(caster_angle) * np.sin(delta)
             - np.sin(lean_angle) * np.cos(lean_angle) * (1.0 - np.cos(delta)))
+
+
+class _RoadWheelTerms(NamedTuple):
+    """
+    Constants of one geometry for steering_angle_from_road_wheel_angle.
+
+    The projection of x_w on the ground, (r11, r21) = Q + cos(delta) a1 + sin(delta) a2 with
+    Q = (u1^2, u1 u2), a1 = (1 - u1^2, -u1 u2), a2 = (0, u3) (eq. 5), runs round an ellipse
+    as delta turns; psi is its heading seen from the origin. If the origin lies inside the
+    ellipse, psi increases through every angle (full_turn); else it swings between the headings
+    of the two tangents from the origin, reached at the two delta where the branch through 0
+    on which psi increases ends.
+    """
+
+    u1u2: float
+    u1_sq: float
+    w: float
+    """1 - u1^2 = u2^2 + u3^2."""
+    u3: float
+    full_turn: bool
+    branch: tuple
+    """(delta_lo, delta_hi), rad: the branch through 0; (-inf, inf) for a full turn."""
+    reach: tuple
+    """(psi_lo, psi_hi), rad: psi over the branch; (-inf, inf) for a full turn."""
+
+
+def _heading(terms, delta):
+    """Return psi = atan2(r21, r11), rad, of a float delta from _RoadWheelTerms."""
+    cos_d = math.cos(delta)
+    return math.atan2(terms.u1u2 * (1.0 - cos_d) + terms.u3 * math.sin(delta),
+                      terms.u1_sq + terms.w * cos_d)
+
+
+def _road_wheel_terms(axis):
+    """Return the _RoadWheelTerms of the kingpin unit vector u."""
+    u1, u2, u3 = axis
+    u1u2, u1_sq, w = u1 * u2, u1 * u1, 1.0 - u1 * u1
+    # The origin in the ellipse's circle coordinates (cos(delta), sin(delta)).
+    c0, s0 = -u1_sq / w, -u1u2 / (w * u3)
+    distance = math.hypot(c0, s0)
+    if distance < 1.0:
+        infinite = (-math.inf, math.inf)
+        return _RoadWheelTerms(u1u2, u1_sq, w, u3, True, infinite, infinite)
+    # The tangents from the origin touch the circle at atan2(s0, c0) -+ acos(1 / distance); the
+    # branch through 0 runs between the nearest of them on each side of 0.
+    tangents = [math.atan2(s0, c0) + sign * math.acos(1.0 / distance) for sign in (-1.0, 1.0)]
+    high = min(tangent % (2.0 * math.pi) for tangent in tangents)
+    low = -min(-tangent % (2.0 * math.pi) for tangent in tangents)
+    terms = _RoadWheelTerms(u1u2, u1_sq, w, u3, False, (low, high), ())
+    return terms._replace(reach=(_heading(terms, low), _heading(terms, high)))
+
+
+def road_wheel_angle_reach(geometry):
+    """
+    Return (psi_lo, psi_hi), rad: the road-wheel angles the branch through delta = 0 reaches.
+
+    (-inf, inf) for ordinary geometries, where psi increases through every angle as the wheel
+    turns; for steep kingpins (e.g. phi = -60 deg, theta = 20 deg: -25.09 to +48.83 deg)
+    psi swings between the headings of the two tangents from C's z axis to the ellipse that
+    x_w's ground projection runs round, and the ends are included.
+    """
+    return geometry._road_wheel_terms.reach
+
+
+def steering_angle_from_road_wheel_angle(geometry, psi):
+    """
+    Return the steering angle delta, rad, at which the road-wheel angle is psi, rad.
+
+    The delta with atan2(r21, r11) = psi on the branch through delta = 0 on which psi increases
+    (positive left, as delta); NaN where psi is beyond road_wheel_angle_reach or not finite. In
+    closed form, no iteration: tan(psi) = r21 / r11 is linear in cos(delta) and sin(delta),
+    A sin(delta) + B cos(delta) + D = 0 with A = u3 cos(psi), B = -(u1 u2 cos(psi) + (1 - u1^2)
+    sin(psi)), D = u1 u2 cos(psi) - u1^2 sin(psi), whose root on the rising branch is
+    atan2(A, B) - acos(-D / hypot(A, B)); of the roots of tan, the one ahead of the origin
+    (r11 cos(psi) + r21 sin(psi) > 0) is the heading psi. For a full turn psi is unwrapped: psi
+    + 2 pi gives delta + 2 pi. psi: a float (gives a float, no numpy) or an array.
+    """
+    terms = geometry._road_wheel_terms
+    if isinstance(psi, (int, float)):
+        return _steering_angle_float(terms, float(psi))
+    return _steering_angle_array(terms, np.asarray(psi, dtype=float))
+
+
+# |cos| of acos's argument up to this much beyond 1 is taken as 1 (a branch end, round-off).
+_ACOS_SLACK = 1e-12
+
+
+def _steering_angle_float(terms, psi):
+    if not math.isfinite(psi):
+        return math.nan
+    cos_p, sin_p = math.cos(psi), math.sin(psi)
+    a = terms.u3 * cos_p
+    b = -(terms.u1u2 * cos_p + terms.w * sin_p)
+    ratio = -(terms.u1u2 * cos_p - terms.u1_sq * sin_p) / math.hypot(a, b)
+    if abs(ratio) > 1.0 + _ACOS_SLACK:
+        return math.nan
+    root = math.atan2(a, b) - math.acos(max(-1.0, min(1.0, ratio)))
+    cos_d, sin_d = math.cos(root), math.sin(root)
+    ahead = ((terms.u1_sq + terms.w * cos_d) * cos_p
+             + (terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d) * sin_p)
+    if not ahead > 0.0:
+        return math.nan
+    # The rising root, taken into the turn centred on the branch (narrower than a turn).
+    centre = psi if terms.full_turn else 0.5 * sum(terms.branch)
+    return centre + math.remainder(root - centre, 2.0 * math.pi)
+
+
+def _steering_angle_array(terms, psi):
+    cos_p, sin_p = np.cos(psi), np.sin(psi)
+    a = terms.u3 * cos_p
+    b = -(terms.u1u2 * cos_p + terms.w * sin_p)
+    ratio = -(terms.u1u2 * cos_p - terms.u1_sq * sin_p) / np.hypot(a, b)
+    root = np.arctan2(a, b) - np.arccos(np.clip(ratio, -1.0, 1.0))
+    cos_d, sin_d = np.cos(root), np.sin(root)
+    ahead = ((terms.u1_sq + terms.w * cos_d) * cos_p
+             + (terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d) * sin_p)
+    centre = psi if terms.full_turn else 0.5 * sum(terms.branch)
+    with np.errstate(invalid='ignore'):
+        delta = centre + np.remainder(root - centre + np.pi, 2.0 * np.pi) - np.pi
+        valid = (np.abs(ratio) <= 1.0 + _ACOS_SLACK) & (ahead > 0.0)
+    return np.where(valid, delta, np.nan)
 
 
 def contact_drift(caster_angle, lean_angle, delta):

@@ -18,7 +18,9 @@ ROS 2 node: the steering angle in, the steered wheel's pose, camber and contact 
 Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
 
 * ``steering_angle`` (std_msgs/msg/Float64, delta in rad) when ``steering_joint`` is empty,
-* else ``joint_states`` (sensor_msgs/msg/JointState): the position of joint ``steering_joint``.
+* else ``joint_states`` (sensor_msgs/msg/JointState): the position of joint ``steering_joint``;
+  with ``input_angle`` road_wheel either is the road-wheel angle psi (rad), and the node solves
+  delta from it (kinematics.steering_angle_from_road_wheel_angle).
 * ``tyre_wrench`` (geometry_msgs/msg/WrenchStamped, optional): the ground's force (N) and couple
   (N m) on the tyre at the contact point, in frame C (header frame_id empty or ``frame_id``), for
   the kingpin moment of the following steering inputs, until it is older than
@@ -60,7 +62,9 @@ from .interface import quantity_indices
 from .interface import quantity_values
 from .interface import STEERING_ANGLE_TOPIC
 from .interface import TYRE_WRENCH_TOPIC
+from .kinematics import road_wheel_angle_reach
 from .kinematics import solve_float
+from .kinematics import steering_angle_from_road_wheel_angle
 from .messages import message_class
 from .messages import MESSAGE_TYPES
 from .parameters import DEFAULTS
@@ -112,6 +116,7 @@ class SteerTyreNode(Node):
         self._values = dict(DEFAULTS)
         self._geometry = geometry_from_parameters(self._values)
         self._static_force = (0.0, 0.0, self._values['vertical_load'])
+        self._road_wheel_input = self._values['input_angle'] == 'road_wheel'
         self._input_subscription = None
         # The last valid tyre_wrench: (force, torque, receipt time on the node clock, ns).
         self._wrench = None
@@ -171,6 +176,7 @@ class SteerTyreNode(Node):
                          bool(values['steering_joint']) != bool(self._values['steering_joint']))
         self._values, self._geometry = values, geometry
         self._static_force = (0.0, 0.0, values['vertical_load'])
+        self._road_wheel_input = values['input_angle'] == 'road_wheel'
         if input_changed:
             self._subscribe_input()
         return SetParametersResult(successful=True)
@@ -247,8 +253,18 @@ class SteerTyreNode(Node):
             self._wrench = None
         return self._static_force, None
 
-    def _publish(self, delta, stamp):
-        """Solve for delta (rad) and publish every output with this header stamp."""
+    def _publish(self, angle, stamp):
+        """Solve for the input angle and publish every output with this header stamp."""
+        delta = angle
+        if self._road_wheel_input:
+            delta = steering_angle_from_road_wheel_angle(self._geometry, angle)
+            if math.isnan(delta):
+                low, high = road_wheel_angle_reach(self._geometry)
+                self.get_logger().warning(
+                    f'ignoring road-wheel angle {angle} rad: beyond the reach [{low:.6g}, '
+                    f'{high:.6g}] rad of the kingpin in force',
+                    throttle_duration_sec=WARNING_THROTTLE_S)
+                return
         values = quantity_values(self._geometry, solve_float(self._geometry, delta),
                                  *self._wrench_in_force())
         frame_id = self._values['frame_id']

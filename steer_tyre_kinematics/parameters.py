@@ -34,6 +34,8 @@ from .interface import NODE_NAME
 from .kinematics import KingpinGeometry
 
 INPUT_QOS_CHOICES = ('reliable', 'best_effort')
+# What the steering input is; the first is the default.
+INPUT_ANGLE_CHOICES = ('kingpin', 'road_wheel')
 # The first is the default: the fastest correct executor measured by bench/run.py.
 EXECUTOR_CHOICES = ('events', 'single_threaded')
 
@@ -118,6 +120,11 @@ PARAMETERS = (
         'steering_joint', '',
         'JointState joint whose position is the steering angle delta [rad]; empty: subscribe '
         'to steering_angle (std_msgs/msg/Float64) instead'),
+    ParameterSpec(
+        'input_angle', INPUT_ANGLE_CHOICES[0],
+        'What the steering input is: kingpin (delta [rad], the rotation about the kingpin '
+        'axis) or road_wheel (psi [rad], the heading of the wheel in the ground plane, positive '
+        'left; the node solves delta from it)', choices=INPUT_ANGLE_CHOICES),
     ParameterSpec(
         'input_qos', 'reliable',
         'Reliability of the input subscription, reliable or best_effort; read-only',

@@ -34,9 +34,12 @@ from .interface import DEGREES
 from .interface import output_numbers
 from .interface import OUTPUTS
 from .interface import quantity_values
+from .kinematics import road_wheel_angle_reach
 from .kinematics import solve
+from .kinematics import steering_angle_from_road_wheel_angle
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
+from .parameters import INPUT_ANGLE_CHOICES
 from .parameters import load_parameters_file
 from .parameters import ParameterError
 from .parameters import SPECS
@@ -79,8 +82,12 @@ def build_parser():
     parser.add_argument('--vertical-load', type=float, metavar='N',
                         help='vertical load F_z on the tyre for the kingpin moment, N '
                              f"(default: the node's, {DEFAULTS['vertical_load']:g})")
+    parser.add_argument('--input-angle', choices=INPUT_ANGLE_CHOICES,
+                        help='what --from, --to and --step sweep: kingpin (delta, the default '
+                             'unless the params file says otherwise) or road_wheel (psi, the '
+                             'heading of the wheel in the ground plane)')
     parser.add_argument('--from', dest='start', type=float, default=-45.0, metavar='DEG',
-                        help='first steering angle delta, deg (default: -45)')
+                        help='first steering angle (delta, or psi), deg (default: -45)')
     parser.add_argument('--to', dest='stop', type=float, default=45.0, metavar='DEG',
                         help='last steering angle, deg, included (default: 45)')
     parser.add_argument('--step', type=float, default=1.0, metavar='DEG',
@@ -121,6 +128,17 @@ def steering_angles(start_deg, stop_deg, step_deg):
     return np.radians(start_deg * (1.0 - fractions) + last_deg * fractions)
 
 
+def steering_angles_of_road_wheel_angles(geometry, psi):
+    """Return the steering angles (rad) of road-wheel angles psi (rad); SweepError if beyond."""
+    deltas = steering_angle_from_road_wheel_angle(geometry, psi)
+    if not np.isfinite(deltas).all():
+        low, high = road_wheel_angle_reach(geometry)
+        raise SweepError(f'road-wheel angles from {math.degrees(psi.min()):g} to '
+                         f'{math.degrees(psi.max()):g} deg go beyond the reach of this kingpin, '
+                         f'{math.degrees(low):.6g} to {math.degrees(high):.6g} deg')
+    return deltas
+
+
 def values_from_arguments(arguments):
     """Return the parameter values: params file, then flags, then the node's defaults."""
     values = (load_parameters_file(arguments.params_file) if arguments.params_file
@@ -132,6 +150,8 @@ def values_from_arguments(arguments):
             if reason:
                 raise SweepError(f'--{flag.replace("_", "-")} {value!r}: {reason}')
             values[name] = value * factor
+    if arguments.input_angle is not None:
+        values['input_angle'] = arguments.input_angle
     geometry_from_parameters(values)
     return values
 
@@ -198,6 +218,8 @@ def run(arguments):
     deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
     values = values_from_arguments(arguments)
     geometry = geometry_from_parameters(values)
+    if values['input_angle'] == 'road_wheel':
+        deltas = steering_angles_of_road_wheel_angles(geometry, deltas)
     figures = _figures_module() if arguments.plot_dir else None
     if figures and not values['vertical_load'] > 0.0:
         raise SweepError('--plot-dir needs a vertical load > 0 N: the moment figure shows its '

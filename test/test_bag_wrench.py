@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""steer_tyre_bag with tyre wrenches: applied by bag time as the node does, counted when not."""
+"""steer_tyre_bag with tyre wrenches, applied by bag time as the node does; road-wheel input."""
 
 import math
 
@@ -21,6 +21,11 @@ import pytest
 from rosbags.rosbag2 import Writer
 from steer_tyre_kinematics.bag import conversion
 from steer_tyre_kinematics.kinematics import kingpin_moment
+from steer_tyre_kinematics.kinematics import road_wheel_angle_reach
+from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
+from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import geometry_from_parameters
 from test_bag import bag_times
 from test_bag import DEFAULT_GEOMETRY
 from test_bag import float64_cdr
@@ -168,3 +173,30 @@ def test_wrench_topic_of_another_type_is_one_line(tmp_path, capsys):
     assert status == 1
     assert err.strip().endswith(
         f'topic /tyre_wrench in {tmp_path / "in"} has type {FLOAT64}, expected {WRENCH}')
+
+
+def test_road_wheel_input_is_solved_and_unreachable_angles_skipped(tmp_path, capsys):
+    steep = {'caster_angle': math.radians(-60.0), 'lean_angle': math.radians(20.0)}
+    geometry = geometry_from_parameters(dict(DEFAULTS, **steep))
+    low, high = road_wheel_angle_reach(geometry)
+    psi = np.array([0.0, 0.5 * low, 0.9 * high, high + 0.1, low - 0.1, math.nan])
+    times = bag_times(len(psi))
+    steering_and_wrench_bag(tmp_path / 'in', psi, times, [])
+    (tmp_path / 'params.yaml').write_text(
+        '/**:\n  ros__parameters:\n    input_angle: road_wheel\n'
+        f"    caster_angle: {steep['caster_angle']!r}\n    lean_angle: {steep['lean_angle']!r}\n")
+    status, out, err = run_main([tmp_path / 'in', tmp_path / 'out', '--params-file',
+                                 tmp_path / 'params.yaml'], capsys)
+    assert (status, err) == (0, '')
+    assert (f'skipped 3 (1 {conversion.SKIP_NON_FINITE}, 2 {conversion.SKIP_UNREACHABLE})'
+            in out)
+    _, _, messages = read_bag(tmp_path / 'out')
+    written = [m.data for topic, _, m in messages if topic.endswith('road_wheel_angle')]
+    np.testing.assert_allclose(written, psi[:3], rtol=0, atol=1e-12)
+    drifts = [m.data for topic, _, m in messages if topic.endswith('contact_drift')]
+    np.testing.assert_allclose(drifts, solve(geometry, steering_angle_from_road_wheel_angle(
+        geometry, psi[:3])).contact_drift, rtol=0, atol=1e-12)
+    # --input-angle over the params file: the same angles read as delta.
+    status, out, _ = run_main([tmp_path / 'in', tmp_path / 'kingpin', '--params-file',
+                               tmp_path / 'params.yaml', '--input-angle', 'kingpin'], capsys)
+    assert status == 0 and f'skipped 1 (1 {conversion.SKIP_NON_FINITE})' in out

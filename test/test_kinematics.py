@@ -154,7 +154,7 @@ def test_a_full_turn_gives_the_same_state(geometry):
     state, turned = solve(geometry, deltas), solve(geometry, deltas + 2.0 * np.pi)
     for field in state._fields:
         first, second = getattr(state, field), getattr(turned, field)
-        if field in ('camber', 'contact_drift'):
+        if field in ('camber', 'contact_drift', 'road_wheel_angle'):
             second = first + angle_difference(second, first)
         np.testing.assert_allclose(second, first, rtol=0, atol=1e-12, err_msg=field)
 
@@ -252,7 +252,7 @@ FLAT_DISC_GEOMETRIES = [KingpinGeometry(math.radians(phi), math.radians(theta), 
 CHUNK = kinematics._CHUNK
 FIELD_SHAPES = {'wheel_center': (3,), 'rotation': (3, 3), 'quaternion': (4,), 'camber': (),
                 'contact_point': (3,), 'contact_drift': (), 'original_contact_point': (3,),
-                'jacking_height': ()}
+                'jacking_height': (), 'road_wheel_angle': ()}
 
 
 def flattest_angles(geometry):

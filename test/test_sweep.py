@@ -25,13 +25,14 @@ import pytest
 from steer_tyre_kinematics.kinematics import kingpin_moment
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.sweep import main
 
 # The columns of the first release, then those appended since, in their order.
 COLUMNS = ['delta_rad', 'camber_rad', 'contact_drift_rad', 'wheel_x_m', 'wheel_y_m', 'wheel_z_m',
            'qx', 'qy', 'qz', 'qw', 'contact_x_m', 'contact_y_m', 'contact_z_m',
-           'jacking_height_m', 'kingpin_moment_nm']
+           'jacking_height_m', 'kingpin_moment_nm', 'road_wheel_angle_rad']
 DEFAULT_GEOMETRY = {'caster_angle': DEFAULTS['caster_angle'],
                     'lean_angle': DEFAULTS['lean_angle'],
                     'kingpin_offset_x': DEFAULTS['kingpin_offset_x'],
@@ -61,7 +62,8 @@ def expected_columns(geometry, deltas, vertical_load=DEFAULTS['vertical_load']):
     state = solve(geometry, deltas)
     return np.column_stack((deltas, state.camber, state.contact_drift, state.wheel_center,
                             state.quaternion, state.contact_point, state.jacking_height,
-                            kingpin_moment(geometry, deltas, (0.0, 0.0, vertical_load))))
+                            kingpin_moment(geometry, deltas, (0.0, 0.0, vertical_load)),
+                            state.road_wheel_angle))
 
 
 def write_params(path, text):
@@ -86,6 +88,29 @@ def test_csv_columns_and_values_equal_solve(capsys, tmp_path):
         state = solve(geometry, float(row[0]))
         assert row[1] == pytest.approx(state.camber, abs=1e-15)
         assert row[10:13] == pytest.approx(state.contact_point, abs=1e-15)
+
+
+def test_road_wheel_input_sweeps_psi(capsys, tmp_path):
+    output = tmp_path / 'sweep.csv'
+    status, _, err = run_sweep(capsys, '--input-angle', 'road_wheel', '--from', -40, '--to', 40,
+                               '--step', 10, '--csv', output)
+    assert (status, err) == (0, '')
+    _, rows = read_csv(output)
+    geometry = KingpinGeometry(**DEFAULT_GEOMETRY)
+    np.testing.assert_allclose(np.degrees(rows[:, -1]), np.arange(-40.0, 40.1, 10.0), rtol=0,
+                               atol=1e-12)
+    np.testing.assert_allclose(rows[:, 0], steering_angle_from_road_wheel_angle(
+        geometry, rows[:, -1]), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rows, expected_columns(geometry, rows[:, 0]), rtol=1e-14,
+                               atol=1e-15)
+
+
+def test_road_wheel_input_beyond_the_reach_is_one_line(capsys, tmp_path):
+    status, out, err = run_sweep(capsys, '--input-angle', 'road_wheel', '--caster', -60,
+                                 '--lean', 20, '--from', -30, '--to', 60, '--step', 30)
+    assert (status, out) == (1, '')
+    assert err == ('steer_tyre_sweep: error: road-wheel angles from -30 to 60 deg go beyond the '
+                   'reach of this kingpin, -25.0936 to 48.8284 deg\n')
 
 
 def test_vertical_load_sets_the_kingpin_moment_column(capsys, tmp_path):
@@ -129,7 +154,7 @@ def test_table_on_stdout_in_degrees_and_millimetres(capsys):
     lines = out.splitlines()
     assert lines[0].split() == ['delta[deg]', 'camber[deg]', 'drift[deg]', 'wheel_x[mm]',
                                 'wheel_y[mm]', 'wheel_z[mm]', 'contact_x[mm]', 'contact_y[mm]',
-                                'contact_z[mm]', 'jacking[mm]', 'moment[Nm]']
+                                'contact_z[mm]', 'jacking[mm]', 'moment[Nm]', 'psi[deg]']
     table = np.array([[float(value) for value in line.split()] for line in lines[1:]])
     deltas = np.radians([-20.0, 0.0, 20.0, 40.0])
     geometry = KingpinGeometry(**DEFAULT_GEOMETRY)
@@ -138,7 +163,8 @@ def test_table_on_stdout_in_degrees_and_millimetres(capsys):
                                 np.degrees(state.contact_drift), 1e3 * state.wheel_center,
                                 1e3 * state.contact_point, 1e3 * state.jacking_height,
                                 kingpin_moment(geometry, deltas,
-                                               (0.0, 0.0, DEFAULTS['vertical_load']))))
+                                               (0.0, 0.0, DEFAULTS['vertical_load'])),
+                                np.degrees(state.road_wheel_angle)))
     np.testing.assert_allclose(table, expected, rtol=0, atol=0.0005 + 1e-9)
     assert '-0.000' not in out
 
@@ -241,7 +267,7 @@ def test_missing_validation_extra_is_named(tmp_path):
         assert os.listdir(tmp_path) == []
 
 
-def test_plot_dir_gets_the_six_figures(capsys, tmp_path):
+def test_plot_dir_gets_every_figure(capsys, tmp_path):
     pytest.importorskip('matplotlib')
     pytest.importorskip('mujoco')
     plots = tmp_path / 'plots'
@@ -251,7 +277,8 @@ def test_plot_dir_gets_the_six_figures(capsys, tmp_path):
     names = sorted(os.listdir(plots))
     assert names == sorted(['contact_drift_vs_steering.png', 'contact_drift_over_kingpin.png',
                             'camber_full_turn.png', 'steer_jacking.png',
-                            'kingpin_moment_vertical_load.png', 'jacking_height.png'])
+                            'kingpin_moment_vertical_load.png', 'jacking_height.png',
+                            'road_wheel_angle.png'])
     for name in names:
         data = (plots / name).read_bytes()
         assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000

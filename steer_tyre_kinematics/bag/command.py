@@ -36,6 +36,7 @@ from ..interface import OUTPUTS
 from ..interface import STEERING_ANGLE_TOPIC
 from ..interface import TYRE_WRENCH_TOPIC
 from ..parameters import DEFAULTS
+from ..parameters import INPUT_ANGLE_CHOICES
 from ..parameters import load_parameters_file
 from ..parameters import ParameterError
 from ..parameters import SPECS
@@ -68,6 +69,10 @@ def _argument_parser():
                         help='vertical load F_z, N, for the kingpin moment without a wrench '
                              "(default: from the params file, else the node's "
                              f"{DEFAULTS['vertical_load']:g})")
+    parser.add_argument('--input-angle', choices=INPUT_ANGLE_CHOICES,
+                        help='what the steering messages hold: kingpin (delta) or road_wheel '
+                             '(psi, solved into delta as the node does; default: from the params '
+                             f"file, else {DEFAULTS['input_angle']})")
     parser.add_argument('--storage', choices=sorted(STORAGES), default='mcap',
                         help='output storage (default mcap)')
     parser.add_argument('--namespace', default='/',
@@ -81,7 +86,7 @@ def _argument_parser():
 
 
 def _values_from_arguments(arguments):
-    """Return the parameter values: params file or defaults, --frame-id and --vertical-load."""
+    """Return the parameter values: params file or defaults, then the flags over them."""
     if ROS_NAMESPACE.fullmatch(arguments.namespace) is None:
         raise BagError(f'invalid namespace {arguments.namespace!r}: expected names of letters, '
                        'digits and underscores separated by /')
@@ -91,6 +96,8 @@ def _values_from_arguments(arguments):
         values = load_parameters_file(arguments.params_file, namespace=arguments.namespace)
     if arguments.frame_id is not None:
         values['frame_id'] = arguments.frame_id
+    if arguments.input_angle is not None:
+        values['input_angle'] = arguments.input_angle
     if arguments.vertical_load is not None:
         reason = SPECS['vertical_load'].reason_to_reject(arguments.vertical_load)
         if reason:

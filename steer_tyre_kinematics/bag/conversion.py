@@ -53,6 +53,7 @@ from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TYPE
 from ..interface import TYRE_WRENCH_TYPE
 from ..kinematics import solve
+from ..kinematics import steering_angle_from_road_wheel_angle
 from ..parameters import geometry_from_parameters
 
 # Input messages solved and written together; bounds the memory used.
@@ -70,6 +71,7 @@ SKIP_UNDECODABLE = 'not decodable as CDR'
 SKIP_LENGTH_MISMATCH = 'name/position length mismatch'
 SKIP_JOINT_ABSENT = 'joint absent'
 SKIP_NON_FINITE = 'non-finite steering angle'
+SKIP_UNREACHABLE = 'road-wheel angle beyond reach'
 # Why a tyre wrench is ignored, in the node's order of checks.
 IGNORE_UNDECODABLE = 'not decodable as CDR'
 IGNORE_FRAME = 'in another frame'
@@ -117,10 +119,16 @@ class _ProgressBar:
 
 
 class _Steering:
-    """Decodes chunks of input messages into steering angles and header stamps."""
+    """
+    Decodes chunks of input messages into steering angles and header stamps.
 
-    def __init__(self, joint):
+    With road_wheel_of (a KingpinGeometry) the input angles are road-wheel angles psi, turned
+    into steering angles delta on that geometry's branch; those beyond its reach are skipped.
+    """
+
+    def __init__(self, joint, road_wheel_of=None):
         self.joint = joint
+        self.road_wheel_of = road_wheel_of
         self.skipped = Counter()
 
     def decode(self, timestamps, raws):
@@ -146,6 +154,11 @@ class _Steering:
                         sec[index], nanosec[index] = stamp
         finite = np.isfinite(delta)
         self.skipped[SKIP_NON_FINITE] += int(np.count_nonzero(decodable & ~finite))
+        if self.road_wheel_of is not None:
+            delta = steering_angle_from_road_wheel_angle(self.road_wheel_of, delta)
+            reached = np.isfinite(delta)
+            self.skipped[SKIP_UNREACHABLE] += int(np.count_nonzero(decodable & finite & ~reached))
+            finite &= reached
         keep = decodable & finite
         return keep, delta[keep], sec[keep], nanosec[keep]
 
@@ -269,7 +282,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         raise BagError(f'topic {wrench_topic} in {input_path} has type {", ".join(wrong)}, '
                        f'expected {TYRE_WRENCH_TYPE}')
     total = sum(connection.msgcount for connection in connections + wrench_connections)
-    steering = _Steering(joint)
+    steering = _Steering(joint, geometry if values['input_angle'] == 'road_wheel' else None)
     wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
     output_indices = [quantity_indices(output) for output in OUTPUTS]
     read = written = 0
