@@ -34,7 +34,9 @@ The node spins on rclpy's EventsExecutor unless its read-only parameter ``execut
 """
 
 import math
+import os
 import sys
+import tempfile
 
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import FloatingPointRange
@@ -255,6 +257,8 @@ class SteerTyreNode(Node):
 
     def _publish(self, angle, stamp):
         """Solve for the input angle and publish every output with this header stamp."""
+        if not self.context.ok():
+            return  # shutting down: inputs still queued in the executor are dropped
         delta = angle
         if self._road_wheel_input:
             delta = steering_angle_from_road_wheel_angle(self._geometry, angle)
@@ -279,17 +283,45 @@ def spin(node, executor_name):
 
     'events' is rclpy.experimental.EventsExecutor driven by spin_once(timeout): its spin() busy-
     loops without running callbacks in this rclpy. 'single_threaded' is rclpy.spin's executor.
+    An error of rclpy's (a RuntimeError) raised because SIGINT or SIGTERM shut the context down
+    under a callback (its publish or take finds the context invalid) ends the spin as the signal
+    does; any other error raises.
     """
-    if executor_name == 'single_threaded':
-        rclpy.spin(node, SingleThreadedExecutor(context=node.context))
-        return
-    executor = EventsExecutor(context=node.context)
-    executor.add_node(node)
     try:
-        while node.context.ok():
-            executor.spin_once(timeout_sec=EVENTS_SPIN_TIMEOUT_S)
-    finally:
-        executor.shutdown()
+        if executor_name == 'single_threaded':
+            rclpy.spin(node, SingleThreadedExecutor(context=node.context))
+            return
+        executor = EventsExecutor(context=node.context)
+        executor.add_node(node)
+        try:
+            while node.context.ok():
+                executor.spin_once(timeout_sec=EVENTS_SPIN_TIMEOUT_S)
+        finally:
+            executor.shutdown()
+    except RuntimeError:
+        if node.context.ok():
+            raise
+
+
+def init_quietly(args):
+    """
+    Call rclpy.init(args=args), holding back what rcl logs to stderr meanwhile.
+
+    On success what was held back is written out; on failure (rclpy's RCLError, a RuntimeError:
+    unparsable ROS arguments or params file) it is dropped, since rcl's '[ERROR] ... Failed to
+    parse global arguments' only precedes the error that the exception carries.
+    """
+    sys.stderr.flush()
+    with tempfile.TemporaryFile() as held:
+        stderr = os.dup(2)
+        os.dup2(held.fileno(), 2)
+        try:
+            rclpy.init(args=args)
+        finally:
+            os.dup2(stderr, 2)
+            os.close(stderr)
+        held.seek(0)
+        os.write(2, held.read())
 
 
 def main(args=None, node_class=SteerTyreNode, program=PROGRAM):
@@ -297,12 +329,12 @@ def main(args=None, node_class=SteerTyreNode, program=PROGRAM):
     Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1.
 
     node_class is any Node with the read-only parameter executor (the benchmark's relay is one);
-    program names it in error messages.
+    program names it in error messages, which are one line each.
     """
     try:
-        rclpy.init(args=args)
-    except RuntimeError as error:  # rclpy's RCLError: unparsable ROS arguments or params file
-        print(f'{program}: cannot start: {error}', file=sys.stderr)
+        init_quietly(args)
+    except RuntimeError as error:
+        print(f'{program}: cannot start: {" ".join(str(error).split())}', file=sys.stderr)
         return 1
     node = None
     try:

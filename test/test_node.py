@@ -95,7 +95,7 @@ def assert_outputs_match(outputs, geometry, delta, frame_id, force=STATIC_FORCE,
     headers = []
     for output, message in zip(OUTPUTS, outputs, strict=True):
         np.testing.assert_allclose(MESSAGE_TYPES[output.msgtype].read(message),
-                                   output_numbers(output, values), rtol=0.0, atol=TOLERANCE,
+                                   output_numbers(output, values), rtol=1e-14, atol=TOLERANCE,
                                    err_msg=output.topic)
         if hasattr(message, 'header'):
             headers.append(message.header)

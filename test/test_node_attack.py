@@ -1,0 +1,406 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The node under attack, through real processes and DDS.
+
+Malformed wire data on every input, generated parameter requests, generated params files, a
+flood, and signals under load.
+
+Every generator is seeded, so the counts below are those of every run; the README's Reliability
+section quotes them (test_readme checks it).
+"""
+
+import math
+import os
+import random
+import signal
+import struct
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from rcl_interfaces.msg import Parameter as ParameterMessage
+from rcl_interfaces.msg import ParameterType
+from rcl_interfaces.msg import ParameterValue
+from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import SetParametersAtomically
+from ros_harness import NodeProcess
+from ros_harness import RosClient
+from ros_harness import run_node
+from rosbags.typesys import get_typestore
+from rosbags.typesys import Stores
+from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
+from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import geometry_from_parameters
+from steer_tyre_kinematics.parameters import PARAMETERS
+from steer_tyre_kinematics.parameters import SPECS
+from test_node import assert_outputs_match
+import yaml
+
+NAMESPACE = '/attack'
+JOINT = 'front_left_steer'
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Generated cases per kind (seeded); the README's Reliability section quotes these numbers.
+WIRE_CASES_PER_TOPIC = 120
+PARAMETER_REQUESTS = 150
+PARAMS_FILE_CASES = 24
+FLOOD_S = 10.0
+# MB: how far the node's resident memory may stay above its level before the floods, after each.
+# On the EventsExecutor it rises by the high-water mark of its queue of events, which outgrows
+# the DDS queues of depth 100 while the node lags (about 30 to 50 MB after a flood here: some
+# 400,000 events of about 100 bytes; freed and reused, not returned to the system), and stays
+# under the same bound however many floods follow; on the SingleThreadedExecutor it stays flat.
+FLOOD_MEMORY_BOUND_MB = {'events': 96.0, 'single_threaded': 8.0}
+
+
+def rosbags_cdr(msgtype, **fields):
+    """Return a message's CDR bytes as rosbags serialises it (no junk padding)."""
+    return bytes(TYPESTORE.serialize_cdr(TYPESTORE.types[msgtype](**fields), msgtype))
+
+
+def header(frame_id=''):
+    types = TYPESTORE.types
+    return types['std_msgs/msg/Header'](
+        stamp=types['builtin_interfaces/msg/Time'](sec=0, nanosec=0), frame_id=frame_id)
+
+
+def valid_messages():
+    """Return {topic: (its publisher's attribute in RosClient, a valid CDR message)}."""
+    types = TYPESTORE.types
+    vector = types['geometry_msgs/msg/Vector3']
+    return {
+        'steering_angle': ('angle_publisher', rosbags_cdr('std_msgs/msg/Float64', data=0.3)),
+        'joint_states': ('joint_state_publisher', rosbags_cdr(
+            'sensor_msgs/msg/JointState', header=header(), name=['rear', JOINT],
+            position=np.array([1.0, 0.3]), velocity=np.array([0.0, 0.0]),
+            effort=np.array([0.0, 0.0]))),
+        'tyre_wrench': ('wrench_publisher', rosbags_cdr(
+            'geometry_msgs/msg/WrenchStamped', header=header(),
+            wrench=types['geometry_msgs/msg/Wrench'](force=vector(1.0, 2.0, 3000.0),
+                                                     torque=vector(0.0, 0.0, 5.0)))),
+    }
+
+
+def wire_cases(valid, rng):
+    """
+    Yield (kind, bytes): WIRE_CASES_PER_TOPIC corruptions of one valid CDR message.
+
+    Kinds: truncated (at random lengths), random tail after a valid encapsulation header,
+    byte flips of the valid message, huge sequence or string lengths (every aligned uint32
+    replaced by a value far beyond the message), valid with trailing garbage.
+    """
+    kinds = ('truncated', 'random tail', 'byte flips', 'huge length', 'trailing garbage')
+    for index in range(WIRE_CASES_PER_TOPIC):
+        kind = kinds[index % len(kinds)]
+        data = bytearray(valid)
+        if kind == 'truncated':
+            data = data[:rng.randrange(1, len(valid))]
+        elif kind == 'random tail':
+            data = data[:4] + bytes(rng.randrange(256) for _ in range(rng.randrange(0, 64)))
+        elif kind == 'byte flips':
+            for _ in range(rng.randrange(1, 4)):
+                data[rng.randrange(4, len(data))] ^= 1 << rng.randrange(8)
+        elif kind == 'huge length':
+            offset = 4 + 4 * rng.randrange(0, (len(data) - 4) // 4)
+            data[offset:offset + 4] = struct.pack('<I', rng.choice(
+                (0x7FFFFFFF, 0xFFFFFFFF, 0x10000000, len(data) + 1)))
+        else:
+            data += bytes(rng.randrange(256) for _ in range(rng.randrange(1, 2000)))
+        yield kind, bytes(data)
+
+
+def drain(client, quiet_s=0.3, timeout=10.0):
+    """Spin until no output arrives for quiet_s, then drop everything received."""
+    deadline = time.monotonic() + timeout
+    last = sum(client.pending().values())
+    quiet_since = time.monotonic()
+    while time.monotonic() < deadline and time.monotonic() - quiet_since < quiet_s:
+        client.spin_for(0.05)
+        now = sum(client.pending().values())
+        if now != last:
+            last, quiet_since = now, time.monotonic()
+    client.collect(min(client.pending().values()), timeout=0.1)
+    client.spin_for(0.05)
+    for messages in client._received.values():
+        messages.clear()
+
+
+def assert_answers(process, client, values):
+    """Ask the node (on the input its values select) and check the answer against solve."""
+    geometry = geometry_from_parameters(values)
+    angle = 0.21
+    if values['steering_joint']:
+        client.publish_joint_state([values['steering_joint']], [angle])
+    else:
+        client.publish_angle(angle)
+    (outputs,) = client.collect(1)
+    delta = (steering_angle_from_road_wheel_angle(geometry, angle)
+             if values['input_angle'] == 'road_wheel' else angle)
+    assert_outputs_match(outputs, geometry, delta, values['frame_id'],
+                         force=(0.0, 0.0, values['vertical_load']))
+    assert process.returncode is None
+
+
+@pytest.fixture(scope='module')
+def attacked_node():
+    """Yield the node in /attack and a client there."""
+    with NodeProcess(namespace=NAMESPACE) as process, RosClient(NAMESPACE) as client:
+        client.wait_for_node(process)
+        assert client.spin_until(
+            lambda: client.wrench_publisher.get_subscription_count() > 0, 10.0)
+        yield process, client
+
+
+@pytest.mark.parametrize('topic', ['steering_angle', 'joint_states', 'tyre_wrench'])
+def test_malformed_wire_data_on_every_input(attacked_node, topic):
+    process, client = attacked_node
+    publisher_name, valid = valid_messages()[topic]
+    publisher = getattr(client, publisher_name)
+    if topic == 'joint_states':
+        assert client.set_parameters({'steering_joint': JOINT})[0].successful
+        client.wait_for_node(process)
+    try:
+        rng = random.Random(f'wire {topic}')
+        sent = refused = 0
+        for _, data in wire_cases(valid, rng):
+            try:
+                publisher.publish(data)
+                sent += 1
+            except Exception:  # noqa: B902 rmw refuses some bytes before they are sent
+                refused += 1
+            client.spin_for(0.002)
+        assert sent + refused == WIRE_CASES_PER_TOPIC and sent >= WIRE_CASES_PER_TOPIC // 2
+        client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.3)  # fuzzed wrenches expire
+        drain(client)
+        assert process.returncode is None
+        assert_answers(process, client, dict(
+            DEFAULTS, steering_joint=JOINT if topic == 'joint_states' else ''))
+    finally:
+        client.set_parameters({'steering_joint': ''})
+        client.wait_for_node(process)
+    assert 'Traceback' not in process.stderr()
+
+
+def random_value(rng, spec):
+    """Return a parameter value of a random type, often of the right one and in range."""
+    choice = rng.randrange(10)
+    if choice < 3 and spec is not None:
+        if spec.minimum is not None:
+            return rng.uniform(spec.minimum, spec.maximum)
+        return rng.choice(spec.choices) if spec.choices else rng.choice(['', 'a_frame', JOINT])
+    if choice == 3 and spec is not None and spec.minimum is not None:
+        return rng.choice([spec.minimum - 1e-9, spec.maximum + 1.0, -1e300, 1e300])
+    return rng.choice([math.nan, math.inf, -math.inf, True, False, 0, -7, 3, 'forward', '',
+                       'kingpin', [1.0, 2.0], [1, 2], ['a'], [True], b'\x00', None])
+
+
+def parameter_message(name, value):
+    """Return an rcl_interfaces Parameter of any value, NOT_SET for None."""
+    message = ParameterMessage(name=name, value=ParameterValue())
+    kinds = ((bool, 'bool_value', ParameterType.PARAMETER_BOOL),
+             (int, 'integer_value', ParameterType.PARAMETER_INTEGER),
+             (float, 'double_value', ParameterType.PARAMETER_DOUBLE),
+             (str, 'string_value', ParameterType.PARAMETER_STRING),
+             (bytes, 'byte_array_value', ParameterType.PARAMETER_BYTE_ARRAY))
+    for kind, field, type_ in kinds:
+        if isinstance(value, kind):
+            setattr(message.value, field, list(value) if kind is bytes else value)
+            message.value.type = type_
+            return message
+    if isinstance(value, list):
+        field, type_ = {bool: ('bool_array_value', ParameterType.PARAMETER_BOOL_ARRAY),
+                        int: ('integer_array_value', ParameterType.PARAMETER_INTEGER_ARRAY),
+                        float: ('double_array_value', ParameterType.PARAMETER_DOUBLE_ARRAY),
+                        str: ('string_array_value', ParameterType.PARAMETER_STRING_ARRAY)}[
+            type(value[0])]
+        setattr(message.value, field, value)
+        message.value.type = type_
+    return message
+
+
+def accepted(name, value):
+    """Return whether the node must accept name := value alone (the parameter table's rule)."""
+    spec = SPECS.get(name)
+    if spec is None or spec.read_only or value is None or isinstance(value, (bool, list, bytes)):
+        return False
+    return spec.reason_to_reject(value) is None
+
+
+def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node):
+    process, client = attacked_node
+    rng = random.Random('parameters')
+    names = [spec.name for spec in PARAMETERS] + ['use_sim_time_', 'unknown', 'wheel.radius']
+    model = dict(DEFAULTS)
+    try:
+        for index in range(PARAMETER_REQUESTS):
+            request = {}
+            for name in rng.sample(names, rng.randrange(1, 5)):
+                request[name] = random_value(rng, SPECS.get(name))
+            messages = [parameter_message(name, value) for name, value in request.items()]
+            if index % 2:
+                result = client._call(client._set_parameters_atomically,
+                                      SetParametersAtomically.Request(parameters=messages),
+                                      5.0).result
+                assert result.successful == all(accepted(*item) for item in request.items()), (
+                    request, result.reason)
+                if result.successful:
+                    model.update(request)
+                else:
+                    assert result.reason
+            else:
+                results = client._call(client._set_parameters,
+                                       SetParameters.Request(parameters=messages), 5.0).results
+                for (name, value), result in zip(request.items(), results, strict=True):
+                    assert result.successful == accepted(name, value), (name, value,
+                                                                        result.reason)
+                    if result.successful:
+                        model[name] = value
+            assert client.get_parameters(list(DEFAULTS)) == model
+            if index % 10 == 9:
+                client.wait_for_node(process)
+                assert_answers(process, client, model)
+    finally:
+        client.set_parameters_atomically({name: DEFAULTS[name] for name in DEFAULTS
+                                          if not SPECS[name].read_only})
+        client.wait_for_node(process)
+    assert process.returncode is None
+    assert 'Traceback' not in process.stderr()
+
+
+def params_file_cases(rng):
+    """Yield (kind, file text or None for a missing file, whether the node must start)."""
+    doubles = [spec for spec in PARAMETERS if spec.minimum is not None]
+    strings = [spec for spec in PARAMETERS if spec.minimum is None]
+    wrong_values = ['abc', 1, True, [1.0, 2.0], {'a': 1.0}, '']
+    for index in range(PARAMS_FILE_CASES):
+        kind = ('wrong type', 'invalid YAML', 'missing', 'unknown node', 'out of range')[
+            index % 5]
+        if kind == 'wrong type':
+            spec = rng.choice(doubles + strings)
+            value = rng.choice(wrong_values if spec.minimum is not None else [1.5, 2, True])
+            yield kind, yaml.safe_dump({'/**': {'ros__parameters': {spec.name: value}}}), False
+        elif kind == 'invalid YAML':
+            yield kind, rng.choice(['a: [b\n', '/**:\n  ros__parameters: 5\n', '- 1\n- 2\n',
+                                    '/**:\n\tros__parameters:\n', ': :\n', '{{{\n',
+                                    '/**:\n  ros__parameters:\n    lean_angle: [\n']), False
+        elif kind == 'missing':
+            yield kind, None, False
+        elif kind == 'unknown node':
+            yield kind, yaml.safe_dump({f'other_node_{index}': {'ros__parameters': {
+                'wheel_radius': 'not even a number'}}}), True
+        else:
+            spec = rng.choice(doubles)
+            yield kind, yaml.safe_dump({'/**': {'ros__parameters': {
+                spec.name: spec.maximum + rng.uniform(0.1, 10.0)}}}), False
+
+
+def test_generated_params_files_exit_with_one_line_or_start(tmp_path):
+    rng = random.Random('params files')
+    started = failed = 0
+    for index, (kind, text, starts) in enumerate(params_file_cases(rng)):
+        path = tmp_path / f'params_{index}.yaml'
+        if text is not None:
+            path.write_text(text, encoding='utf-8')
+        if starts:
+            with NodeProcess(namespace=f'/params_{index}',
+                             ros_args=('--params-file', str(path))) as process, \
+                    RosClient(f'/params_{index}') as client:
+                client.wait_for_node(process)
+                assert_answers(process, client, DEFAULTS)  # the file applies to no parameter
+                assert process.stop() == 0
+                started += 1
+            continue
+        completed = run_node(ros_args=('--params-file', str(path)))
+        lines = completed.stderr.strip().splitlines()
+        assert completed.returncode == 1, (kind, text, completed.stderr)
+        assert len(lines) == 1 and lines[0].startswith('steer_tyre_node: '), (kind, text, lines)
+        assert 'Traceback' not in completed.stderr + completed.stdout
+        failed += 1
+    assert started + failed == PARAMS_FILE_CASES and started > 0 and failed > 0
+
+
+def resident_mb(pid):
+    """Return a process's resident set size, MB, from /proc."""
+    with open(f'/proc/{pid}/status', encoding='ascii') as status:
+        for line in status:
+            if line.startswith('VmRSS:'):
+                return int(line.split()[1]) / 1024.0
+    raise RuntimeError(f'no VmRSS for {pid}')
+
+
+def flooder(namespace, seconds):
+    return subprocess.Popen([sys.executable, os.path.join(HERE, 'flooder.py'), namespace,
+                             str(seconds)], stdout=subprocess.PIPE, text=True)
+
+
+def flood_once(process, client, namespace):
+    """Flood the node for FLOOD_S; return (inputs published, peak RSS MB, next answer s)."""
+    flood = flooder(namespace, FLOOD_S)
+    assert flood.stdout.readline().strip() == 'flooding'
+    peak = 0.0
+    while flood.poll() is None:
+        peak = max(peak, resident_mb(process.process.pid))
+        client.spin_for(0.2)
+    published = int(flood.stdout.read().split()[-1])
+    drain(client)
+    start = time.monotonic()
+    assert_answers(process, client, DEFAULTS)
+    return published, peak, time.monotonic() - start
+
+
+@pytest.mark.parametrize(('executor', 'floods'), [('events', 2), ('single_threaded', 1)])
+def test_flood_then_answers_at_once_with_memory_bounded(capsys, executor, floods):
+    namespace = f'/flood_{executor}'
+    with NodeProcess(namespace=namespace, parameters={'executor': executor}) as process, \
+            RosClient(namespace) as client:
+        client.wait_for_node(process)
+        for _ in range(200):  # warm up: caches, allocator pools
+            client.publish_angle(0.1)
+        drain(client)
+        levels = [resident_mb(process.process.pid)]
+        for _ in range(floods):
+            published, peak, answer_s = flood_once(process, client, namespace)
+            levels.append(resident_mb(process.process.pid))
+            with capsys.disabled():
+                print(f'\nflood ({executor}): {published} inputs in {FLOOD_S:g} s '
+                      f'({published / FLOOD_S:.0f}/s); node RSS {levels[-2]:.1f} MB before, '
+                      f'{peak:.1f} MB peak, {levels[-1]:.1f} MB after; next answer in '
+                      f'{1e3 * answer_s:.1f} ms')
+            assert published > 1000
+        assert max(levels) - levels[0] <= FLOOD_MEMORY_BOUND_MB[executor], levels
+        assert process.stop() == 0
+        assert 'Traceback' not in process.stderr()
+
+
+@pytest.mark.parametrize('signal_number', [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize('executor', ['events', 'single_threaded'])
+def test_signal_under_load_exits_zero_without_traceback(signal_number, executor):
+    namespace = f'/loaded_{executor}_{signal_number}'
+    with NodeProcess(namespace=namespace, parameters={'executor': executor}) as process, \
+            RosClient(namespace) as client:
+        client.wait_for_node(process)
+        flood = flooder(namespace, 20.0)
+        try:
+            assert flood.stdout.readline().strip() == 'flooding'
+            time.sleep(1.0)
+            assert process.stop(signal_number, timeout=15.0) == 0, process.stderr()
+        finally:
+            flood.send_signal(signal.SIGINT)
+            flood.wait(timeout=20.0)
+        assert 'Traceback' not in process.stderr() + process.stdout()
