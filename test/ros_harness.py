@@ -58,6 +58,8 @@ from steer_tyre_kinematics.messages import message_class
 # Generous, for 2 shared cores: a node process takes about 1 s to start when the machine is idle.
 START_TIMEOUT_S = 20.0
 REPLY_TIMEOUT_S = 5.0
+# A service call is sent again if it has no answer after this many seconds.
+RESEND_S = 1.0
 # wait_for_node: probe every PROBE_INTERVAL_S; after an answer, drop those arriving in
 # PROBE_SETTLE_S.
 PROBE_INTERVAL_S = 0.25
@@ -308,10 +310,21 @@ class RosClient:
         return [WheelOutputs(*group) for group in groups]
 
     def _call(self, client, request, timeout):
-        future = client.call_async(request)
-        if not self.spin_until(future.done, timeout):
-            raise TimeoutError(f'{client.srv_name} did not answer within {timeout} s')
-        return future.result()
+        """
+        Call a service; return the first response, resending the request every RESEND_S.
+
+        A service that is ready on our side may not yet have matched our response reader (its
+        reply is then lost), most often just after the node started; the parameter services
+        answer a repeated request as the first, so resending is safe.
+        """
+        deadline = time.monotonic() + timeout
+        futures = []
+        while time.monotonic() < deadline:
+            futures.append(client.call_async(request))
+            if self.spin_until(lambda: any(future.done() for future in futures),
+                               min(RESEND_S, deadline - time.monotonic())):
+                return next(future for future in futures if future.done()).result()
+        raise TimeoutError(f'{client.srv_name} did not answer within {timeout} s')
 
     def set_parameters(self, values, timeout=REPLY_TIMEOUT_S):
         """Call SetParameters with {name: value}; return the SetParametersResult list."""
