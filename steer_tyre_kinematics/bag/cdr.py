@@ -17,7 +17,7 @@ CDR of the outputs and the steering input: whole numpy arrays of messages, littl
 
 Each encoder returns (n,) fixed-size numpy void messages byte-equal to rosbags' serialize_cdr;
 ENCODERS has one per message type of interface.OUTPUTS, all called as
-encode(sec, nanosec, frame_id, *quantities).
+encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes the wheel pose as /tf.
 """
 
 import math
@@ -89,6 +89,53 @@ def cdr_pose_stamped(sec, nanosec, frame_id, positions, orientations):
     """Return (n,) CDR geometry_msgs/msg/PoseStamped messages; positions (n, 3), m, xyzw (n, 4)."""
     return _stamped_cdr(sec, nanosec, frame_id, np.concatenate(
         (np.asarray(positions, dtype=float), np.asarray(orientations, dtype=float)), axis=1))
+
+
+def _tf_message_dtype(frame_id, child_frame_id):
+    """
+    Return the packed numpy dtype of a CDR tf2_msgs/msg/TFMessage of one TransformStamped.
+
+    Layout: encapsulation header, uint32 sequence length (1), Header (int32 sec, uint32
+    nanosec, string frame_id), string child_frame_id aligned to 4, padding to 8-byte alignment,
+    then Transform (translation x, y, z, rotation x, y, z, w, float64). A string is a uint32
+    length counting its NUL, its UTF-8 bytes, a NUL; alignment is counted after the
+    encapsulation header. frame_id, child_frame_id: str.
+    """
+    parent, child = (name.encode() + b'\x00' for name in (frame_id, child_frame_id))
+    fields = [('encapsulation', 'V4'), ('count', '<u4'), ('sec', '<i4'), ('nanosec', '<u4'),
+              ('frame_id_length', '<u4'), ('frame_id', f'S{len(parent)}')]
+    end_of_frame_id = 4 + 4 + 4 + 4 + len(parent)
+    padding = -end_of_frame_id % 4
+    if padding:
+        fields.append(('padding_child', f'V{padding}'))
+    fields += [('child_frame_id_length', '<u4'), ('child_frame_id', f'S{len(child)}')]
+    padding = -(end_of_frame_id + padding + 4 + len(child)) % 8
+    if padding:
+        fields.append(('padding_transform', f'V{padding}'))
+    fields.append(('values', '<f8', (7,)))
+    return np.dtype(fields), parent, child
+
+
+def cdr_tf_message(sec, nanosec, frame_id, child_frame_id, positions, orientations):
+    """
+    Return (n,) CDR tf2_msgs/msg/TFMessage messages, each of one TransformStamped.
+
+    Transform i is from frame_id to child_frame_id at stamp (sec[i], nanosec[i]): translation
+    positions[i] (n, 3), m, rotation orientations[i] (n, 4), x, y, z, w.
+    """
+    dtype, parent, child = _tf_message_dtype(frame_id, child_frame_id)
+    messages = np.zeros(len(positions), dtype)
+    messages['encapsulation'] = np.void(CDR_LE_HEADER)
+    messages['count'] = 1
+    messages['sec'] = sec
+    messages['nanosec'] = nanosec
+    messages['frame_id_length'] = len(parent)
+    messages['frame_id'] = parent
+    messages['child_frame_id_length'] = len(child)
+    messages['child_frame_id'] = child
+    messages['values'][:, :3] = positions
+    messages['values'][:, 3:] = orientations
+    return messages.view(f'V{dtype.itemsize}')
 
 
 def decode_float64(raws):
