@@ -37,6 +37,13 @@ JOINT_STATES_TOPIC = 'joint_states'
 JOINT_STATES_TYPE = 'sensor_msgs/msg/JointState'
 TYRE_WRENCH_TOPIC = 'tyre_wrench'
 TYRE_WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
+# The wheel pose as TF, written by steer_tyre_bag --tf only (the node does not publish it: the
+# README says why). Absolute: TF is one global tree, not under the node's namespace.
+TF_TOPIC = '/tf'
+TF_TYPE = 'tf2_msgs/msg/TFMessage'
+# tf2_ros's TransformBroadcaster offers RELIABLE, VOLATILE, KEEP_LAST of this depth
+# (DynamicBroadcasterQoS), which ros2 bag record keeps as the /tf topic's offered QoS.
+TF_QOS_DEPTH = 100
 
 FLOAT64 = 'std_msgs/msg/Float64'
 POINT_STAMPED = 'geometry_msgs/msg/PointStamped'

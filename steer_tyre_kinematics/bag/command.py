@@ -19,7 +19,8 @@ The command line of steer_tyre_bag: arguments, path checks, one-line errors, exi
 /steering_angle, or with ``--joint NAME`` that joint's position in sensor_msgs/msg/JointState on
 /joint_states) from a rosbag2 directory (sqlite3 or mcap, metadata version 8 or 9) and writes
 every output of interface.OUTPUTS, each message stamped and valued as the live node would
-publish it, at the input's bag time. No ROS installation or graph is needed.
+publish it, at the input's bag time (with ``--tf CHILD_FRAME`` also the wheel pose on /tf). No
+ROS installation or graph is needed.
 """
 
 from pathlib import Path
@@ -34,6 +35,8 @@ from ..cli import ArgumentParser
 from ..interface import JOINT_STATES_TOPIC
 from ..interface import OUTPUTS
 from ..interface import STEERING_ANGLE_TOPIC
+from ..interface import TF_TOPIC
+from ..interface import TF_TYPE
 from ..interface import TYRE_WRENCH_TOPIC
 from ..parameters import DEFAULTS
 from ..parameters import load_parameters_file
@@ -75,6 +78,10 @@ def _argument_parser():
                              'file (default /)')
     parser.add_argument('--frame-id', help='header frame_id of the outputs (default: from the '
                                            f"params file, else {DEFAULTS['frame_id']!r})")
+    parser.add_argument('--tf', metavar='CHILD_FRAME',
+                        help=f'also write {TF_TOPIC} ({TF_TYPE}): per input the wheel pose as '
+                             'the transform from frame_id to CHILD_FRAME, stamped as the '
+                             'outputs')
     parser.add_argument('--force', action='store_true',
                         help='replace OUTPUT_BAG if it exists (only once the new one is complete)')
     return parser
@@ -127,7 +134,7 @@ def main(argv=None):
         _check_paths(arguments)
         summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
                           arguments.joint, arguments.storage, arguments.namespace, sys.stderr,
-                          arguments.wrench_topic)
+                          arguments.wrench_topic, tf_child_frame=arguments.tf)
     except (BagError, ParameterError) as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)
         return 1

@@ -40,6 +40,7 @@ from rosbags.interfaces import QosReliability
 from rosbags.interfaces import QosTime
 from rosbags.rosbag2 import Reader
 
+from .cdr import cdr_tf_message
 from .cdr import decode_float64
 from .cdr import ENCODERS
 from .cdr import TYPESTORE
@@ -48,9 +49,13 @@ from .storage import STORAGES
 from ..interface import JOINT_STATES_TYPE
 from ..interface import OUTPUT_QOS_DEPTH
 from ..interface import OUTPUTS
+from ..interface import POSE_STAMPED
 from ..interface import quantity_indices
 from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TYPE
+from ..interface import TF_QOS_DEPTH
+from ..interface import TF_TOPIC
+from ..interface import TF_TYPE
 from ..interface import TYRE_WRENCH_TYPE
 from ..kinematics import solve
 from ..parameters import geometry_from_parameters
@@ -64,6 +69,10 @@ INFINITE_DURATION = QosTime(9223372036, 854775807)
 OUTPUT_QOS = Qos(QosHistory.KEEP_LAST, OUTPUT_QOS_DEPTH, QosReliability.RELIABLE,
                  QosDurability.VOLATILE, INFINITE_DURATION, INFINITE_DURATION,
                  QosLiveliness.AUTOMATIC, INFINITE_DURATION, False)
+# As tf2_ros's TransformBroadcaster offers it, so as ros2 bag record records /tf.
+TF_QOS = Qos(QosHistory.KEEP_LAST, TF_QOS_DEPTH, QosReliability.RELIABLE,
+             QosDurability.VOLATILE, INFINITE_DURATION, INFINITE_DURATION,
+             QosLiveliness.AUTOMATIC, INFINITE_DURATION, False)
 
 # Why an input message gives no output, in the node's order of checks.
 SKIP_UNDECODABLE = 'not decodable as CDR'
@@ -248,8 +257,21 @@ def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
 
 
+def _check_tf_frames(frame_id, child_frame_id):
+    """Raise BagError unless tf2 takes transforms from frame_id to child_frame_id."""
+    for name, frame in ((f'--tf {child_frame_id!r}', child_frame_id),
+                        (f'frame_id {frame_id!r} (the parent frame of --tf)', frame_id)):
+        if not frame:
+            raise BagError(f'{name}: tf2 frame ids cannot be empty')
+        if frame.startswith('/'):
+            raise BagError(f"{name}: tf2 frame ids cannot start with '/'")
+    if child_frame_id == frame_id:
+        raise BagError(f'--tf {child_frame_id!r} is frame_id: tf2 ignores a transform from a '
+                       'frame to itself')
+
+
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None):
+            wrench_topic=None, tf_child_frame=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
@@ -257,9 +279,14 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     wrench_topic: the topic of the tyre wrenches, if the bag has it. The output is written in a
     temporary sibling directory and moved to output_path only once complete; an existing
     output_path is replaced then. Raises BagError.
+
+    tf_child_frame: if not None, also write TF_TOPIC, per input the wheel pose as the transform
+    from frame_id to this frame, stamped and timed as the outputs.
     """
     geometry = geometry_from_parameters(values)
     frame_id = values['frame_id']
+    if tf_child_frame is not None:
+        _check_tf_frames(frame_id, tf_child_frame)
     expected_type = STEERING_ANGLE_TYPE if joint is None else JOINT_STATES_TYPE
     reader, connections = _open_input(input_path, topic, expected_type)
     wrench_connections = [c for c in reader.connections if c.topic == wrench_topic]
@@ -284,6 +311,12 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, msgtype in output_topics(namespace).items()]
+            if tf_child_frame is not None:
+                tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
+                                                      offered_qos_profiles=[TF_QOS])
+                # The content of the wheel pose output: wheel centre and orientation.
+                pose_indices = quantity_indices(
+                    next(output for output in OUTPUTS if output.msgtype == POSE_STAMPED))
             messages = reader.messages(connections=connections + wrench_connections)
             while True:
                 try:
@@ -308,11 +341,16 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 keep, delta, sec, nanosec = steering.decode(timestamps, raws)
                 quantities = quantity_values(geometry, solve(geometry, delta),
                                              *wrenches.in_force(timestamps[keep]))
-                writer.write_rows(timestamps[keep], [
+                columns = [
                     (connection, ENCODERS[output.msgtype](
                         sec, nanosec, frame_id, *(quantities[index] for index in indices)))
                     for connection, output, indices in zip(
-                        connections_out, OUTPUTS, output_indices, strict=True)])
+                        connections_out, OUTPUTS, output_indices, strict=True)]
+                if tf_child_frame is not None:
+                    columns.append((tf_connection, cdr_tf_message(
+                        sec, nanosec, frame_id, tf_child_frame,
+                        *(quantities[index] for index in pose_indices))))
+                writer.write_rows(timestamps[keep], columns)
                 written += len(delta)
                 progress.update(progress_done)
         progress.close(total)
@@ -328,6 +366,9 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                        storage, namespace, first_time, last_time)
     if wrench_connections:
         summary += ' ' + _wrench_summary(wrench_topic, wrenches, values)
+    if tf_child_frame is not None:
+        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), the wheel pose as the '
+                    f'transform from {frame_id!r} to {tf_child_frame!r}.')
     return summary
 
 
