@@ -59,12 +59,13 @@ from steer_tyre_kinematics.bag.conversion import OUTPUT_QOS
 from steer_tyre_kinematics.bag.conversion import output_topics
 from steer_tyre_kinematics.bag.storage import STORAGES
 from steer_tyre_kinematics.files import find_executable
+from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.parameters import DEFAULTS
 
 STEERING_TOPIC = '/steering_angle'
 START_NS = 1_700_000_000_000_000_000
 PERIOD_NS = 1_000_000
-OUTPUTS_PER_INPUT = 4
+OUTPUTS_PER_INPUT = len(OUTPUTS)
 
 
 def write_steering_bag(path, storage, count):
