@@ -1,7 +1,8 @@
 # Set-up and the two everyday jobs, on a fresh machine with Python 3.11 and no ROS:
 #   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
 #   make test   builds .venv and runs the whole test suite
-#   make bench  builds .venv, runs the benchmark (about 15 min), writes docs/benchmark.json
+#   make bench  builds .venv, runs the benchmark (about 20 min), writes docs/benchmark.json
+#   make soak   builds .venv, runs the node at 1 kHz for 10 minutes, writes docs/soak.json
 # DDS stays on this machine, on a domain of its own (override ROS_DOMAIN_ID if it is taken).
 
 VENV ?= .venv
@@ -9,7 +10,7 @@ PYTHON ?= python3
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export ROS_DOMAIN_ID ?= 61
 
-.PHONY: bench demo test venv
+.PHONY: bench demo soak test venv
 
 venv: $(VENV)/.installed
 
@@ -33,3 +34,6 @@ test: venv
 
 bench: venv
 	$(VENV)/bin/python bench/run.py --output docs/benchmark.json
+
+soak: venv
+	$(VENV)/bin/python bench/soak.py --rate 1000 --duration 600 --output docs/soak.json

@@ -129,3 +129,18 @@ def test_paired_ratios_are_medians_of_adjacent_trials():
     node = [trial(110.0, 220.0), trial(300.0, 100.0), trial(90.0, 100.0)]
     relay = [trial(100.0, 200.0), trial(100.0, 100.0), trial(100.0, 50.0)]
     assert bench_node.paired_ratios(node, relay) == {'p50': 1.1, 'cpu': 1.1}
+
+
+def test_soak_reports_every_minute(tmp_path):
+    output = tmp_path / 'soak.json'
+    completed = subprocess.run(
+        [sys.executable, str(BENCH / 'soak.py'), '--rate', '400', '--duration', '4',
+         '--output', str(output)], capture_output=True, text=True, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    report = json.loads(output.read_text())
+    assert report['sent'] == 1600
+    (minute,) = report['minutes']
+    assert minute['sent_at_rate'] == 1600
+    assert report['lost'] == report['sent'] - minute['delivered'] >= 0
+    assert minute['p50_us'] <= minute['p99_us'] and minute['rss_mb'] > 0
+    assert completed.stdout.splitlines()[0].startswith('soak: 400 Hz for 4 s: 1600 sent')
