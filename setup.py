@@ -35,7 +35,7 @@ setup(
     description='Exact kinematics of a road wheel steered about a tilted kingpin axis.',
     license='Apache-2.0',
     extras_require={
-        'test': ['pytest'],
+        'test': ['pytest', 'hypothesis'],
         'bag': ['rosbags>=0.11.9,<0.12'],  # bag.py extends rosbags 0.11's storage writers
         'validation': ['mujoco', 'matplotlib'],
     },

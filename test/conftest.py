@@ -12,11 +12,21 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Test-wide settings: DDS stays on this machine, on a domain private to this test run."""
+"""
+Test-wide settings: DDS stays on this machine, on a domain private to this test run.
+
+And the hypothesis profiles: 'ci' (the default) tries a fixed number of examples per property,
+derandomised, so that a run takes a bounded time and every run tries the same examples;
+'thorough' tries many more, at random, to hunt for counterexamples:
+STEER_TYRE_HYPOTHESIS_PROFILE=thorough pytest test/test_properties.py.
+"""
 
 import fcntl
 import os
 import tempfile
+
+from hypothesis import HealthCheck
+from hypothesis import settings
 
 
 def _claim_private_domain():
@@ -39,3 +49,9 @@ DOMAIN_ID, _DOMAIN_LOCK = _claim_private_domain()
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)
 os.environ['ROS_DOMAIN_ID'] = str(DOMAIN_ID)
+
+settings.register_profile('ci', max_examples=200, deadline=None, derandomize=True,
+                          database=None, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile('thorough', max_examples=20_000, deadline=None, database=None,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get('STEER_TYRE_HYPOTHESIS_PROFILE', 'ci'))
