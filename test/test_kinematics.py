@@ -358,6 +358,33 @@ def test_a_disc_lying_flat_keeps_beta_zero_and_t_at_t0():
     assert_float_path_agrees(geometry, deltas)
 
 
+# Shrunk counterexamples of the generated cases of test_properties.py: what its tolerances
+# had to allow for.
+
+def test_at_a_flat_disc_the_paths_agree_on_beta_as_an_angle():
+    """
+    Caster 1.5 rad, lean 45 deg: here cos(gamma) = 2e-16, row 3 of R is (~0, -1, -2e-16).
+
+    beta = atan2(-r31, r33) lies on its branch cut: the float path gives -pi and the array path
+    +pi (-r31 is -0.0 on one, 4e-20 on the other), the same angle. T agrees.
+    """
+    geometry = KingpinGeometry(1.5, 0.7853981633974484, 0.0, 0.0, 1.0)
+    delta = 4.707385207804412
+    plain, array = solve(geometry, delta), solve(geometry, np.array([delta]))
+    assert math.hypot(plain.rotation[2, 0], plain.rotation[2, 2]) < 1e-15
+    assert abs(math.remainder(plain.contact_drift - array.contact_drift[0], 2 * math.pi)) < 1e-15
+    np.testing.assert_allclose(array.contact_point[0], plain.contact_point, rtol=0, atol=1e-15)
+
+
+def test_rotation_is_orthonormal_to_16_eps_where_generated_cases_found_it_furthest():
+    """R R^T - I reached 10 eps here (over 4 10^5 random states, no more than that)."""
+    geometry = KingpinGeometry(1.2783397507886498, 1.4997086498441972, 0.0, 0.0, 1.0)
+    for state in (solve(geometry, 3.0), solve(geometry, np.array(3.0))):
+        rotation = np.asarray(state.rotation)
+        assert np.abs(rotation @ rotation.T - np.eye(3)).max() <= 16 * np.finfo(float).eps
+        assert abs(np.linalg.det(rotation) - 1.0) <= 16 * np.finfo(float).eps
+
+
 VALID_FIELDS = {'caster_angle': -0.1, 'lean_angle': 0.2, 'kingpin_offset_x': 0.03,
                 'kingpin_offset_y': -0.02, 'wheel_radius': 0.3}
 

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 from steer_tyre_kinematics.kinematics import kingpin_moment
 from steer_tyre_kinematics.kinematics import kingpin_moment_at
+from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
 from test_kinematics import FULL_TURNS
@@ -149,3 +150,16 @@ def test_moment_broadcasts_delta_against_force(delta_shape, force_shape, expecte
                                    np.ravel(moment)):
         assert value == pytest.approx(
             kingpin_moment(PAPER_GEOMETRY, float(delta), tuple(force)), abs=1e-12)
+
+
+def test_moment_of_a_couple_near_the_smallest_floats_keeps_its_digits():
+    """A shrunk generated case: tau = 4e-295 N m, whose squares underflow; no force."""
+    geometry = KingpinGeometry(1.0, 0.0, 0.0, 0.0, 1.0)
+    torque = (3.987450120179355e-295, 0.0, 3.987450120179355e-295)
+    axis = kingpin_direction(geometry.caster_angle, geometry.lean_angle)
+    expected = torque[0] * axis[0] + torque[2] * axis[2]
+    assert expected > 1e-295
+    for moment in (kingpin_moment(geometry, 0.0, (0.0, 0.0, 0.0), torque),
+                   kingpin_moment(geometry, np.array([0.0]), np.zeros((1, 3)),
+                                  np.array([torque]))[0]):
+        assert abs(moment - expected) <= 4 * np.finfo(float).eps * expected
