@@ -229,6 +229,14 @@ def _open_input(path, topic, expected_type):
         reader.open()
     except Exception as error:  # noqa: B902 rosbags raises many kinds on unreadable bags
         raise BagError(f'cannot read input bag {path}: {_one_line(error)}') from None
+    for connection in reader.connections:
+        # rosbags takes these from metadata.yaml as they are, of any YAML type.
+        if not (type(connection.topic) is str and type(connection.msgtype) is str
+                and type(connection.msgcount) is int and connection.msgcount >= 0):
+            reader.close()
+            raise BagError(f'cannot read input bag {path}: its metadata gives a topic of name '
+                           f'{connection.topic!r}, type {connection.msgtype!r} and message count '
+                           f'{connection.msgcount!r}')
     connections = [connection for connection in reader.connections if connection.topic == topic]
     topics = ', '.join(sorted({connection.topic for connection in reader.connections})) or 'none'
     wrong = sorted({c.msgtype for c in connections if c.msgtype != expected_type})
