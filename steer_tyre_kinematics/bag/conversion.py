@@ -20,13 +20,17 @@ sensor_msgs/msg/JointState) and the tyre wrenches (geometry_msgs/msg/WrenchStamp
 has them, skips what the node would ignore and counts why, solves a chunk of
 angles at a time with the vectorised kinematics.solve, encodes every output of
 interface.OUTPUTS as whole arrays of CDR and writes them through storage.BulkWriter, at the
-input's bag times, into a staging directory renamed into place once complete.
+input's bag times, into a staging directory renamed into place once complete. A run first
+removes the staging directories that killed runs left beside the same output (see
+_remove_dead_scratch).
 """
 
 from collections import Counter
+import fcntl
 from itertools import islice
 import math
 import os
+import re
 import shutil
 import time
 import uuid
@@ -284,9 +288,13 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     first_time = last_time = None
     # Named before it exists, so that an interrupt at any point leaves nothing behind.
     scratch = output_path.parent / f'.{output_path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}'
-    staged, replaced = scratch / output_path.name, scratch / 'replaced'
+    # Every name in scratch differs from the output's, which may be any name ('replaced' too).
+    staged, replaced = scratch / output_path.name, scratch / (output_path.name + REPLACED_SUFFIX)
+    lock = None
     try:
+        _remove_dead_scratch(output_path)
         scratch.mkdir(mode=0o700)
+        lock = _lock_scratch(scratch, output_path.name)
         progress = _ProgressBar(total, progress_stream)
         with BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
@@ -332,6 +340,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         if replaced.exists() and not output_path.exists():
             os.rename(replaced, output_path)  # interrupted between the two renames
         shutil.rmtree(scratch, ignore_errors=True)
+        if lock is not None:
+            lock.close()
     summary = _summary(input_path, output_path, topic, read, written, steering.skipped,
                        storage, namespace, first_time, last_time)
     if wrench_connections:
@@ -366,3 +376,78 @@ def _wrench_summary(wrench_topic, wrenches, values):
 def _seconds(nanoseconds):
     """Return an integer time in ns as exact decimal seconds, '12.000000345'."""
     return f'{nanoseconds // NANOSECONDS_PER_SECOND}.{nanoseconds % NANOSECONDS_PER_SECOND:09d}'
+
+
+# A run's staging directory beside its output NAME is .NAME.<pid>.<8 hex digits>. It holds the
+# output being written as NAME, the old output moved aside (--force) as NAME.replaced and the
+# lock file NAME.lock, locked (flock) for the life of the run.
+REPLACED_SUFFIX = '.replaced'
+LOCK_SUFFIX = '.lock'
+
+
+def _lock_scratch(scratch, name):
+    """Create the lock file of scratch already locked; return it open, holding the lock."""
+    pending = scratch / (name + LOCK_SUFFIX + '.pending')
+    lock = open(pending, 'wb')
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        os.rename(pending, scratch / (name + LOCK_SUFFIX))   # so it is never seen unlocked
+    except BaseException:
+        lock.close()
+        raise
+    return lock
+
+
+def _scratch_is_dead(scratch, name, pid):
+    """
+    Return whether no live run owns the staging directory scratch of output name, made by pid.
+
+    Its lock decides: the kernel releases a flock when its holder dies, however it dies, so a
+    lock that can be taken is a dead run's, whether or not pid now belongs to another process.
+    Before its lock exists (just after mkdir, or if killed then), pid decides.
+    """
+    try:
+        lock = open(scratch / (name + LOCK_SUFFIX), 'rb')
+    except FileNotFoundError:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        except (OSError, OverflowError):    # alive but another user's, or no pid at all
+            return False
+        return False
+    except OSError:
+        return False
+    with lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            return False
+    return True
+
+
+def _remove_dead_scratch(output_path):
+    """
+    Remove the staging directories of output_path that dead runs (SIGKILL, a crash) left.
+
+    Never a live run's (see _scratch_is_dead). An old output a dead run had moved aside to replace
+    it (--force) and not yet replaced goes back to output_path.
+    """
+    pattern = re.compile(rf'\.{re.escape(output_path.name)}\.([0-9]+)\.[0-9a-f]{{8}}')
+    try:
+        entries = list(os.scandir(output_path.parent))
+    except OSError:
+        return      # then mkdir reports what is wrong with the directory
+    for entry in entries:
+        match = pattern.fullmatch(entry.name)
+        if (match is None or not entry.is_dir(follow_symlinks=False)
+                or not _scratch_is_dead(output_path.parent / entry.name, output_path.name,
+                                        int(match[1]))):
+            continue
+        replaced = output_path.parent / entry.name / (output_path.name + REPLACED_SUFFIX)
+        try:
+            if replaced.is_dir() and not (output_path.exists() or output_path.is_symlink()):
+                os.rename(replaced, output_path)
+        except OSError:
+            pass
+        shutil.rmtree(entry.path, ignore_errors=True)
