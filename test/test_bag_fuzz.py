@@ -219,7 +219,7 @@ def tally(outcome):
         event(outcome)
 
 
-def judge(kind, work, status, out, err, bag=None):
+def judge(kind, work, status, out, err):
     """
     Check a finished run in work (input 'in', output 'out') and tally its outcome as an event.
 
@@ -232,7 +232,7 @@ def judge(kind, work, status, out, err, bag=None):
         tally(f'{kind}: exit 0, output correct')
         assert err == '' and out.startswith('Read '), (out, err)
         assert left == ['in', 'out'], left
-        assert_output_is_the_conversion(work / 'out', *expected_conversion(bag or work / 'in'))
+        assert_output_is_the_conversion(work / 'out', *expected_conversion(work / 'in'))
     else:
         tally(f'{kind}: exit {status}')
         assert status == 1, (status, err)
