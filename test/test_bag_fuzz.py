@@ -37,6 +37,7 @@ import io
 import math
 import os
 from pathlib import Path
+import re
 import shutil
 import signal
 import subprocess
@@ -54,6 +55,7 @@ from ros_harness import find_executable
 from rosbags.rosbag2 import Reader
 from rosbags.rosbag2 import Writer
 from steer_tyre_kinematics.bag import command
+from steer_tyre_kinematics.bag import conversion
 from steer_tyre_kinematics.interface import output_numbers
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import quantity_values
@@ -65,6 +67,7 @@ from test_bag import DEFAULT_GEOMETRY
 from test_bag import FLOAT64
 from test_bag import float64_cdr
 from test_bag import read_bag
+from test_bag import START_NS
 from test_bag import STORAGE_PLUGINS
 from test_bag import TYPESTORE
 from test_bag import write_bag
@@ -576,3 +579,20 @@ def test_the_valid_bag_converts_without_file_powers(tmp_path, valid_bags, modes_
     status, out, err = run_without_file_powers([tmp_path / 'in', tmp_path / 'out'])
     judge(f'{storage} without file powers', tmp_path, status, out, err)
     assert status == 0
+
+
+@pytest.mark.parametrize(('times', 'problem'), [
+    ([START_NS, START_NS + 5.0e-3], 'a bag time that is not an integer number of ns'),
+    ([START_NS, -1], 'a bag time a ROS stamp cannot hold (before 1970 or after 2038)'),
+    ([START_NS, 2 ** 31 * 10 ** 9], 'a bag time a ROS stamp cannot hold'),
+    ([START_NS + 10, START_NS], 'bag times out of order'),
+])
+def test_damaged_bag_times_are_one_line(tmp_path, times, problem):
+    """What a damaged sqlite3 index or record can return: rosbags passes it on unchecked."""
+    chunk = [(None, time, b'') for time in times]
+    with pytest.raises(conversion.BagError, match=re.escape(
+            f'input bag {tmp_path} is damaged: it has {problem}')):
+        conversion._check_bag_times(tmp_path, chunk, 0)
+    assert conversion._check_bag_times(tmp_path, chunk[:1], 0) == times[0]
+    with pytest.raises(conversion.BagError, match='out of order'):
+        conversion._check_bag_times(tmp_path, chunk[:1], times[0] + 1)

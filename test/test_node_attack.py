@@ -168,7 +168,7 @@ def attacked_node():
 
 
 @pytest.mark.parametrize('topic', ['steering_angle', 'joint_states', 'tyre_wrench'])
-def test_malformed_wire_data_on_every_input(attacked_node, topic):
+def test_malformed_wire_data_on_every_input(attacked_node, topic, capsys):
     process, client = attacked_node
     publisher_name, valid = valid_messages()[topic]
     publisher = getattr(client, publisher_name)
@@ -186,6 +186,8 @@ def test_malformed_wire_data_on_every_input(attacked_node, topic):
                 refused += 1
             client.spin_for(0.002)
         assert sent + refused == WIRE_CASES_PER_TOPIC and sent >= WIRE_CASES_PER_TOPIC // 2
+        with capsys.disabled():
+            print(f'\nwire ({topic}): {sent} malformed messages sent, {refused} refused by rmw')
         client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.3)  # fuzzed wrenches expire
         drain(client)
         assert process.returncode is None

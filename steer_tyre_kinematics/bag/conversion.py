@@ -278,6 +278,30 @@ def _open_input(path, topic, expected_type):
     return reader, connections
 
 
+# Bag times a header stamp can carry: builtin_interfaces/msg/Time has int32 seconds.
+LATEST_STAMP_NS = 2 ** 31 * NANOSECONDS_PER_SECOND
+
+
+def _check_bag_times(path, chunk, previous):
+    """
+    Return the last bag time of chunk (messages as rosbags reads them), after previous.
+
+    Raises BagError if one is not an integer in [previous, LATEST_STAMP_NS), ns: a bag whose
+    storage was damaged (sqlite3 returns what its pages hold, in its index's order).
+    """
+    times = np.array([timestamp for _, timestamp, _ in chunk])
+    problem = None
+    if times.dtype != np.int64 and not all(type(time) is int for time in times.tolist()):
+        problem = 'a bag time that is not an integer number of ns'
+    elif times.min() < 0 or times.max() >= LATEST_STAMP_NS:
+        problem = 'a bag time a ROS stamp cannot hold (before 1970 or after 2038)'
+    elif times[0] < previous or np.any(np.diff(times) < 0):
+        problem = 'bag times out of order'
+    if problem:
+        raise BagError(f'input bag {path} is damaged: it has {problem}')
+    return int(times[-1])
+
+
 def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
 
@@ -326,6 +350,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     output_indices = [quantity_indices(output) for output in OUTPUTS]
     read = written = 0
     first_time = last_time = None
+    latest_time = 0
     # Named before it exists, so that an interrupt at any point leaves nothing behind.
     scratch = output_path.parent / f'.{output_path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}'
     # Every name in scratch differs from the output's, which may be any name ('replaced' too).
@@ -355,6 +380,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                                    f'{_one_line(error)}') from None
                 if not chunk:
                     break
+                latest_time = _check_bag_times(input_path, chunk, latest_time)
                 progress_done = read + len(chunk)
                 for connection, timestamp, raw in chunk:
                     if connection.topic == wrench_topic:
