@@ -16,6 +16,14 @@
     vertical_load: 4000.0
     # Age on the node clock after which the last tyre_wrench no longer applies and the static vertical_load does again; 0: it never expires [s]
     tyre_wrench_timeout: 0.5
+    # Highest rate of the RViz markers (visualization_msgs/msg/MarkerArray on markers), published with the latest state only while subscribed; 0: no markers [Hz]
+    marker_rate: 10.0
+    # Width of the wheel cylinder in the markers [m]
+    wheel_width: 0.2
+    # Period of the status of the steering input on /diagnostics; 0: no diagnostics [s]
+    diagnostics_period: 1.0
+    # Age on the node clock of the last valid steering input after which /diagnostics warns [s]
+    input_timeout: 1.0
     # Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel centre
     frame_id: 'wheel_body'
     # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead

@@ -201,7 +201,9 @@ def main(argv=None):
             run_sweep(arguments, namespace, node_process)
         except DemoError as error:
             node_stderr.seek(0)
-            last_lines = node_stderr.read().strip().splitlines()[-1:]
+            # The node's last complaint, not its INFO lines (start-up, parameter changes).
+            last_lines = [line for line in node_stderr.read().strip().splitlines()
+                          if not line.startswith('[INFO]')][-1:]
             detail = f' ({last_lines[0]})' if last_lines else ''
             print(f'{PROGRAM}: {error}{detail}', file=sys.stderr)
             return 1

@@ -50,6 +50,17 @@ QUANTITIES = WheelState._fields + ('kingpin_moment',)
 OUTPUT_QOS_DEPTH = 100
 INPUT_QOS_DEPTH = 100
 
+# Not per input: RViz markers of the latest state, at most marker_rate Hz while subscribed, and
+# the status of the steering input every diagnostics_period s on diagnostic_updater's absolute
+# topic. Both RELIABLE, VOLATILE, KEEP_LAST 1, as diagnostic_updater publishes: only the latest
+# matters.
+MARKERS_TOPIC = 'markers'
+MARKERS_TYPE = 'visualization_msgs/msg/MarkerArray'
+DIAGNOSTICS_TOPIC = '/diagnostics'
+DIAGNOSTICS_TYPE = 'diagnostic_msgs/msg/DiagnosticArray'
+DIAGNOSTICS_TASK = 'steering input'
+LATEST_QOS_DEPTH = 1
+
 DEGREES = 180.0 / math.pi
 MILLIMETRES = 1e3
 

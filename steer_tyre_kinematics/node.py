@@ -25,7 +25,17 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
   ``tyre_wrench_timeout`` s on the node's clock; else the static load (0, 0, ``vertical_load``).
 
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
-(header frame_id = ``frame_id``), filled as messages.MESSAGE_TYPES says.
+(header frame_id = ``frame_id``), filled as messages.MESSAGE_TYPES says. Besides, on timers of
+the steady clock (so they run with use_sim_time before any /clock):
+
+* ``markers`` (visualization_msgs/msg/MarkerArray): the wheel, the kingpin, T, T0 and the drift
+  arc of the latest state (markers.py), at most ``marker_rate`` Hz and only while subscribed;
+* ``/diagnostics`` (diagnostic_msgs/msg/DiagnosticArray): every ``diagnostics_period`` s, the
+  status of the steering input (diagnostics.py), after diagnostic_updater's conventions.
+
+Per input the node only counts and keeps the latest state; the timers do the rest. It logs one
+INFO line at start-up, one per accepted parameter change (old -> new) and one per
+re-subscription of the input, none per message.
 
 The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
 ``single_threaded``: on this rclpy it costs about 40 % less CPU per input (bench/run.py).
@@ -33,12 +43,19 @@ The node spins on rclpy's EventsExecutor unless its read-only parameter ``execut
 
 import math
 import sys
+import time
 
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticStatus
+from diagnostic_msgs.msg import KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.msg import FloatingPointRange
 from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.clock import Clock
+from rclpy.clock import ClockType
 from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
@@ -50,21 +67,42 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
+from visualization_msgs.msg import MarkerArray
 
+from .diagnostics import IGNORE_CAUSES
+from .diagnostics import input_status
+from .diagnostics import JOINT_ABSENT
+from .diagnostics import LENGTH_MISMATCH
+from .diagnostics import NON_FINITE_ANGLE
+from .diagnostics import NON_FINITE_COMPONENT
+from .diagnostics import NON_FINITE_POSITION
+from .diagnostics import Tally
+from .diagnostics import WRENCH_IGNORE_CAUSES
+from .diagnostics import WRONG_FRAME
+from .interface import DIAGNOSTICS_TASK
+from .interface import DIAGNOSTICS_TOPIC
 from .interface import INPUT_QOS_DEPTH
 from .interface import JOINT_STATES_TOPIC
+from .interface import JOINT_STATES_TYPE
+from .interface import LATEST_QOS_DEPTH
+from .interface import MARKERS_TOPIC
 from .interface import NODE_NAME
 from .interface import OUTPUT_QOS_DEPTH
 from .interface import OUTPUTS
 from .interface import quantity_indices
 from .interface import quantity_values
 from .interface import STEERING_ANGLE_TOPIC
+from .interface import STEERING_ANGLE_TYPE
 from .interface import TYRE_WRENCH_TOPIC
 from .kinematics import solve_float
+from .marker_messages import fill_marker_array
+from .marker_messages import new_marker_array
+from .markers import marker_geometry
 from .messages import message_class
 from .messages import MESSAGE_TYPES
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
+from .parameters import GEOMETRY_PARAMETERS
 from .parameters import ParameterError
 from .parameters import PARAMETERS
 from .parameters import SPECS
@@ -80,6 +118,8 @@ INPUT_RELIABILITY = {
     'best_effort': ReliabilityPolicy.BEST_EFFORT,
 }
 OUTPUT_QOS = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+LATEST_QOS = QoSProfile(depth=LATEST_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+DIAGNOSTIC_LEVELS = (DiagnosticStatus.OK, DiagnosticStatus.WARN)
 
 
 def create_output_publishers(node):
@@ -115,6 +155,21 @@ class SteerTyreNode(Node):
         self._input_subscription = None
         # The last valid tyre_wrench: (force, torque, receipt time on the node clock, ns).
         self._wrench = None
+        # False while the parameters are declared: changes after are logged and re-time timers.
+        self._running = False
+        # Counted per message for /diagnostics (totals), read by its timer.
+        self._accepted = 0
+        self._ignored = dict.fromkeys(IGNORE_CAUSES, 0)
+        self._wrenches_ignored = dict.fromkeys(WRENCH_IGNORE_CAUSES, 0)
+        # The last valid input on time.monotonic_ns() (cheap), and as the reports place it on
+        # the node clock.
+        self._last_input_steady_ns = self._last_input_ns = None
+        # (geometry, state, stamp) of the latest valid input, and the one the markers last showed.
+        self._latest = None
+        self._markers_shown = None
+        self._marker_subscribers = 0
+        self._markers_published = 0
+        self._marker_timer = self._diagnostics_timer = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in PARAMETERS:
             self._declare(spec)
@@ -127,6 +182,17 @@ class SteerTyreNode(Node):
         self._subscribe_input()
         self.create_subscription(WrenchStamped, TYRE_WRENCH_TOPIC, self._on_tyre_wrench,
                                  input_qos(self._values['input_qos']))
+        self._steady_clock = Clock(clock_type=ClockType.STEADY_TIME)
+        self._marker_array = new_marker_array()
+        self._markers_publisher = self.create_publisher(MarkerArray, MARKERS_TOPIC, LATEST_QOS)
+        self._diagnostics_publisher = self.create_publisher(
+            DiagnosticArray, DIAGNOSTICS_TOPIC, LATEST_QOS)
+        self._last_report, self._last_report_steady_ns = self._tally(), time.monotonic_ns()
+        self._waiting_since_ns = self._last_report.time_ns
+        self._restart_marker_timer()
+        self._restart_diagnostics_timer()
+        self._running = True
+        self.get_logger().info(self._start_up_line())
 
     def _declare(self, spec):
         """Declare one parameter; raise ParameterError naming it if its value is refused."""
@@ -169,11 +235,76 @@ class SteerTyreNode(Node):
         # An empty steering_joint means the steering_angle topic, a name the joint_states topic.
         input_changed = (self._input_subscription is not None and
                          bool(values['steering_joint']) != bool(self._values['steering_joint']))
+        old_values = self._values
         self._values, self._geometry = values, geometry
         self._static_force = (0.0, 0.0, values['vertical_load'])
         if input_changed:
+            old_input = self._input_subscription.topic_name
             self._subscribe_input()
+            self.get_logger().info(
+                f're-subscribed: input {self._input_description()}, was {old_input}')
+        if self._running:
+            self._apply_changes(old_values, values)
         return SetParametersResult(successful=True)
+
+    def _apply_changes(self, old_values, values):
+        """Log the accepted changes of parameters in one line; re-time the changed timers."""
+        changed = [name for name in SPECS if values[name] != old_values[name]]
+        if not changed:
+            return
+        self.get_logger().info('parameters changed: ' + ', '.join(
+            f'{name} {describe_value(name, old_values[name])} -> '
+            f'{describe_value(name, values[name])}' for name in changed))
+        if 'marker_rate' in changed:
+            self._restart_marker_timer()
+        if 'diagnostics_period' in changed:
+            self._restart_diagnostics_timer()
+        # Draw the markers again with the new wheel_width, frame_id or geometry.
+        self._markers_shown = None
+
+    def _restart_marker_timer(self):
+        """(Re-)create the markers timer at marker_rate Hz; none for 0."""
+        if self._marker_timer is not None:
+            self.destroy_timer(self._marker_timer)
+            self._marker_timer = None
+        rate = self._values['marker_rate']
+        if rate > 0.0:
+            self._marker_timer = self.create_timer(1.0 / rate, self._publish_markers,
+                                                   clock=self._steady_clock)
+
+    def _restart_diagnostics_timer(self):
+        """(Re-)create the diagnostics timer every diagnostics_period s; none for 0."""
+        if self._diagnostics_timer is not None:
+            self.destroy_timer(self._diagnostics_timer)
+            self._diagnostics_timer = None
+        period = self._values['diagnostics_period']
+        if period > 0.0:
+            self._diagnostics_timer = self.create_timer(period, self._report_diagnostics,
+                                                        clock=self._steady_clock)
+
+    def _input_description(self):
+        """Return the input topic, its type and what it carries, for the logs."""
+        topic = self._input_subscription.topic_name
+        joint = self._values['steering_joint']
+        if joint:
+            return (f'{topic} ({JOINT_STATES_TYPE}, the position of joint {joint!r}: steering '
+                    f'angle delta about the kingpin, rad)')
+        return f'{topic} ({STEERING_ANGLE_TYPE}: steering angle delta about the kingpin, rad)'
+
+    def _start_up_line(self):
+        """Return the start-up log line: geometry with units, input, outputs."""
+        geometry = ', '.join(f'{name} {describe_value(name, self._values[name])}'
+                             for name in GEOMETRY_PARAMETERS)
+        outputs = ', '.join(publisher.topic_name for publisher, *_ in self._outputs)
+        marker_rate, period = self._values['marker_rate'], self._values['diagnostics_period']
+        markers = (f'{self._markers_publisher.topic_name} (at most {marker_rate!r} Hz, while '
+                   f'subscribed)' if marker_rate > 0.0 else 'no markers (marker_rate 0)')
+        diagnostics = (f'{DIAGNOSTICS_TOPIC} (every {period!r} s)' if period > 0.0
+                       else 'no diagnostics (diagnostics_period 0)')
+        return (f'started: geometry {geometry}; static load '
+                f'{describe_value("vertical_load", self._values["vertical_load"])}; input '
+                f'{self._input_description()}; outputs in frame {self._values["frame_id"]!r}: '
+                f'{outputs} per input, {markers}, {diagnostics}')
 
     def _subscribe_input(self):
         """(Re-)create the input subscription: steering_angle, or joint_states for a joint."""
@@ -192,6 +323,7 @@ class SteerTyreNode(Node):
             self.get_logger().warning(
                 f'ignoring non-finite steering angle {message.data} on {STEERING_ANGLE_TOPIC}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
+            self._ignored[NON_FINITE_ANGLE] += 1
             return
         self._publish(message.data, self.get_clock().now().to_msg())
 
@@ -201,17 +333,20 @@ class SteerTyreNode(Node):
             self.get_logger().warning(
                 f'ignoring a {JOINT_STATES_TOPIC} message with {len(message.name)} names but '
                 f'{len(message.position)} positions', throttle_duration_sec=WARNING_THROTTLE_S)
+            self._ignored[LENGTH_MISMATCH] += 1
             return
         if joint not in message.name:
             self.get_logger().warning(
                 f'ignoring a {JOINT_STATES_TOPIC} message without joint {joint!r}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
+            self._ignored[JOINT_ABSENT] += 1
             return
         delta = message.position[message.name.index(joint)]
         if not math.isfinite(delta):
             self.get_logger().warning(
                 f'ignoring non-finite position {delta} of joint {joint!r}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
+            self._ignored[NON_FINITE_POSITION] += 1
             return
         stamp = message.header.stamp
         if stamp.sec == 0 and stamp.nanosec == 0:
@@ -225,6 +360,7 @@ class SteerTyreNode(Node):
                 f'ignoring a {TYRE_WRENCH_TOPIC} in frame {message.header.frame_id!r}: it must '
                 f'be in frame_id {frame_id!r} (or have an empty frame_id)',
                 throttle_duration_sec=WARNING_THROTTLE_S)
+            self._wrenches_ignored[WRONG_FRAME] += 1
             return
         force, torque = message.wrench.force, message.wrench.torque
         components = (force.x, force.y, force.z, torque.x, torque.y, torque.z)
@@ -233,6 +369,7 @@ class SteerTyreNode(Node):
                 f'ignoring a {TYRE_WRENCH_TOPIC} with a non-finite component: force '
                 f'{components[:3]}, torque {components[3:]}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
+            self._wrenches_ignored[NON_FINITE_COMPONENT] += 1
             return
         self._wrench = (components[:3], components[3:], self.get_clock().now().nanoseconds)
 
@@ -249,12 +386,92 @@ class SteerTyreNode(Node):
 
     def _publish(self, delta, stamp):
         """Solve for delta (rad) and publish every output with this header stamp."""
-        values = quantity_values(self._geometry, solve_float(self._geometry, delta),
-                                 *self._wrench_in_force())
+        geometry = self._geometry
+        state = solve_float(geometry, delta)
+        values = quantity_values(geometry, state, *self._wrench_in_force())
         frame_id = self._values['frame_id']
         for publisher, message, fill, indices in self._outputs:
             fill(message, stamp, frame_id, values, indices)
             publisher.publish(message)
+        # For the timers: the markers' latest state, the count and time of valid inputs.
+        self._latest = (geometry, state, stamp)
+        self._accepted += 1
+        self._last_input_steady_ns = time.monotonic_ns()
+
+    def _publish_markers(self):
+        """Publish the markers of the latest state if someone subscribes and it is not shown."""
+        subscribers = self._markers_publisher.get_subscription_count()
+        latest = self._latest
+        # A new subscriber gets the markers shown already; the others get them when they change.
+        if latest is None or subscribers == 0 or (
+                latest is self._markers_shown and subscribers <= self._marker_subscribers):
+            self._marker_subscribers = subscribers
+            return
+        geometry, state, stamp = latest
+        fill_marker_array(self._marker_array, stamp, self._values['frame_id'],
+                          marker_geometry(geometry, state, self._values['wheel_width']))
+        self._markers_publisher.publish(self._marker_array)
+        self._markers_shown, self._marker_subscribers = latest, subscribers
+        self._markers_published += 1
+
+    def _tally(self):
+        """Return the diagnostics.Tally of the input counters now."""
+        return Tally(self.get_clock().now().nanoseconds, self._accepted,
+                     tuple(self._ignored.values()), tuple(self._wrenches_ignored.values()))
+
+    def _report_diagnostics(self):
+        """Publish the status of the steering input on /diagnostics."""
+        now, steady_ns = self._tally(), time.monotonic_ns()
+        before, before_steady_ns = self._last_report, self._last_report_steady_ns
+        clock_running = now.time_ns > 0
+        if self._waiting_since_ns == 0:
+            # use_sim_time: the wait for a first input starts with the clock.
+            self._waiting_since_ns = now.time_ns
+        if now.accepted != before.accepted:
+            # The last input came since the report before: place it on the node clock between
+            # the two reports (exact for system time, and for sim time at a steady rate).
+            input_steady_ns = self._last_input_steady_ns
+            if 0 < before.time_ns <= now.time_ns and steady_ns > before_steady_ns:
+                share = (input_steady_ns - before_steady_ns) / (steady_ns - before_steady_ns)
+                self._last_input_ns = before.time_ns + round(
+                    min(max(share, 0.0), 1.0) * (now.time_ns - before.time_ns))
+            else:
+                # The clock started or jumped back since: count the age in steady time.
+                self._last_input_ns = now.time_ns - (steady_ns - input_steady_ns)
+        level, message, values = input_status(
+            now, before, self._last_input_ns, self._waiting_since_ns,
+            self._values['input_timeout'], clock_running)
+        self._last_report, self._last_report_steady_ns = now, steady_ns
+        force, torque = self._wrench_in_force()
+        wrench = (f'yes: force {force} N, couple {torque} N m' if torque is not None
+                  else f'no: vertical_load {force[2]!r} N')
+        joint = self._values['steering_joint']
+        values = ([('node', self.get_fully_qualified_name()),
+                   ('input topic', self._input_subscription.topic_name),
+                   ('input type', JOINT_STATES_TYPE if joint else STEERING_ANGLE_TYPE),
+                   ('steering joint', joint)]
+                  + values
+                  + [(f'{name} ({SPECS[name].unit})', repr(self._values[name]))
+                     for name in GEOMETRY_PARAMETERS]
+                  + [('tyre wrench in force', wrench),
+                     ('markers published', str(self._markers_published))])
+        status = DiagnosticStatus(
+            level=DIAGNOSTIC_LEVELS[level], name=f'{self.get_name()}: {DIAGNOSTICS_TASK}',
+            message=message, hardware_id=self._values['frame_id'],
+            values=[KeyValue(key=key, value=value) for key, value in values])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = Time(sec=now.time_ns // 10**9, nanosec=now.time_ns % 10**9)
+        self._diagnostics_publisher.publish(array)
+
+
+def describe_value(name, value):
+    """Return a parameter value for the logs: with its unit, angles also in degrees."""
+    unit = SPECS[name].unit
+    if isinstance(value, str):
+        return repr(value)
+    if unit == 'rad':
+        return f'{value!r} rad ({math.degrees(value):g} deg)'
+    return f'{value!r} {unit}'
 
 
 def spin(node, executor_name):

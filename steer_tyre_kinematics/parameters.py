@@ -111,6 +111,22 @@ PARAMETERS = (
         'Age on the node clock after which the last tyre_wrench no longer applies and the '
         'static vertical_load does again; 0: it never expires', 's', '', 0.0, 3600.0),
     ParameterSpec(
+        'marker_rate', 10.0,
+        'Highest rate of the RViz markers (visualization_msgs/msg/MarkerArray on markers), '
+        'published with the latest state only while subscribed; 0: no markers', 'Hz', '',
+        0.0, 100.0),
+    ParameterSpec(
+        'wheel_width', 0.2,
+        'Width of the wheel cylinder in the markers', 'm', '', 0.01, 2.0),
+    ParameterSpec(
+        'diagnostics_period', 1.0,
+        'Period of the status of the steering input on /diagnostics; 0: no diagnostics', 's', '',
+        0.0, 3600.0),
+    ParameterSpec(
+        'input_timeout', 1.0,
+        'Age on the node clock of the last valid steering input after which /diagnostics warns',
+        's', '', 0.01, 3600.0),
+    ParameterSpec(
         'frame_id', 'wheel_body',
         'Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel '
         'centre'),

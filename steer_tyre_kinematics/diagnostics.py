@@ -1,0 +1,124 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The status of the steering input that the node reports on /diagnostics, as plain values.
+
+The node counts its inputs (integer increments per message) and, every diagnostics_period s,
+passes two Tally snapshots, the one now and the one of the report before, to input_status(),
+which gives the level, the message and the key/values of diagnostic_updater's conventions. No
+rclpy: levels are the ints of diagnostic_msgs/msg/DiagnosticStatus.
+"""
+
+from typing import NamedTuple
+
+OK = 0
+WARN = 1
+
+# Why a steering input is ignored, in the order the node checks; the keys of its counters.
+NON_FINITE_ANGLE = 'non-finite angle'
+LENGTH_MISMATCH = 'name/position length mismatch'
+JOINT_ABSENT = 'joint absent'
+NON_FINITE_POSITION = 'non-finite position'
+IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION)
+# Why a tyre_wrench is ignored.
+WRONG_FRAME = 'wrong frame'
+NON_FINITE_COMPONENT = 'non-finite component'
+WRENCH_IGNORE_CAUSES = (WRONG_FRAME, NON_FINITE_COMPONENT)
+
+NANOSECONDS = 1e9
+
+
+class Tally(NamedTuple):
+    """The node's input counters at one time; counts are totals since start-up."""
+
+    time_ns: int
+    """Node clock, ns (0 with use_sim_time before the first /clock)."""
+    accepted: int
+    """Valid steering inputs."""
+    ignored: tuple
+    """Ignored steering inputs, one count per IGNORE_CAUSES."""
+    wrenches_ignored: tuple
+    """Ignored tyre wrenches, one count per WRENCH_IGNORE_CAUSES."""
+
+    @property
+    def received(self):
+        """Return the steering inputs received, valid or not."""
+        return self.accepted + sum(self.ignored)
+
+
+def _ignored_since(now, before, causes, what):
+    """Return 'n <what> ignored since the last report: k cause, ...', or '' when none were."""
+    counts = [(cause, new - old) for cause, new, old in zip(causes, now, before, strict=True)
+              if new != old]
+    if not counts:
+        return ''
+    total = sum(count for _, count in counts)
+    return (f'{total} {what} ignored since the last report: '
+            + ', '.join(f'{count} {cause}' for cause, count in counts))
+
+
+def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, clock_running):
+    """
+    Return (level, message, [(key, value)]) of the steering input for one report.
+
+    now and before: Tally of this report and of the one before (or of start-up).
+    last_input_ns: node clock at the last valid input, ns, or None before the first.
+    waiting_since_ns: node clock at start-up (or when the clock first ran), ns.
+    input_timeout: s without a valid input after which the level is WARN.
+    clock_running: False when the node clock stands at 0 (use_sim_time, no /clock yet).
+    The level is WARN when no valid input came for input_timeout s, when inputs were ignored
+    since the report before, or when the clock does not run; the message names each cause.
+    """
+    warnings = []
+    if not clock_running:
+        warnings.append('use_sim_time is set and no /clock has arrived: the node clock stands '
+                        'at 0, ages and rates are unknown')
+        age = None
+    elif last_input_ns is None:
+        waited = max(now.time_ns - waiting_since_ns, 0) / NANOSECONDS
+        if waited > input_timeout:
+            warnings.append(f'no valid steering input since start-up ({waited:.1f} s)')
+        age = None
+    else:
+        age = max(now.time_ns - last_input_ns, 0) / NANOSECONDS
+        if age > input_timeout:
+            warnings.append(f'no valid steering input for {age:.1f} s '
+                            f'(input_timeout {input_timeout!r} s)')
+    for ignored in (_ignored_since(now.ignored, before.ignored, IGNORE_CAUSES, 'steering inputs'),
+                    _ignored_since(now.wrenches_ignored, before.wrenches_ignored,
+                                   WRENCH_IGNORE_CAUSES, 'tyre wrenches')):
+        if ignored:
+            warnings.append(ignored)
+    if warnings:
+        level, message = WARN, '; '.join(warnings)
+    elif last_input_ns is None:
+        level, message = OK, 'no steering input yet'
+    else:
+        level, message = OK, 'valid steering inputs arriving'
+
+    # Unknown while the clock stands, and over a period in which it started (from 0).
+    elapsed = (now.time_ns - before.time_ns) / NANOSECONDS
+    rate = (f'{(now.received - before.received) / elapsed:.1f}'
+            if clock_running and before.time_ns > 0 and elapsed > 0.0 else 'unknown')
+    values = [('input rate (Hz)', rate),
+              ('inputs accepted', str(now.accepted))]
+    values += [(f'inputs ignored: {cause}', str(count))
+               for cause, count in zip(IGNORE_CAUSES, now.ignored, strict=True)]
+    values.append(('age of the last input (s)', 'no input yet' if last_input_ns is None
+                   else 'unknown' if age is None else f'{age:.3f}'))
+    values.append(('input_timeout (s)', repr(input_timeout)))
+    values += [(f'tyre wrenches ignored: {cause}', str(count))
+               for cause, count in zip(WRENCH_IGNORE_CAUSES, now.wrenches_ignored, strict=True)]
+    return level, message, values
