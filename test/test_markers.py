@@ -12,9 +12,11 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The RViz markers' geometry against the wheel state, and the MarkerArray that carries it."""
+"""The RViz markers' geometry against the wheel state, the MarkerArray and its README picture."""
 
+import importlib.util
 import math
+from pathlib import Path
 
 from builtin_interfaces.msg import Time
 import numpy as np
@@ -28,6 +30,7 @@ from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from visualization_msgs.msg import Marker
 
+ROOT = Path(__file__).resolve().parents[1]
 TOLERANCE = 1e-12
 """m and unit vectors: the markers are the state's numbers, rotated and offset in float64."""
 MARKER_TYPES = {markers.WHEEL_ID: Marker.CYLINDER, markers.KINGPIN_ID: Marker.ARROW,
@@ -184,3 +187,39 @@ def test_fill_reuses_the_preallocated_messages():
             geometry, solve_float(geometry, delta), 0.2))
         assert all(old is new for marker, before in zip(array.markers, points)
                    for old, new in zip(before, marker.points))
+
+
+def _load_picture_script():
+    spec = importlib.util.spec_from_file_location(
+        'marker_picture', ROOT / 'scripts' / 'marker_picture.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope='module')
+def picture():
+    pytest.importorskip('matplotlib')
+    return _load_picture_script()
+
+
+def test_picture_draws_the_message_content(picture):
+    array = picture.marker_array(math.radians(picture.DELTA_DEG))
+    # Move the arc in the message: the drawing must follow the message, not the state.
+    for point in array.markers[4].points:
+        point.x += 0.01
+    figure = picture.draw(array)
+    top = figure.axes[2]
+    arc_x = [point.x for point in array.markers[4].points]
+    assert any(list(line.get_xdata()) == arc_x for line in top.get_lines())
+    assert picture.render(array).startswith(b'\x89PNG\r\n\x1a\n')
+
+
+def test_readme_picture_is_up_to_date(picture, tmp_path):
+    assert picture.main(['--check']) == 0, 'run python scripts/marker_picture.py'
+    stale = tmp_path / 'markers.png'
+    stale.write_bytes(b'\x89PNG\r\n\x1a\n')
+    assert picture.main(['--check', '--output', str(stale)]) == 1
+    assert picture.main(['--output', str(stale)]) == 0
+    assert stale.read_bytes() == (ROOT / 'docs' / 'markers.png').read_bytes()
+    assert '![RViz markers](docs/markers.png)' in (ROOT / 'README.md').read_text('utf-8')
