@@ -289,7 +289,8 @@ def params_file_cases(rng):
     """Yield (kind, file text or None for a missing file, whether the node must start)."""
     doubles = [spec for spec in PARAMETERS if spec.minimum is not None]
     strings = [spec for spec in PARAMETERS if spec.minimum is None]
-    wrong_values = ['abc', 1, True, [1.0, 2.0], {'a': 1.0}, '']
+    # (A mapping is no wrong value: ROS reads name: {a: 1.0} as another parameter, name.a.)
+    wrong_values = ['abc', 1, True, [1.0, 2.0], [], '']
     for index in range(PARAMS_FILE_CASES):
         kind = ('wrong type', 'invalid YAML', 'missing', 'unknown node', 'out of range')[
             index % 5]
