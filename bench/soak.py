@@ -23,7 +23,7 @@ in that minute at the rate, latency p50/p99 (the last stamped output's arrival m
 stamp), resident memory at the minute's end and CPU per input over the minute. In all: inputs
 sent, lost, CPU per input, memory growth from the first minute to the last.
 
-Usage: python bench/soak.py [--rate HZ] [--duration S] [--output JSON]
+Usage: python bench/soak.py [--rate HZ] [--duration S] [--output JSON] [--markdown-from JSON]
 (make soak: 1 kHz for 10 minutes; bench/run.py --quick runs a short one.)
 """
 
@@ -140,13 +140,30 @@ def table(report):
     return '\n'.join(lines)
 
 
+def markdown_table(report):
+    """Return the README's table of a soak report, a row per minute."""
+    rows = ['| minute | sent at the rate | delivered | latency p50 | latency p99 | '
+            'resident memory | CPU per input |', '|---|---|---|---|---|---|---|']
+    for minute in report['minutes']:
+        rows.append(f"| {minute['minute']} | {minute['sent_at_rate']:,} | "
+                    f"{minute['delivered']:,} | {minute['p50_us']:.0f} µs | "
+                    f"{minute['p99_us'] / 1e3:.1f} ms | {minute['rss_mb']:.1f} MB | "
+                    f"{minute['cpu_us_per_input']:.0f} µs |")
+    return '\n'.join(rows)
+
+
 def main():
     """Run the soak, print its table, write its report."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--rate', type=float, default=1000.0, help='inputs per second')
     parser.add_argument('--duration', type=float, default=600.0, help='seconds of sending')
     parser.add_argument('--output', help='JSON report to write')
+    parser.add_argument('--markdown-from', metavar='REPORT',
+                        help="print the README's table of an earlier report; measure nothing")
     arguments = parser.parse_args()
+    if arguments.markdown_from:
+        print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))
+        return 0
     report = soak(arguments.rate, arguments.duration)
     if arguments.output:
         write_atomically(arguments.output, json.dumps(report, indent=2) + '\n')

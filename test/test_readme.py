@@ -82,3 +82,25 @@ def test_performance_table_is_the_committed_benchmark_report():
         [sys.executable, str(root / 'bench' / 'run.py'), '--markdown-from',
          str(root / 'docs' / 'benchmark.json')], capture_output=True, text=True, check=True)
     assert completed.stdout.strip() in README
+
+
+def test_soak_table_is_the_committed_soak_report():
+    root = Path(__file__).resolve().parents[1]
+    completed = subprocess.run(
+        [sys.executable, str(root / 'bench' / 'soak.py'), '--markdown-from',
+         str(root / 'docs' / 'soak.json')], capture_output=True, text=True, check=True)
+    assert completed.stdout.strip() in README
+
+
+def test_reliability_counts_are_the_tests_own():
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import test_node_attack
+    rows = {row[0]: row for row in ([cell.strip() for cell in line.strip('|').split(' | ')]
+                                    for line in README.splitlines()
+                                    if line.startswith('| node, '))}
+    assert rows['node, wire (`test/test_node_attack.py`)'][1].startswith(
+        f'{test_node_attack.WIRE_CASES_PER_TOPIC} per input topic, '
+        f'{3 * test_node_attack.WIRE_CASES_PER_TOPIC}')
+    assert rows['node, parameters'][1].startswith(f'{test_node_attack.PARAMETER_REQUESTS} ')
+    assert rows['node, params files at start-up'][1] == str(test_node_attack.PARAMS_FILE_CASES)
+    assert rows['node, flood'][1].startswith(f'{test_node_attack.FLOOD_S:g} s ')
