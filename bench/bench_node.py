@@ -32,7 +32,10 @@ upwards from the top rate in steps of SEARCH_FACTOR, once per executor and subje
 where an input is lost or where the sender cannot keep the rate (then it is a lower bound). In
 process, the time of one input callback without subscribers is measured for both subjects too,
 and in fresh processes the import time of the kinematics and the node modules and the first
-solve_float.
+solve_float. measure_outputs() gives the cost per subscribed output at one rate: the node and
+the relay with every output, only camber and none subscribed, against a subscription that does
+nothing (bench/null_node.py), with the main (Python) thread's share of the CPU; the rest is
+Fast DDS' threads.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -74,6 +77,9 @@ SEARCH_LIMIT_HZ = 20000.0
 # The sender keeps a rate if it sends at least this share of it.
 SENDER_KEPT_RATE = 0.97
 CALLBACK_INPUTS = 20000
+# measure_outputs(): the subscribed sets of outputs, and the subjects that publish nothing.
+OUTPUT_SETS = ('all', 'camber', 'none')
+NULL_SUBJECTS = ('null', 'null_raw')
 
 
 def read_line(process, timeout):
@@ -95,7 +101,12 @@ def start_python(script, *arguments):
 
 
 class SubjectProcess:
-    """The node or the relay, in its own process and namespace, on one executor."""
+    """
+    A subject in its own process and namespace, on one executor.
+
+    'node', the relay floor 'relay', or the subscription that does nothing, 'null' (deserialised)
+    and 'null_raw' (raw bytes) of bench/null_node.py.
+    """
 
     def __init__(self, subject, executor):
         self.namespace = f'/bench_{subject}'
@@ -103,19 +114,30 @@ class SubjectProcess:
         if subject == 'node':
             command = [find_executable('steer_tyre_node'), *ros_args,
                        '-p', f'steering_joint:={JOINT}']
-        else:
+        elif subject == 'relay':
             command = [sys.executable, str(BENCH / 'relay_node.py'), *ros_args]
+        else:
+            command = [sys.executable, str(BENCH / 'null_node.py'), *ros_args,
+                       '-p', f"raw:={'true' if subject == 'null_raw' else 'false'}"]
         self.process = subprocess.Popen(command)
+
+    def thread_cpu_ns(self):
+        """Return the CPU time, ns, of each thread of the process so far: {tid: ns}."""
+        times = {}
+        for task in Path(f'/proc/{self.process.pid}/task').iterdir():
+            try:
+                times[int(task.name)] = int((task / 'schedstat').read_text().split()[0])
+            except (FileNotFoundError, ProcessLookupError):
+                pass  # a thread that ended while being read
+        return times
 
     def cpu_ns(self):
         """Return the CPU time, ns, of all the threads of the process so far."""
-        total = 0
-        for task in Path(f'/proc/{self.process.pid}/task').iterdir():
-            try:
-                total += int((task / 'schedstat').read_text().split()[0])
-            except (FileNotFoundError, ProcessLookupError):
-                pass  # a thread that ended while being read
-        return total
+        return sum(self.thread_cpu_ns().values())
+
+    def main_thread_cpu_ns(self):
+        """Return the CPU time, ns, of the main thread (Python's; the others are Fast DDS')."""
+        return self.thread_cpu_ns().get(self.process.pid, 0)
 
     def stop(self):
         """End the process with SIGINT."""
@@ -123,43 +145,60 @@ class SubjectProcess:
         self.process.wait(timeout=20)
 
 
-def run_trial(subject, rate, duration):
-    """Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz."""
+def run_trial(subject, rate, duration, subscribed='all'):
+    """
+    Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz.
+
+    subscribed: the outputs the receiver subscribes to, as output_receiver.py takes them ('all',
+    'none', 'camber,...'). Outputs without a header (Float64) are timed by their order, as
+    reliable outputs arrive in the order of the inputs, when every input got one. With none
+    subscribed there is no latency, and lost is None: sender_acked and the CPU remain.
+    """
     with tempfile.TemporaryDirectory(prefix='bench_node_') as directory:
         record_path = Path(directory) / 'record.json'
-        receiver = start_python('output_receiver.py', subject.namespace, record_path)
+        stamps_path = Path(directory) / 'stamps.json'
+        receiver = start_python('output_receiver.py', subject.namespace, record_path, subscribed)
         try:
             if read_line(receiver, START_TIMEOUT_S) != 'ready':
                 raise RuntimeError('output_receiver did not get ready')
-            sender = start_python('steering_sender.py', subject.namespace, rate, duration)
+            sender = start_python('steering_sender.py', subject.namespace, rate, duration,
+                                  stamps_path)
             if read_line(sender, START_TIMEOUT_S) != 'sending':
                 raise RuntimeError('steering_sender did not start sending')
-            cpu_start = subject.cpu_ns()
+            cpu_start, main_start = subject.cpu_ns(), subject.main_thread_cpu_ns()
             sent = json.loads(read_line(sender, duration * 3 + START_TIMEOUT_S))
             sender.wait()
             time.sleep(CPU_DRAIN_S)
+            main_ns = subject.main_thread_cpu_ns() - main_start
             cpu_ns = subject.cpu_ns() - cpu_start
             time.sleep(DRAIN_S - CPU_DRAIN_S)
         finally:
             receiver.send_signal(signal.SIGINT)
             receiver.wait(timeout=20)
         record = json.loads(record_path.read_text())
-    # Latency: the last of the stamped outputs of an input to arrive, minus its send stamp.
+        send_stamps = json.loads(stamps_path.read_text())
+    # Latency: the last of the outputs of an input to arrive, minus its send stamp.
     arrivals = [dict(pairs) for pairs in record['arrivals'].values()]
-    stamps = set.intersection(*(set(by_stamp) for by_stamp in arrivals))
+    arrivals += [dict(zip(send_stamps, times)) for times in
+                 record.get('ordered_arrivals', {}).values() if len(times) == len(send_stamps)]
+    subscribed_count = len(record['arrivals']) + len(record['counts'])
+    stamps = set.intersection(*(set(by_stamp) for by_stamp in arrivals)) if arrivals else set()
     latencies_us = np.array([max(by_stamp[stamp] for by_stamp in arrivals) - stamp
                              for stamp in stamps]) / 1e3
     # Lost inputs in one run leave one long gap between the send stamps of delivered ones.
     gaps_ms = np.diff(np.sort(np.fromiter(stamps, dtype=np.int64, count=len(stamps)))) / 1e6
-    delivered = min([len(stamps), *record['counts'].values()])
+    delivered = min([*([len(stamps)] if record['arrivals'] else []), *record['counts'].values()],
+                    default=None)
     return {
         'rate_hz': rate,
+        'subscribed': subscribed_count,
         'sent': sent['sent'],
         'sent_hz': sent['sent'] / sent['seconds'],
-        'lost': sent['sent'] - delivered,
+        'lost': sent['sent'] - delivered if delivered is not None else None,
         'p50_us': float(np.percentile(latencies_us, 50)) if stamps else None,
         'p99_us': float(np.percentile(latencies_us, 99)) if stamps else None,
         'cpu_us_per_input': cpu_ns / 1e3 / sent['sent'],
+        'cpu_main_thread_us_per_input': main_ns / 1e3 / sent['sent'],
         'longest_gap_ms': float(gaps_ms.max()) if gaps_ms.size else None,
         'sender_acked': sent['acked'],
     }
@@ -170,13 +209,16 @@ def summarise(trials):
     def median(key):
         values = [trial[key] for trial in trials if trial[key] is not None]
         return statistics.median(values) if values else None
+    losses = [trial['lost'] for trial in trials if trial['lost'] is not None]
     return {'rate_hz': trials[0]['rate_hz'], 'repetitions': len(trials),
             'sent': sum(trial['sent'] for trial in trials),
-            'lost': sum(trial['lost'] for trial in trials),
+            'lost': sum(losses) if losses else None,
             'sender_acked': all(trial['sender_acked'] for trial in trials),
             'longest_gap_ms': max((trial['longest_gap_ms'] for trial in trials
                                    if trial['longest_gap_ms'] is not None), default=None),
-            **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')}}
+            **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')},
+            **({'cpu_main_thread_us_per_input': median('cpu_main_thread_us_per_input')}
+               if all('cpu_main_thread_us_per_input' in trial for trial in trials) else {})}
 
 
 def paired_ratios(node_trials, relay_trials):
@@ -283,6 +325,50 @@ def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, r
             {'rate_hz': rate, **paired_ratios(trials['node'][rate], trials['relay'][rate])}
             for rate in rates]
     return report
+
+
+def measure_outputs(subscribed_sets=OUTPUT_SETS, rate=1000, duration=5.0, repeats=3,
+                    executor='events'):
+    """
+    Return the figures per subject and subscribed set at rate, Hz, on one executor.
+
+    The node and the relay are measured with each subscribed set (output_receiver.py's
+    argument: 'all', 'camber', 'none'); the subscriptions that do nothing ('null', 'null_raw')
+    have no outputs and are measured with 'none' only. In each repetition the trials of every
+    subject alternate, in an order that turns from one set to the next; paired ratios are those
+    of node to relay in the same repetition and set.
+    """
+    cells = [(subject, subscribed) for subscribed in subscribed_sets for subject in SUBJECTS]
+    if 'none' in subscribed_sets:
+        cells += [(subject, 'none') for subject in NULL_SUBJECTS]
+    trials = {cell: [] for cell in cells}
+    for repetition in range(repeats):
+        processes = {subject: SubjectProcess(subject, executor)
+                     for subject in {subject for subject, _ in cells}}
+        try:
+            for subscribed in subscribed_sets:
+                order = [cell for cell in cells if cell[1] == subscribed]
+                shift = (repetition + subscribed_sets.index(subscribed)) % len(order)
+                for cell in order[shift:] + order[:shift]:
+                    trial = run_trial(processes[cell[0]], rate, duration, subscribed)
+                    trials[cell].append(trial)
+                    print(f'  outputs {executor} {cell[0]:8s} {subscribed:6s} {rate:.0f} Hz: '
+                          f"lost {trial['lost']}, p50 {trial['p50_us']}, cpu "
+                          f"{trial['cpu_us_per_input']:.0f} us/input (main thread "
+                          f"{trial['cpu_main_thread_us_per_input']:.0f})", file=sys.stderr)
+        finally:
+            for process in processes.values():
+                process.stop()
+    return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
+            'subscribed_sets': list(subscribed_sets),
+            'cells': [{'subject': subject, 'subscribed': subscribed,
+                       'outputs_subscribed': trials[subject, subscribed][0]['subscribed'],
+                       **summarise(trials[subject, subscribed])}
+                      for subject, subscribed in cells],
+            'paired_ratios': [{'subscribed': subscribed,
+                               **paired_ratios(trials['node', subscribed],
+                                               trials['relay', subscribed])}
+                              for subscribed in subscribed_sets]}
 
 
 def main():

@@ -15,12 +15,14 @@
 """
 Benchmark receiver: the arrival time of every output of the node (or of its relay floor).
 
-Subscribes raw (no deserialisation) to the output topics of interface.OUTPUTS under NAMESPACE
-with a deep reliable queue, so that it is not the bottleneck, on rclpy's EventsExecutor. Prints
-'ready' once every topic has a publisher; on SIGINT writes a JSON file: for the stamped outputs
-the header stamps and wall-clock arrival times (ns), for the others (Float64) the counts.
+Subscribes raw (no deserialisation) to output topics of interface.OUTPUTS under NAMESPACE
+with a deep reliable queue, so that it is not the bottleneck, on rclpy's EventsExecutor: to all
+of them, to none, or to those named (comma-separated) by SUBSCRIBED (default all). Prints
+'ready' once every subscribed topic has a publisher; on SIGINT writes a JSON file: for the
+stamped outputs the header stamps and wall-clock arrival times (ns), for the others (Float64)
+the counts and the arrival times in order.
 
-Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON
+Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON [all|none|TOPIC,...]
 """
 
 import json
@@ -45,18 +47,20 @@ STAMP = struct.Struct('<iI')
 class OutputReceiver(Node):
     """Records stamps and arrival times of the stamped outputs and counts the others."""
 
-    def __init__(self, namespace):
+    def __init__(self, namespace, topics):
         super().__init__('output_receiver', namespace=namespace)
         qos = QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
-        stamped = {output.topic: hasattr(message_class(output), 'header') for output in OUTPUTS}
+        outputs = [output for output in OUTPUTS if output.topic in topics]
+        stamped = {output.topic: hasattr(message_class(output), 'header') for output in outputs}
         self.arrivals = {topic: [] for topic, has_header in stamped.items() if has_header}
         self.counts = {topic: 0 for topic, has_header in stamped.items() if not has_header}
+        self.ordered_arrivals = {topic: [] for topic in self.counts}
         self.subscriptions_by_topic = {
             output.topic: self.create_subscription(
                 message_class(output), output.topic,
                 self._stamped_callback(output.topic) if output.topic in self.arrivals
                 else self._counting_callback(output.topic), qos, raw=True)
-            for output in OUTPUTS}
+            for output in outputs}
 
     def _stamped_callback(self, topic):
         append = self.arrivals[topic].append
@@ -68,7 +72,10 @@ class OutputReceiver(Node):
         return record
 
     def _counting_callback(self, topic):
+        append = self.ordered_arrivals[topic].append
+
         def count(data):
+            append(time.time_ns())
             self.counts[topic] += 1
         return count
 
@@ -78,11 +85,25 @@ class OutputReceiver(Node):
                    for subscription in self.subscriptions_by_topic.values())
 
 
+def subscribed_topics(argument='all'):
+    """Return the output topics a SUBSCRIBED argument names: 'all', 'none' or 'a,b'."""
+    if argument == 'all':
+        return [output.topic for output in OUTPUTS]
+    if argument == 'none':
+        return []
+    topics = argument.split(',')
+    unknown = set(topics) - {output.topic for output in OUTPUTS}
+    if unknown:
+        raise SystemExit(f'output_receiver: no such outputs: {sorted(unknown)}')
+    return topics
+
+
 def main():
     """Receive until SIGINT, then write the record."""
     namespace, output_path = sys.argv[1], sys.argv[2]
+    topics = subscribed_topics(*sys.argv[3:4])
     rclpy.init()
-    node = OutputReceiver(namespace)
+    node = OutputReceiver(namespace, topics)
     executor = EventsExecutor()
     executor.add_node(node)
     try:
@@ -94,7 +115,8 @@ def main():
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     with open(output_path, 'w', encoding='utf-8') as stream:
-        json.dump({'arrivals': node.arrivals, 'counts': node.counts}, stream)
+        json.dump({'arrivals': node.arrivals, 'counts': node.counts,
+                   'ordered_arrivals': node.ordered_arrivals}, stream)
     executor.shutdown()
     node.destroy_node()
     rclpy.try_shutdown()

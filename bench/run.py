@@ -22,6 +22,10 @@ repetitions; the floors are measured in the same run, interleaved with what they
 * core, scalar: solve() on one float per call;
 * node: steer_tyre_node against a relay node with its interface and no kinematics, per
   executor, over DDS with sender, node and receiver in processes of their own (bench_node.py);
+* outputs: at 1 kHz on the events executor, the node and the relay with every output
+  subscribed, only camber and none, and with none also the subscription that does nothing
+  (deserialised and raw, bench/null_node.py): the cost per subscribed output
+  (bench_node.measure_outputs);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics (bench_bag.py).
 
@@ -46,11 +50,13 @@ from steer_tyre_kinematics.files import write_atomically
 FULL = {
     'core': {'repeats': 7},
     'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 5, 'search_duration': 5.0},
+    'outputs': {'rate': 1000, 'duration': 10.0, 'repeats': 3},
     'bag': {'messages': 1_000_000, 'repeats': 3},
 }
 QUICK = {
     'core': {'repeats': 3, 'angles': 100_000, 'scalar_calls': 2000},
     'node': {'rates': (1000,), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
+    'outputs': {'rate': 1000, 'duration': 1.0, 'repeats': 1},
     'bag': {'messages': 10_000, 'repeats': 1},
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
@@ -100,6 +106,27 @@ def node_rows(node):
     return rows
 
 
+def figure(value, style='.0f'):
+    """Return a figure formatted, or '-' when it is missing (None)."""
+    return '-' if value is None else format(value, style)
+
+
+def outputs_rows(outputs):
+    """Return the table rows of the outputs section, one per subject and subscribed set."""
+    paired = {ratios['subscribed']: ratios for ratios in outputs['paired_ratios']}
+    rows = []
+    for cell in outputs['cells']:
+        ratios = paired[cell['subscribed']] if cell['subject'] == 'node' else None
+        rows.append(
+            f"outputs {cell['subject']:8s} {cell['subscribed']:6s} {cell['rate_hz']:.0f} Hz  CPU "
+            f"{cell['cpu_us_per_input']:4.0f} us/input (main thread "
+            f"{cell['cpu_main_thread_us_per_input']:4.0f})  p50 {figure(cell['p50_us']):>5s} us"
+            f"  p99 {figure(cell['p99_us']):>6s} us  lost {figure(cell['lost'], 'd')}"
+            f"/{cell['sent']}" + (f"  node/relay paired: CPU {figure(ratios['cpu'], '.2f')}x, "
+                                  f"p50 {figure(ratios['p50'], '.2f')}x" if ratios else ''))
+    return rows
+
+
 def lossless(subject):
     """Return the highest lossless rate of a subject in words."""
     rate = subject['highest_lossless_hz']
@@ -123,6 +150,7 @@ def table(report):
             f"+{startup['import_node_more_ms']:.0f} ms; first solve_float "
             f"{startup['first_solve_float_us']:.0f} us"]
     rows += node_rows(report['node'])
+    rows += outputs_rows(report['outputs'])
     for storage, figures in report['bag'].items():
         rows.append(f"bag, {storage:8s}  {figures['tool_msgs_per_s']:9,.0f} msg/s / floor "
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
@@ -193,6 +221,7 @@ def main():
     report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
               'core': bench_core.measure(**settings['core']),
               'node': bench_node.measure(**settings['node']),
+              'outputs': bench_node.measure_outputs(**settings['outputs']),
               'bag': bench_bag.measure(**settings['bag'])}
     write_atomically(arguments.output, json.dumps(report, indent=2) + '\n')
     print(table(report))

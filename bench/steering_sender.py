@@ -21,9 +21,10 @@ times). No executor: a deadline loop sleeps until the next send time; when it ha
 it sends without sleeping until it is back on time, so the mean rate is the one asked for.
 Before it exits it waits until the subscriber has acknowledged every input. Prints 'sending' when
 it starts, then one JSON line: inputs sent, the seconds sending took, its own CPU time, and
-whether every input was acknowledged.
+whether every input was acknowledged. With STAMPS_JSON it writes there the send stamps (ns), in
+order, to time outputs without a header by their order.
 
-Usage: python bench/steering_sender.py NAMESPACE RATE_HZ DURATION_S
+Usage: python bench/steering_sender.py NAMESPACE RATE_HZ DURATION_S [STAMPS_JSON]
 """
 
 import json
@@ -67,18 +68,24 @@ def main():
     message = JointState(name=[JOINT], position=[0.0])
     stamp = message.header.stamp
     count = int(round(rate * duration))
+    stamps = []
     print('sending', flush=True)
     cpu_start, start = time.process_time(), time.perf_counter()
     for index in range(count):
         message.position[0] = 0.6 * math.sin(index * 1e-3)
-        stamp.sec, stamp.nanosec = divmod(time.time_ns(), 1_000_000_000)
+        now_ns = time.time_ns()
+        stamp.sec, stamp.nanosec = divmod(now_ns, 1_000_000_000)
         publisher.publish(message)
+        stamps.append(now_ns)
         pause = start + (index + 1) / rate - time.perf_counter()
         if pause > 0.0:
             time.sleep(pause)
     seconds = time.perf_counter() - start
     cpu_s = time.process_time() - cpu_start
     acked = publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S))
+    if len(sys.argv) > 4:
+        with open(sys.argv[4], 'w', encoding='utf-8') as stream:
+            json.dump(stamps, stream)
     print(json.dumps({'sent': count, 'seconds': seconds, 'cpu_s': cpu_s, 'acked': acked}),
           flush=True)
     node.destroy_node()

@@ -26,6 +26,7 @@ sys.path.insert(0, str(BENCH))
 import bench_node  # noqa: E402
 import pytest  # noqa: E402
 import run  # noqa: E402
+from steer_tyre_kinematics.interface import OUTPUTS  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 
 
@@ -42,7 +43,7 @@ def quick_run(tmp_path_factory):
 
 def test_report_has_every_section_and_the_machine(quick_run):
     report, _, directory = quick_run
-    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'bag'}
+    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'outputs', 'bag'}
     assert report['machine']['cores'] >= 1 and report['machine']['ros-jazzy-rclpy']
     assert [path.name for path in directory.iterdir()] == ['report.json']
 
@@ -80,6 +81,32 @@ def test_node_trials_count_every_input_on_every_executor(quick_run):
     assert all(value > 0 for value in report['node']['startup'].values())
 
 
+def test_outputs_cover_every_subject_and_subscribed_set(quick_run):
+    report, _, _ = quick_run
+    outputs, settings = report['outputs'], run.QUICK['outputs']
+    assert outputs['subscribed_sets'] == list(bench_node.OUTPUT_SETS)
+    cells = {(cell['subject'], cell['subscribed']): cell for cell in outputs['cells']}
+    assert set(cells) == {(subject, subscribed) for subject in bench_node.SUBJECTS
+                          for subscribed in bench_node.OUTPUT_SETS} | {
+        (subject, 'none') for subject in bench_node.NULL_SUBJECTS}
+    subscribed_counts = {'all': len(OUTPUTS), 'camber': 1, 'none': 0}
+    for (subject, subscribed), cell in cells.items():
+        assert cell['rate_hz'] == settings['rate'] and cell['repetitions'] == settings['repeats']
+        assert cell['sent'] == round(settings['rate'] * settings['duration'])
+        assert 0 < cell['cpu_main_thread_us_per_input'] <= cell['cpu_us_per_input']
+        if subscribed == 'none':
+            # Nothing to time or count: only the sender's acknowledgement and the CPU.
+            assert cell['lost'] is None and cell['p50_us'] is None
+        else:
+            assert 0 <= cell['lost'] <= cell['sent']
+            if cell['lost'] == 0:
+                # camber has no header: timed by order, which needs every output.
+                assert 0 < cell['p50_us'] <= cell['p99_us'] < 60e6
+        assert cell['outputs_subscribed'] == subscribed_counts[subscribed]
+    assert [ratios['subscribed'] for ratios in outputs['paired_ratios']] == list(
+        bench_node.OUTPUT_SETS)
+
+
 def test_bag_figures_are_against_the_floor(quick_run):
     report, _, _ = quick_run
     for figures in report['bag'].values():
@@ -90,7 +117,8 @@ def test_bag_figures_are_against_the_floor(quick_run):
 def test_table_has_a_row_per_figure(quick_run):
     report, table, _ = quick_run
     assert table.strip() == run.table(report)
-    assert len(table.strip().splitlines()) == 4 + len(EXECUTOR_CHOICES) + len(report['bag'])
+    assert len(table.strip().splitlines()) == (
+        4 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag']))
 
 
 RATE_2 = round(1000 * bench_node.SEARCH_FACTOR)
