@@ -58,6 +58,7 @@ os.environ.setdefault('ROS_DOMAIN_ID', '63')
 
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
+from rclpy.serialization import serialize_message  # noqa: E402
 from relay_node import RelayNode  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from steer_tyre_kinematics.files import find_executable  # noqa: E402
@@ -252,6 +253,8 @@ def callback_us(node_class, inputs=CALLBACK_INPUTS):
                     for i in range(inputs)]
         for message in messages:
             message.header.stamp.sec = 1
+        if node_class is SteerTyreNode:  # it takes its input raw
+            messages = [serialize_message(message) for message in messages]
         start = time.perf_counter()
         for message in messages:
             node._on_joint_state(message)

@@ -32,8 +32,10 @@ LENGTH_MISMATCH = 'name/position length mismatch'
 JOINT_ABSENT = 'joint absent'
 NON_FINITE_POSITION = 'non-finite position'
 UNREACHABLE_ANGLE = 'road-wheel angle beyond reach'
+# Bytes on the input topic that do not decode as its message type (the node takes them raw).
+MALFORMED = 'malformed message'
 IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
-                 UNREACHABLE_ANGLE)
+                 UNREACHABLE_ANGLE, MALFORMED)
 # Why a tyre_wrench is ignored.
 WRONG_FRAME = 'wrong frame'
 NON_FINITE_COMPONENT = 'non-finite component'

@@ -19,8 +19,15 @@ The node fills its preallocated messages with fill(message, stamp, frame_id, val
 values is a tuple over interface.QUANTITIES, indices (interface.quantity_indices) the positions
 of the output's quantities in it. The demo, the tests and the benchmark read them back with
 read(message): the numbers in the order of the output's interface.Column entries.
+
+Without a message, the node publishes the serialised bytes of each output directly:
+encoder(frame_id) returns encode(sec, nanosec, values, indices), the CDR (little-endian plain
+CDR, as rmw_fastrtps serialises on this machine) of the message that fill() gives, byte-equal to
+rclpy's serialize_message of it (test_messages.py). The frame_id's part of the bytes is built
+once per frame_id.
 """
 
+import struct
 from typing import Callable
 from typing import NamedTuple
 
@@ -40,6 +47,51 @@ class MessageType(NamedTuple):
     message_class: type
     fill: Callable
     read: Callable
+    encoder: Callable
+
+
+# The CDR encapsulation header of little-endian plain CDR (representation id 0x0001, options 0).
+CDR_LE_HEADER = b'\x00\x01\x00\x00'
+
+
+def _encode_float64(frame_id):
+    pack = struct.Struct('<d').pack
+
+    def encode(sec, nanosec, values, indices):
+        return CDR_LE_HEADER + pack(values[indices[0]])
+    return encode
+
+
+def _header_struct(frame_id, value_count):
+    """
+    Return the struct.Struct of a stamped message of value_count float64 fields, and its tail.
+
+    Layout: encapsulation header, Header (int32 sec, uint32 nanosec, string frame_id as uint32
+    length counting the NUL, the UTF-8 bytes, NUL), padding to 8-byte alignment (counted after
+    the encapsulation header), the float64 values. The tail (frame_id and padding) is packed
+    as one fixed bytes field.
+    """
+    encoded = frame_id.encode() + b'\x00'
+    tail = struct.pack('<I', len(encoded)) + encoded + bytes(-(12 + len(encoded)) % 8)
+    return struct.Struct(f'<4siI{len(tail)}s{value_count}d'), tail
+
+
+def _encode_point_stamped(frame_id):
+    layout, tail = _header_struct(frame_id, 3)
+    pack = layout.pack
+
+    def encode(sec, nanosec, values, indices):
+        return pack(CDR_LE_HEADER, sec, nanosec, tail, *values[indices[0]])
+    return encode
+
+
+def _encode_pose_stamped(frame_id):
+    layout, tail = _header_struct(frame_id, 7)
+    pack = layout.pack
+
+    def encode(sec, nanosec, values, indices):
+        return pack(CDR_LE_HEADER, sec, nanosec, tail, *values[indices[0]], *values[indices[1]])
+    return encode
 
 
 def _fill_float64(message, stamp, frame_id, values, indices):
@@ -75,9 +127,11 @@ def _read_pose_stamped(message):
 
 
 MESSAGE_TYPES = {
-    FLOAT64: MessageType(Float64, _fill_float64, _read_float64),
-    POINT_STAMPED: MessageType(PointStamped, _fill_point_stamped, _read_point_stamped),
-    POSE_STAMPED: MessageType(PoseStamped, _fill_pose_stamped, _read_pose_stamped),
+    FLOAT64: MessageType(Float64, _fill_float64, _read_float64, _encode_float64),
+    POINT_STAMPED: MessageType(PointStamped, _fill_point_stamped, _read_point_stamped,
+                               _encode_point_stamped),
+    POSE_STAMPED: MessageType(PoseStamped, _fill_pose_stamped, _read_pose_stamped,
+                              _encode_pose_stamped),
 }
 
 _missing = sorted({output.msgtype for output in OUTPUTS} - MESSAGE_TYPES.keys())

@@ -27,7 +27,7 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
   ``tyre_wrench_timeout`` s on the node's clock; else the static load (0, 0, ``vertical_load``).
 
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
-(header frame_id = ``frame_id``), filled as messages.MESSAGE_TYPES says. Besides, on timers of
+(header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says. Besides, on timers of
 the steady clock (so they run with use_sim_time before any /clock):
 
 * ``markers`` (visualization_msgs/msg/MarkerArray): the wheel, the kingpin, T, T0 and the drift
@@ -35,7 +35,10 @@ the steady clock (so they run with use_sim_time before any /clock):
 * ``/diagnostics`` (diagnostic_msgs/msg/DiagnosticArray): every ``diagnostics_period`` s, the
   status of the steering input (diagnostics.py), after diagnostic_updater's conventions.
 
-Per input the node only counts and keeps the latest state; the timers do the rest. It logs one
+Per input the node takes the steering input raw and decodes it itself (wire.py; bytes that are
+no message are ignored and counted), and publishes the serialised bytes of each output
+(messages.MESSAGE_TYPES' encoders) on the outputs that have a subscriber, skipping the others;
+it only counts and keeps the latest state, the timers do the rest. It logs one
 INFO line at start-up, one per accepted parameter change (old -> new) and one per
 re-subscription of the input, none per message.
 
@@ -77,6 +80,7 @@ from .diagnostics import IGNORE_CAUSES
 from .diagnostics import input_status
 from .diagnostics import JOINT_ABSENT
 from .diagnostics import LENGTH_MISMATCH
+from .diagnostics import MALFORMED
 from .diagnostics import NON_FINITE_ANGLE
 from .diagnostics import NON_FINITE_COMPONENT
 from .diagnostics import NON_FINITE_POSITION
@@ -113,6 +117,8 @@ from .parameters import GEOMETRY_PARAMETERS
 from .parameters import ParameterError
 from .parameters import PARAMETERS
 from .parameters import SPECS
+from .wire import decode_float64
+from .wire import decode_joint_state
 
 PROGRAM = 'steer_tyre_node'
 # The EventsExecutor loop wakes at least this often (s); shutdown wakes it at once.
@@ -182,11 +188,10 @@ class SteerTyreNode(Node):
         for spec in PARAMETERS:
             self._declare(spec)
 
-        # Per output: its publisher, its preallocated message, how to fill it and from what.
-        self._outputs = tuple(
-            (publisher, message_class(output)(), MESSAGE_TYPES[output.msgtype].fill,
-             quantity_indices(output))
-            for output, publisher in zip(OUTPUTS, create_output_publishers(self), strict=True))
+        # Per output: its publisher, its encoder's encode for frame_id (built again when
+        # frame_id changes, in _publish) and the positions of its quantities.
+        self._output_publishers = create_output_publishers(self)
+        self._outputs_frame_id = self._outputs = None
         self._subscribe_input()
         self.create_subscription(WrenchStamped, TYRE_WRENCH_TOPIC, self._on_tyre_wrench,
                                  input_qos(self._values['input_qos']))
@@ -305,7 +310,7 @@ class SteerTyreNode(Node):
         """Return the start-up log line: geometry with units, input, outputs."""
         geometry = ', '.join(f'{name} {describe_value(name, self._values[name])}'
                              for name in GEOMETRY_PARAMETERS)
-        outputs = ', '.join(publisher.topic_name for publisher, *_ in self._outputs)
+        outputs = ', '.join(publisher.topic_name for publisher in self._output_publishers)
         marker_rate, period = self._values['marker_rate'], self._values['diagnostics_period']
         markers = (f'{self._markers_publisher.topic_name} (at most {marker_rate!r} Hz, while '
                    f'subscribed)' if marker_rate > 0.0 else 'no markers (marker_rate 0)')
@@ -323,45 +328,61 @@ class SteerTyreNode(Node):
         qos = input_qos(self._values['input_qos'])
         if self._values['steering_joint']:
             self._input_subscription = self.create_subscription(
-                JointState, JOINT_STATES_TOPIC, self._on_joint_state, qos)
+                JointState, JOINT_STATES_TOPIC, self._on_joint_state, qos, raw=True)
         else:
             self._input_subscription = self.create_subscription(
-                Float64, STEERING_ANGLE_TOPIC, self._on_steering_angle, qos)
+                Float64, STEERING_ANGLE_TOPIC, self._on_steering_angle, qos, raw=True)
 
-    def _on_steering_angle(self, message):
-        if not math.isfinite(message.data):
+    def _ignore_malformed(self, topic, data):
+        """Count and report serialised bytes on an input topic that are no message."""
+        self.get_logger().warning(
+            f'ignoring {len(data)} bytes on {topic} that are no message of its type',
+            throttle_duration_sec=WARNING_THROTTLE_S)
+        self._ignored[MALFORMED] += 1
+
+    def _on_steering_angle(self, data):
+        angle = decode_float64(data)
+        if angle is None:
+            self._ignore_malformed(STEERING_ANGLE_TOPIC, data)
+            return
+        if not math.isfinite(angle):
             self.get_logger().warning(
-                f'ignoring non-finite steering angle {message.data} on {STEERING_ANGLE_TOPIC}',
+                f'ignoring non-finite steering angle {angle} on {STEERING_ANGLE_TOPIC}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[NON_FINITE_ANGLE] += 1
             return
-        self._publish(message.data, self.get_clock().now().to_msg())
+        self._publish(angle, *divmod(self.get_clock().now().nanoseconds, 10**9))
 
-    def _on_joint_state(self, message):
+    def _on_joint_state(self, data):
+        decoded = decode_joint_state(data)
+        if decoded is None:
+            self._ignore_malformed(JOINT_STATES_TOPIC, data)
+            return
+        sec, nanosec, names, positions = decoded
         joint = self._values['steering_joint']
-        if len(message.name) != len(message.position):
+        if len(names) != len(positions):
             self.get_logger().warning(
-                f'ignoring a {JOINT_STATES_TOPIC} message with {len(message.name)} names but '
-                f'{len(message.position)} positions', throttle_duration_sec=WARNING_THROTTLE_S)
+                f'ignoring a {JOINT_STATES_TOPIC} message with {len(names)} names but '
+                f'{len(positions)} positions', throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[LENGTH_MISMATCH] += 1
             return
-        if joint not in message.name:
+        encoded = joint.encode()
+        if encoded not in names:
             self.get_logger().warning(
                 f'ignoring a {JOINT_STATES_TOPIC} message without joint {joint!r}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[JOINT_ABSENT] += 1
             return
-        delta = message.position[message.name.index(joint)]
+        delta = positions[names.index(encoded)]
         if not math.isfinite(delta):
             self.get_logger().warning(
                 f'ignoring non-finite position {delta} of joint {joint!r}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[NON_FINITE_POSITION] += 1
             return
-        stamp = message.header.stamp
-        if stamp.sec == 0 and stamp.nanosec == 0:
-            stamp = self.get_clock().now().to_msg()
-        self._publish(delta, stamp)
+        if sec == 0 and nanosec == 0:
+            sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
+        self._publish(delta, sec, nanosec)
 
     def _on_tyre_wrench(self, message):
         frame_id = self._values['frame_id']
@@ -394,8 +415,8 @@ class SteerTyreNode(Node):
             self._wrench = None
         return self._static_force, None
 
-    def _publish(self, angle, stamp):
-        """Solve for the input angle and publish every output with this header stamp."""
+    def _publish(self, angle, sec, nanosec):
+        """Solve for the input angle and publish every read output with this header stamp."""
         if not self.context.ok():
             return  # shutting down: inputs still queued in the executor are dropped
         geometry = self._geometry
@@ -413,11 +434,18 @@ class SteerTyreNode(Node):
         state = solve_float(geometry, delta)
         values = quantity_values(geometry, state, *self._wrench_in_force())
         frame_id = self._values['frame_id']
-        for publisher, message, fill, indices in self._outputs:
-            fill(message, stamp, frame_id, values, indices)
-            publisher.publish(message)
+        if frame_id != self._outputs_frame_id:
+            self._outputs = tuple(
+                (publisher, MESSAGE_TYPES[output.msgtype].encoder(frame_id),
+                 quantity_indices(output))
+                for output, publisher in zip(OUTPUTS, self._output_publishers, strict=True))
+            self._outputs_frame_id = frame_id
+        for publisher, encode, indices in self._outputs:
+            # Nobody to read it (a recorder is a subscriber too): skip its encoding and write.
+            if publisher.get_subscription_count():
+                publisher.publish(encode(sec, nanosec, values, indices))
         # For the timers: the markers' latest state, the count and time of valid inputs.
-        self._latest = (geometry, state, stamp)
+        self._latest = (geometry, state, (sec, nanosec))
         self._accepted += 1
         self._last_input_steady_ns = time.monotonic_ns()
 
@@ -430,8 +458,9 @@ class SteerTyreNode(Node):
                 latest is self._markers_shown and subscribers <= self._marker_subscribers):
             self._marker_subscribers = subscribers
             return
-        geometry, state, stamp = latest
-        fill_marker_array(self._marker_array, stamp, self._values['frame_id'],
+        geometry, state, (sec, nanosec) = latest
+        fill_marker_array(self._marker_array, Time(sec=sec, nanosec=nanosec),
+                          self._values['frame_id'],
                           marker_geometry(geometry, state, self._values['wheel_width']))
         self._markers_publisher.publish(self._marker_array)
         self._markers_shown, self._marker_subscribers = latest, subscribers

@@ -1,0 +1,90 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The node's inputs decoded from their serialised CDR bytes, as raw subscriptions take them.
+
+Deserialising a JointState into rclpy's message costs more than the node's use of it (bench/:
+the null subscription against the raw one), so the node takes its steering input raw and reads
+what it needs here. Plain CDR (XCDR1) only, either byte order: a 4-byte encapsulation header
+(representation id 0x0000 big-endian, 0x0001 little-endian, then 2 option bytes), the fields
+aligned to their size counted after the header. Malformed bytes (too short, an unknown
+representation, a length beyond the data) give None, never an exception; bytes after the
+message are ignored, as rmw_fastrtps ignores them.
+"""
+
+import struct
+
+# Representation id (first two bytes) -> struct byte-order character.
+BYTE_ORDERS = {b'\x00\x00': '>', b'\x00\x01': '<'}
+HEADER_SIZE = 4
+_UINT32 = {order: struct.Struct(order + 'I') for order in BYTE_ORDERS.values()}
+_FLOAT64 = {order: struct.Struct(order + 'd') for order in BYTE_ORDERS.values()}
+_STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in BYTE_ORDERS.values()}
+
+
+def decode_float64(data):
+    """Return the value of a serialised std_msgs/msg/Float64, or None if malformed."""
+    order = BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None or len(data) < HEADER_SIZE + 8:
+        return None
+    return _FLOAT64[order].unpack_from(data, HEADER_SIZE)[0]
+
+
+def decode_joint_state(data):
+    """
+    Return (sec, nanosec, names, positions) of a serialised sensor_msgs/msg/JointState.
+
+    names: the UTF-8 bytes of each name, without its NUL; positions: a tuple of floats.
+    velocity and effort are checked to be in the data and not returned. None if malformed.
+    """
+    order = BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None:
+        return None
+    body = memoryview(data)[HEADER_SIZE:]
+    size = len(body)
+    uint32 = _UINT32[order].unpack_from
+    try:
+        sec, nanosec, length = _STAMP_AND_LENGTH[order].unpack_from(body, 0)
+        offset = 12 + length  # frame_id, not used
+        names = []
+        offset += -offset % 4
+        (count,) = uint32(body, offset)
+        offset += 4
+        if count > size - offset:  # each name takes at least 4 bytes
+            return None
+        for _ in range(count):
+            offset += -offset % 4
+            (length,) = uint32(body, offset)
+            offset += 4
+            if offset + length > size:
+                return None
+            # The length counts the NUL; Fast CDR reads a length of 0 as ''.
+            names.append(bytes(body[offset:offset + length - 1]) if length else b'')
+            offset += length
+        positions = None
+        for _ in range(3):  # position, velocity, effort: float64[]
+            offset += -offset % 4
+            (count,) = uint32(body, offset)
+            offset += 4
+            if count:
+                offset += -offset % 8
+            if offset + 8 * count > size:
+                return None
+            if positions is None:
+                positions = struct.unpack_from(f'{order}{count}d', body, offset)
+            offset += 8 * count
+    except struct.error:
+        return None
+    return sec, nanosec, names, positions
