@@ -22,6 +22,11 @@ from steer_tyre_kinematics.diagnostics import Tally
 
 S = 10**9
 NONE_IGNORED = (0,) * len(diagnostics.IGNORE_CAUSES)
+
+
+def ignored(*counts):
+    """Return the ignored counts by cause: counts for the first causes, 0 for the others."""
+    return counts + NONE_IGNORED[len(counts):]
 START = 1000 * S
 
 
@@ -69,7 +74,7 @@ def test_warn_when_the_last_input_is_older_than_the_timeout():
 
 def test_ignored_inputs_warn_with_their_causes_and_count_in_the_rate():
     level, message, values = status(
-        tally(2.0, 10, (3, 0, 1, 0, 0), (0, 2)), tally(1.0, 5, (1, 0, 1, 0, 0), (0, 0)),
+        tally(2.0, 10, ignored(3, 0, 1), (0, 2)), tally(1.0, 5, ignored(1, 0, 1), (0, 0)),
         last_input_s=1.9)
     assert level == diagnostics.WARN
     assert message == ('2 steering inputs ignored since the last report: 2 non-finite angle; '
@@ -79,13 +84,13 @@ def test_ignored_inputs_warn_with_their_causes_and_count_in_the_rate():
     assert values['inputs ignored: joint absent'] == '1'
     assert values['tyre wrenches ignored: non-finite component'] == '2'
     # The next report, with nothing new ignored, is OK again.
-    level, message, _ = status(tally(3.0, 20, (3, 0, 1, 0, 0), (0, 2)),
-                               tally(2.0, 10, (3, 0, 1, 0, 0), (0, 2)), last_input_s=2.9)
+    level, message, _ = status(tally(3.0, 20, ignored(3, 0, 1), (0, 2)),
+                               tally(2.0, 10, ignored(3, 0, 1), (0, 2)), last_input_s=2.9)
     assert (level, message) == (diagnostics.OK, 'valid steering inputs arriving')
 
 
 def test_several_causes_in_one_message():
-    level, message, _ = status(tally(5.0, 0, (1, 2, 0, 0, 2)), tally(4.0))
+    level, message, _ = status(tally(5.0, 0, ignored(1, 2, 0, 0, 2)), tally(4.0))
     assert level == diagnostics.WARN
     assert message == ('no valid steering input since start-up (5.0 s); 5 steering inputs '
                        'ignored since the last report: 1 non-finite angle, 2 name/position '
