@@ -27,6 +27,8 @@ NONE_IGNORED = (0,) * len(diagnostics.IGNORE_CAUSES)
 def ignored(*counts):
     """Return the ignored counts by cause: counts for the first causes, 0 for the others."""
     return counts + NONE_IGNORED[len(counts):]
+
+
 START = 1000 * S
 
 
