@@ -278,23 +278,23 @@ class SteerTyreNode(Node):
 
     def _restart_marker_timer(self):
         """(Re-)create the markers timer at marker_rate Hz; none for 0."""
-        if self._marker_timer is not None:
-            self.destroy_timer(self._marker_timer)
-            self._marker_timer = None
         rate = self._values['marker_rate']
-        if rate > 0.0:
-            self._marker_timer = self.create_timer(1.0 / rate, self._publish_markers,
-                                                   clock=self._steady_clock)
+        self._marker_timer = self._restarted_timer(
+            self._marker_timer, 1.0 / rate if rate > 0.0 else 0.0, self._publish_markers)
 
     def _restart_diagnostics_timer(self):
         """(Re-)create the diagnostics timer every diagnostics_period s; none for 0."""
-        if self._diagnostics_timer is not None:
-            self.destroy_timer(self._diagnostics_timer)
-            self._diagnostics_timer = None
-        period = self._values['diagnostics_period']
+        self._diagnostics_timer = self._restarted_timer(
+            self._diagnostics_timer, self._values['diagnostics_period'],
+            self._report_diagnostics)
+
+    def _restarted_timer(self, timer, period, callback):
+        """Destroy timer (or None); return a steady-clock timer of period s, None for 0."""
+        if timer is not None:
+            self.destroy_timer(timer)
         if period > 0.0:
-            self._diagnostics_timer = self.create_timer(period, self._report_diagnostics,
-                                                        clock=self._steady_clock)
+            return self.create_timer(period, callback, clock=self._steady_clock)
+        return None
 
     def _input_description(self):
         """Return the input topic, its type and what it carries, for the logs."""
