@@ -36,7 +36,9 @@ setup(
     license='Apache-2.0',
     extras_require={
         'test': ['pytest'],
-        'bag': ['rosbags>=0.11.9,<0.12'],  # bag.py extends rosbags 0.11's storage writers
+        'bag': ['rosbags>=0.11.9,<0.12',  # bag.py extends rosbags 0.11's storage writers
+                'tqdm>=4.70,<5'],  # steer_tyre_bag's progress bars
+        'cluster': ['dask>=2026.8,<2027', 'distributed>=2026.8,<2027'],  # --scheduler
         'validation': ['mujoco', 'matplotlib'],
     },
     entry_points={
