@@ -22,6 +22,7 @@ console script where the command line itself is under test.
 
 import math
 import os
+import re
 import signal
 import struct
 import subprocess
@@ -402,7 +403,13 @@ def test_cli_progress_bar_on_tty(tmp_path):
         shown += data
     os.close(controller)
     assert process.wait(timeout=60) == 0
-    assert f'[{"#" * conversion._ProgressBar.WIDTH}] 100.0% 50/50 messages'.encode() in shown
+    # tqdm's bar, 80 columns wide on a terminal that reports no size, as a new pty: first
+    # empty, then full.
+    bars = re.findall(r'\r *(\d+)%\|([^|]*)\| (\d+)/(\d+) \[', shown.decode())
+    assert [(percent, done, total) for percent, _, done, total in (bars[0], bars[-1])] == [
+        ('0', '0', '50'), ('100', '50', '50')]
+    assert set(bars[0][1]) == {' '} and set(bars[-1][1]) == {'\N{FULL BLOCK}'}
+    assert shown.endswith(b'\r\n') and max(map(len, shown.decode().split('\r'))) <= 80
 
 
 def bad_input_cases():

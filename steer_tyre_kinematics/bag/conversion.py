@@ -28,7 +28,6 @@ from itertools import islice
 import math
 import os
 import shutil
-import time
 import uuid
 
 import numpy as np
@@ -88,34 +87,42 @@ def output_topics(namespace):
     return {f'{prefix}/{output.topic}': output.msgtype for output in OUTPUTS}
 
 
-class _ProgressBar:
-    """A one-line progress bar on a terminal; silent when the stream is not a TTY."""
+class _NoBar:
+    """What progress_bar returns off a terminal: tqdm's calls, doing nothing."""
 
-    WIDTH = 40
-    PERIOD_S = 0.1
+    def __enter__(self):
+        return self
 
-    def __init__(self, total, stream):
-        self._total = max(total, 1)
-        self._stream = stream
-        self._enabled = stream.isatty()
-        self._last_draw = -math.inf
+    def __exit__(self, *exception):
+        return False
 
-    def update(self, done, force=False):
-        now = time.monotonic()
-        if not self._enabled or (not force and now - self._last_draw < self.PERIOD_S):
-            return
-        self._last_draw = now
-        fraction = min(done / self._total, 1.0)
-        filled = round(fraction * self.WIDTH)
-        self._stream.write(f'\r[{"#" * filled}{"." * (self.WIDTH - filled)}] '
-                           f'{100 * fraction:5.1f}% {done}/{self._total} messages')
-        self._stream.flush()
+    def update(self, count=1):
+        pass
 
-    def close(self, done):
-        if self._enabled:
-            self.update(done, force=True)
-            self._stream.write('\n')
-            self._stream.flush()
+    def set_description_str(self, description, refresh=True):
+        pass
+
+    def close(self):
+        pass
+
+
+def progress_bar(total, stream, **options):
+    """
+    Return a tqdm bar of total input messages on stream if it is a terminal, else a _NoBar.
+
+    A terminal that reports no size (a new pseudo-terminal) counts as 80 by 24, where tqdm would
+    draw nothing. options go to tqdm. Off a terminal tqdm is not even imported: it would create
+    a multiprocessing lock, which a worker process killed while holding it would leak.
+    """
+    if stream is None or not stream.isatty():
+        return _NoBar()
+    from tqdm import tqdm
+    try:
+        size = os.get_terminal_size(stream.fileno())
+    except (AttributeError, OSError, ValueError):
+        size = os.terminal_size((0, 0))
+    return tqdm(total=total, file=stream, unit='msg', ncols=size.columns or 80,
+                nrows=size.lines or 24, **options)
 
 
 class _Steering:
@@ -262,7 +269,7 @@ def _one_line(error):
 
 
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None):
+            wrench_topic=None, *, on_progress=None, counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
@@ -270,6 +277,11 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     wrench_topic: the topic of the tyre wrenches, if the bag has it. The output is written in a
     temporary sibling directory and moved to output_path only once complete; an existing
     output_path is replaced then. Raises BagError.
+
+    progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
+    on_progress(done, total): called after each chunk with the input messages read so far and
+    in all. counts: a dict to fill, when complete, with read (steering messages read), written
+    (output messages written) and skipped (steering messages that gave no output).
     """
     geometry = geometry_from_parameters(values)
     frame_id = values['frame_id']
@@ -285,15 +297,15 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     steering = _Steering(joint, geometry if values['input_angle'] == 'road_wheel' else None)
     wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
     output_indices = [quantity_indices(output) for output in OUTPUTS]
-    read = written = 0
+    read = written = done = 0
     first_time = last_time = None
     # Named before it exists, so that an interrupt at any point leaves nothing behind.
     scratch = output_path.parent / f'.{output_path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}'
     staged, replaced = scratch / output_path.name, scratch / 'replaced'
     try:
         scratch.mkdir(mode=0o700)
-        progress = _ProgressBar(total, progress_stream)
-        with BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
+        with progress_bar(total, progress_stream) as progress, \
+                BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, msgtype in output_topics(namespace).items()]
@@ -306,7 +318,10 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                                    f'{_one_line(error)}') from None
                 if not chunk:
                     break
-                progress_done = read + len(chunk)
+                done += len(chunk)
+                progress.update(len(chunk))
+                if on_progress is not None:
+                    on_progress(done, total)
                 for connection, timestamp, raw in chunk:
                     if connection.topic == wrench_topic:
                         wrenches.add(timestamp, raw)
@@ -327,8 +342,6 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                     for connection, output, indices in zip(
                         connections_out, OUTPUTS, output_indices, strict=True)])
                 written += len(delta)
-                progress.update(progress_done)
-        progress.close(total)
         if output_path.exists():
             os.rename(output_path, replaced)
         os.rename(staged, output_path)
@@ -341,6 +354,9 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                        storage, namespace, first_time, last_time)
     if wrench_connections:
         summary += ' ' + _wrench_summary(wrench_topic, wrenches, values)
+    if counts is not None:
+        counts.update(read=read, written=len(OUTPUTS) * written,
+                      skipped=sum(steering.skipped.values()))
     return summary
 
 
