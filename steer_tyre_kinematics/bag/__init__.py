@@ -15,13 +15,20 @@
 """
 Offline node: turn a recorded steering bag into the bag of the outputs the node would publish.
 
-The library is convert() (and BagError); the command line is steer_tyre_bag
+The library is convert() (and BagError), and for many bags convert_bag() (one bag into a
+directory, never raising for the bag's own failure: BagOptions in, BagResult out) and
+convert_bags() (many, in processes or on a Dask cluster); the command line is steer_tyre_bag
 (bag.command.main). Split by concern as rosbags is: cdr (encoders and decoders), storage (the
 bulk writers, the only code on rosbags internals), conversion (steering input, convert(),
-summary) and command (the command line). Needs the bag extra: rosbags.
+summary), fleet (many bags) and command (the command line). Needs the bag extra: rosbags and
+tqdm; on a cluster the cluster extra too: dask and distributed.
 """
 
 from .conversion import BagError
 from .conversion import convert
+from .fleet import BagOptions
+from .fleet import BagResult
+from .fleet import convert_bag
+from .fleet import convert_bags
 
-__all__ = ['BagError', 'convert']
+__all__ = ['BagError', 'BagOptions', 'BagResult', 'convert', 'convert_bag', 'convert_bags']

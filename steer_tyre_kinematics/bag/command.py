@@ -20,13 +20,18 @@ The command line of steer_tyre_bag: arguments, path checks, one-line errors, exi
 /joint_states) from a rosbag2 directory (sqlite3 or mcap, metadata version 8 or 9) and writes
 every output of interface.OUTPUTS, each message stamped and valued as the live node would
 publish it, at the input's bag time. No ROS installation or graph is needed.
+
+``steer_tyre_bag INPUT_BAG... --output-dir DIR [--jobs N | --scheduler ADDRESS]`` converts many
+bags, each into DIR/<its name>, with the same options (bag.fleet).
 """
 
+import argparse
 from pathlib import Path
 import re
 import signal
 import sys
 
+from . import fleet
 from .conversion import BagError
 from .conversion import convert
 from .storage import STORAGES
@@ -48,12 +53,17 @@ ROS_NAMESPACE = re.compile(r'/?([A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*
 def _argument_parser():
     parser = ArgumentParser(
         prog=PROGRAM,
+        usage=f'{PROGRAM} [options] INPUT_BAG OUTPUT_BAG\n'
+              f'       {PROGRAM} [options] INPUT_BAG... --output-dir DIR '
+              '[--jobs N | --scheduler ADDRESS]',
         description='Compute the steer_tyre_kinematics outputs ('
                     + ', '.join(output.topic for output in OUTPUTS) + ') of every steering '
                     'message in a rosbag2 and write them to a new rosbag2, at the input bag '
                     'times.')
-    parser.add_argument('input_bag', type=Path, help='input rosbag2 directory (sqlite3 or mcap)')
-    parser.add_argument('output_bag', type=Path, help='output rosbag2 directory to create')
+    parser.add_argument('bags', type=Path, nargs='+', metavar='BAG',
+                        help='INPUT_BAG OUTPUT_BAG: the input rosbag2 directory (sqlite3 or '
+                             'mcap) and the output one to create; with --output-dir, the input '
+                             'bags')
     parser.add_argument('--params-file', type=Path,
                         help='ROS 2 params YAML file with the wheel geometry (default: the '
                              "node's defaults)")
@@ -81,8 +91,42 @@ def _argument_parser():
     parser.add_argument('--frame-id', help='header frame_id of the outputs (default: from the '
                                            f"params file, else {DEFAULTS['frame_id']!r})")
     parser.add_argument('--force', action='store_true',
-                        help='replace OUTPUT_BAG if it exists (only once the new one is complete)')
+                        help='replace OUTPUT_BAG if it exists (only once the new one is '
+                             'complete); with --output-dir, convert again the bags whose output '
+                             'is complete')
+    many = parser.add_argument_group(
+        'many bags', 'each input bag becomes DIR/<its name>; bags whose output is complete are '
+                     'kept, so running the same command again resumes an interrupted run')
+    many.add_argument('--output-dir', type=Path, metavar='DIR',
+                      help='directory of the output bags (created if missing)')
+    where = many.add_mutually_exclusive_group()
+    where.add_argument('--jobs', type=_positive_int, metavar='N',
+                       help='bags converted at once, each in a process of its own (default: the '
+                            'cores; 1: in this process)')
+    where.add_argument('--scheduler', metavar='ADDRESS',
+                       help='convert on the workers of this Dask distributed scheduler (e.g. '
+                            'tcp://scheduler:8786), inputs and DIR on storage they share')
     return parser
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f'expected a whole number >= 1, not {text!r}')
+    return value
+
+
+def _split_bags(parser, arguments):
+    """Set input_bag and output_bag of the single form, or check the fleet form's arguments."""
+    if arguments.output_dir is None:
+        if arguments.jobs is not None or arguments.scheduler is not None:
+            parser.error('--jobs and --scheduler need --output-dir DIR')
+        if len(arguments.bags) != 2:
+            parser.error('expected INPUT_BAG OUTPUT_BAG, or input bags and --output-dir DIR')
+        arguments.input_bag, arguments.output_bag = arguments.bags
 
 
 def _values_from_arguments(arguments):
@@ -125,12 +169,16 @@ def _raise_keyboard_interrupt(signum, frame):
 
 def main(argv=None):
     """Run the command line; return the exit status (0 ok, 1 error, 2 usage, 130 interrupted)."""
-    arguments = _argument_parser().parse_args(argv)
+    parser = _argument_parser()
+    arguments = parser.parse_args(argv)
+    _split_bags(parser, arguments)
     topic = arguments.topic or '/' + (JOINT_STATES_TOPIC if arguments.joint is not None
                                       else STEERING_ANGLE_TOPIC)
     previous_sigterm = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
         values = _values_from_arguments(arguments)
+        if arguments.output_dir is not None:
+            return fleet.main(arguments, values, topic)
         _check_paths(arguments)
         summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
                           arguments.joint, arguments.storage, arguments.namespace, sys.stderr,
