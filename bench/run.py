@@ -23,7 +23,9 @@ repetitions; the floors are measured in the same run, interleaved with what they
 * node: steer_tyre_node against a relay node with its interface and no kinematics, per
   executor, over DDS with sender, node and receiver in processes of their own (bench_node.py);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
-  output topics with rosbags and no kinematics (bench_bag.py).
+  output topics with rosbags and no kinematics (bench_bag.py);
+* fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, a Dask
+  LocalCluster of 2 single-threaded workers and 16 single-bag runs in sequence (bench_fleet.py).
 
 Usage: python bench/run.py [--output REPORT.json] [--quick]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures.)
@@ -40,6 +42,7 @@ import sys
 
 import bench_bag
 import bench_core
+import bench_fleet
 import bench_node
 from steer_tyre_kinematics.files import write_atomically
 
@@ -47,14 +50,18 @@ FULL = {
     'core': {'repeats': 7},
     'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 5, 'search_duration': 5.0},
     'bag': {'messages': 1_000_000, 'repeats': 3},
+    'fleet': {'bags': 16, 'messages': 100_000, 'repeats': 3},
 }
 QUICK = {
     'core': {'repeats': 3, 'angles': 100_000, 'scalar_calls': 2000},
     'node': {'rates': (1000,), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
     'bag': {'messages': 10_000, 'repeats': 1},
+    'fleet': {'bags': 4, 'messages': 2_000, 'repeats': 1},
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
-           'node_cpu_ratio': 1.05, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5}
+           'node_cpu_ratio': 1.05, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
+           'fleet_jobs2_speedup': bench_fleet.TARGETS['jobs2_speedup'],
+           'fleet_dask_speedup': bench_fleet.TARGETS['dask_speedup']}
 
 
 def machine():
@@ -63,7 +70,7 @@ def machine():
                   for line in Path('/proc/cpuinfo').read_text().splitlines()
                   if line.startswith('model name')), platform.processor())
     versions = {name: importlib.metadata.version(name)
-                for name in ('numpy', 'rosbags', 'ros-jazzy-rclpy')}
+                for name in ('numpy', 'rosbags', 'ros-jazzy-rclpy', 'tqdm', 'distributed')}
     return {'cpu': model, 'cores': os.cpu_count(), 'system': platform.platform(),
             'python': platform.python_version(), **versions,
             'rmw': os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)'),
@@ -128,6 +135,8 @@ def table(report):
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
                     f"{figures['ratio']:.2f}x (targets >= {TARGETS['bag_msgs_per_s']:,} msg/s, "
                     f"<= {TARGETS['bag_ratio']}x)")
+    if 'fleet' in report:
+        rows += bench_fleet.table_rows(report['fleet'])
     return '\n'.join(rows)
 
 
@@ -174,7 +183,31 @@ def markdown_table(report):
                     f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
                     f"{figures['floor_msgs_per_s']:,.0f} msg/s | {figures['ratio']:.2f}× the "
                     'time | ≥ 100,000 msg/s, ≤ 1.5× |')
+    if 'fleet' in report:
+        rows += fleet_markdown_rows(report['fleet'])
     return '\n'.join(rows)
+
+
+def fleet_markdown_rows(fleet):
+    """Return the README table's rows of the fleet section of a report."""
+    modes = fleet['modes']
+    bags = f"{fleet['bags']} bags × {fleet['messages_per_bag']:,}"
+    return [
+        f'| `steer_tyre_bag --output-dir`, {bags} Float64, `--jobs 2` | '
+        f"{modes['jobs2']['msgs_per_s']:,.0f} msg/s | `--jobs 1`: "
+        f"{modes['jobs1']['msgs_per_s']:,.0f} msg/s | {fleet['jobs2_speedup']:.2f}× the "
+        f"rate | ≥ {TARGETS['fleet_jobs2_speedup']}× |",
+        f'| `steer_tyre_bag --scheduler`, {bags} Float64, LocalCluster of 2 | '
+        f"{modes['dask']['msgs_per_s']:,.0f} msg/s | `--jobs 1`: "
+        f"{modes['jobs1']['msgs_per_s']:,.0f} msg/s | {fleet['dask_speedup']:.2f}× the rate "
+        f"| ≥ {TARGETS['fleet_dask_speedup']}× |",
+        f"| `steer_tyre_bag --jobs 1`, {bags} Float64 | {modes['jobs1']['msgs_per_s']:,.0f} "
+        f"msg/s | {fleet['bags']} single runs in sequence: "
+        f"{modes['sequential']['msgs_per_s']:,.0f} msg/s | {fleet['sequential_speedup']:.2f}× "
+        'the rate | |',
+        f"| `steer_tyre_bag`: start-up per bag | {fleet['single_run_overhead_s'] * 1e3:.0f} ms "
+        f"a single run, {fleet['fleet_bag_overhead_s'] * 1e3:.0f} ms in a fleet run | — | — | |",
+    ]
 
 
 def main():
@@ -193,7 +226,8 @@ def main():
     report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
               'core': bench_core.measure(**settings['core']),
               'node': bench_node.measure(**settings['node']),
-              'bag': bench_bag.measure(**settings['bag'])}
+              'bag': bench_bag.measure(**settings['bag']),
+              'fleet': bench_fleet.measure(**settings['fleet'])}
     write_atomically(arguments.output, json.dumps(report, indent=2) + '\n')
     print(table(report))
     return 0

@@ -23,6 +23,7 @@ import sys
 BENCH = Path(__file__).resolve().parents[1] / 'bench'
 sys.path.insert(0, str(BENCH))
 
+import bench_fleet  # noqa: E402
 import bench_node  # noqa: E402
 import pytest  # noqa: E402
 import run  # noqa: E402
@@ -42,7 +43,7 @@ def quick_run(tmp_path_factory):
 
 def test_report_has_every_section_and_the_machine(quick_run):
     report, _, directory = quick_run
-    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'bag'}
+    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'bag', 'fleet'}
     assert report['machine']['cores'] >= 1 and report['machine']['ros-jazzy-rclpy']
     assert [path.name for path in directory.iterdir()] == ['report.json']
 
@@ -87,10 +88,39 @@ def test_bag_figures_are_against_the_floor(quick_run):
         assert figures['ratio'] == pytest.approx(figures['tool_s'] / figures['floor_s'])
 
 
+def test_fleet_figures_count_every_mode(quick_run):
+    report, _, _ = quick_run
+    fleet, settings = report['fleet'], run.QUICK['fleet']
+    assert (fleet['bags'], fleet['messages_per_bag']) == (settings['bags'], settings['messages'])
+    assert fleet['messages'] == settings['bags'] * settings['messages']
+    assert set(fleet['modes']) == set(bench_fleet.MODES)
+    for figures in fleet['modes'].values():
+        assert len(figures['runs_s']) == settings['repeats']
+        assert figures['msgs_per_s'] == pytest.approx(fleet['messages'] / figures['s'])
+    modes = fleet['modes']
+    assert fleet['jobs2_speedup'] == pytest.approx(modes['jobs1']['s'] / modes['jobs2']['s'])
+    assert fleet['dask_speedup'] == pytest.approx(modes['jobs1']['s'] / modes['dask']['s'])
+    assert fleet['single_run_overhead_s'] == pytest.approx(
+        (modes['sequential']['s'] - modes['one_bag']['s']) / settings['bags'])
+    assert fleet['input_bytes'] > 0 and fleet['output_bytes'] > fleet['input_bytes']
+    assert fleet['cluster_startup_s'] > 0 and fleet['bulk']['mb_per_s'] > 0
+
+
+def test_markdown_table_has_fleet_rows_only_with_a_fleet_section(quick_run):
+    report, _, _ = quick_run
+    without = {key: value for key, value in report.items() if key != 'fleet'}
+    rows = run.markdown_table(report).splitlines()
+    assert rows[:len(run.markdown_table(without).splitlines())] == (
+        run.markdown_table(without).splitlines())
+    assert len(rows) - len(run.markdown_table(without).splitlines()) == len(
+        run.fleet_markdown_rows(report['fleet']))
+
+
 def test_table_has_a_row_per_figure(quick_run):
     report, table, _ = quick_run
     assert table.strip() == run.table(report)
-    assert len(table.strip().splitlines()) == 4 + len(EXECUTOR_CHOICES) + len(report['bag'])
+    assert len(table.strip().splitlines()) == (4 + len(EXECUTOR_CHOICES) + len(report['bag'])
+                                               + len(bench_fleet.table_rows(report['fleet'])))
 
 
 RATE_2 = round(1000 * bench_node.SEARCH_FACTOR)
