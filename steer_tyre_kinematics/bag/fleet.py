@@ -272,7 +272,9 @@ def convert_bags(input_paths, output_dir, options=None, *, jobs=None, scheduler=
     package installed on them). progress_stream: where one bar over all bags is drawn when it is
     a terminal. on_result(result): called as each bag ends. Raises BagError before converting
     anything (see plan) and KeyboardInterrupt, after the bags under way stopped and left no
-    partial output (on Dask: were cancelled, or finish on their own).
+    partial output (on Dask: were cancelled, or finish on their own). With jobs > 1 the
+    workers' forkserver imports the main module, as multiprocessing does: call from under
+    ``if __name__ == '__main__':`` in a script.
     """
     options = BagOptions() if options is None else options
     inputs = [Path(os.path.abspath(path)) for path in input_paths]
