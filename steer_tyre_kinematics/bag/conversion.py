@@ -32,7 +32,6 @@ import math
 import os
 import re
 import shutil
-import time
 import uuid
 
 import numpy as np
@@ -101,34 +100,42 @@ def output_topics(namespace):
     return {f'{prefix}/{output.topic}': output.msgtype for output in OUTPUTS}
 
 
-class _ProgressBar:
-    """A one-line progress bar on a terminal; silent when the stream is not a TTY."""
+class _NoBar:
+    """What progress_bar returns off a terminal: tqdm's calls, doing nothing."""
 
-    WIDTH = 40
-    PERIOD_S = 0.1
+    def __enter__(self):
+        return self
 
-    def __init__(self, total, stream):
-        self._total = max(total, 1)
-        self._stream = stream
-        self._enabled = stream.isatty()
-        self._last_draw = -math.inf
+    def __exit__(self, *exception):
+        return False
 
-    def update(self, done, force=False):
-        now = time.monotonic()
-        if not self._enabled or (not force and now - self._last_draw < self.PERIOD_S):
-            return
-        self._last_draw = now
-        fraction = min(done / self._total, 1.0)
-        filled = round(fraction * self.WIDTH)
-        self._stream.write(f'\r[{"#" * filled}{"." * (self.WIDTH - filled)}] '
-                           f'{100 * fraction:5.1f}% {done}/{self._total} messages')
-        self._stream.flush()
+    def update(self, count=1):
+        pass
 
-    def close(self, done):
-        if self._enabled:
-            self.update(done, force=True)
-            self._stream.write('\n')
-            self._stream.flush()
+    def set_description_str(self, description, refresh=True):
+        pass
+
+    def close(self):
+        pass
+
+
+def progress_bar(total, stream, **options):
+    """
+    Return a tqdm bar of total input messages on stream if it is a terminal, else a _NoBar.
+
+    A terminal that reports no size (a new pseudo-terminal) counts as 80 by 24, where tqdm would
+    draw nothing. options go to tqdm. Off a terminal tqdm is not even imported: it would create
+    a multiprocessing lock, which a worker process killed while holding it would leak.
+    """
+    if stream is None or not stream.isatty():
+        return _NoBar()
+    from tqdm import tqdm
+    try:
+        size = os.get_terminal_size(stream.fileno())
+    except (AttributeError, OSError, ValueError):
+        size = os.terminal_size((0, 0))
+    return tqdm(total=total, file=stream, unit='msg', ncols=size.columns or 80,
+                nrows=size.lines or 24, **options)
 
 
 class _Steering:
@@ -320,7 +327,7 @@ def _check_tf_frames(frame_id, child_frame_id):
 
 
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None, tf_child_frame=None):
+            wrench_topic=None, tf_child_frame=None, *, on_progress=None, counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
@@ -331,6 +338,11 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
 
     tf_child_frame: if not None, also write TF_TOPIC, per input the wheel pose as the transform
     from frame_id to this frame, stamped and timed as the outputs.
+
+    progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
+    on_progress(done, total): called after each chunk with the input messages read so far and
+    in all. counts: a dict to fill, when complete, with read (steering messages read), written
+    (output messages written) and skipped (steering messages that gave no output).
     """
     geometry = geometry_from_parameters(values)
     frame_id = values['frame_id']
@@ -348,7 +360,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     steering = _Steering(joint, geometry if values['input_angle'] == 'road_wheel' else None)
     wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
     output_indices = [quantity_indices(output) for output in OUTPUTS]
-    read = written = 0
+    read = written = done = 0
     first_time = last_time = None
     latest_time = 0
     # Named before it exists, so that an interrupt at any point leaves nothing behind.
@@ -360,8 +372,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         _remove_dead_scratch(output_path)
         scratch.mkdir(mode=0o700)
         lock = _lock_scratch(scratch, output_path.name)
-        progress = _ProgressBar(total, progress_stream)
-        with BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
+        with progress_bar(total, progress_stream) as progress, \
+                BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, msgtype in output_topics(namespace).items()]
@@ -381,7 +393,10 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 if not chunk:
                     break
                 latest_time = _check_bag_times(input_path, chunk, latest_time)
-                progress_done = read + len(chunk)
+                done += len(chunk)
+                progress.update(len(chunk))
+                if on_progress is not None:
+                    on_progress(done, total)
                 for connection, timestamp, raw in chunk:
                     if connection.topic == wrench_topic:
                         wrenches.add(timestamp, raw)
@@ -407,8 +422,6 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                         *(quantities[index] for index in pose_indices))))
                 writer.write_rows(timestamps[keep], columns)
                 written += len(delta)
-                progress.update(progress_done)
-        progress.close(total)
         if output_path.exists():
             os.rename(output_path, replaced)
         os.rename(staged, output_path)
@@ -426,6 +439,9 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     if tf_child_frame is not None:
         summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), the wheel pose as the '
                     f'transform from {frame_id!r} to {tf_child_frame!r}.')
+    if counts is not None:
+        counts.update(read=read, written=(len(OUTPUTS) + (tf_child_frame is not None)) * written,
+                      skipped=sum(steering.skipped.values()))
     return summary
 
 
