@@ -30,6 +30,10 @@ included), each repetition running every mode once in an order that alternates:
 - one_bag: one run of steer_tyre_bag on the bag of 16 x 10^5 messages (the same work with one
   start-up and one bag).
 
+Each repetition also runs two CPU-bound Python processes one after the other and then at once:
+machine_parallel_speedup is what the machine gives two processes then (2 on two free cores,
+less when others' work takes a core).
+
 Per-bag start-up overhead: of a single run, (sequential - one_bag) / 16 (the interpreter,
 the imports, opening and closing the bags); of a bag inside one fleet run,
 (jobs1 - one_bag) / 16 (opening and closing the bags). bulk_mb_per_s is the rate at which
@@ -39,7 +43,8 @@ read, not the steering messages alone, then bounds it.
 
 After each run the outputs are checked: every bag's output has every output topic with one
 message per input. Figures are medians over the repetitions; speed-ups are in messages per
-second over jobs1's.
+second over jobs1's, of the medians and of the fastest runs (on a shared machine the median
+shows others' load as much as ours).
 
 Usage: python bench/bench_fleet.py [--bags N] [--messages N] [--repeats N]
 """
@@ -52,6 +57,7 @@ import shutil
 import statistics
 import struct
 import subprocess
+import sys
 import tempfile
 import time
 
@@ -114,6 +120,23 @@ def timed(command):
     return seconds
 
 
+# CPU-bound work of about half a second, in a process of its own: what two cores give two.
+SPIN = [sys.executable, '-c', 'sum(i * i for i in range(10_000_000))']
+
+
+def parallel_ceiling():
+    """Return (s for two SPIN processes one after the other, s for the two at once)."""
+    start = time.perf_counter()
+    for _ in range(2):
+        subprocess.run(SPIN, check=True)
+    sequential = time.perf_counter() - start
+    start = time.perf_counter()
+    processes = [subprocess.Popen(SPIN) for _ in range(2)]
+    if any(process.wait() for process in processes):
+        raise RuntimeError('the ceiling processes failed')
+    return sequential, time.perf_counter() - start
+
+
 def start_cluster(workers):
     """Return (LocalCluster of workers single-threaded processes on 127.0.0.1, start-up s)."""
     from distributed import LocalCluster
@@ -129,8 +152,11 @@ def measure(bags=16, messages=100_000, repeats=3):
 
     Return {bags, messages_per_bag, messages, input_bytes, output_bytes, cores,
     cluster_startup_s, modes: {mode: {s, runs_s, msgs_per_s, input_mb_per_s}},
-    jobs2_speedup, dask_speedup, sequential_speedup (jobs1 over sequential),
-    single_run_overhead_s, fleet_bag_overhead_s (per bag), bulk: {...}, load_average}.
+    jobs2_speedup, dask_speedup, sequential_speedup (jobs1 over sequential), the first two of
+    the fastest runs too (jobs2_speedup_best, dask_speedup_best: on a machine shared with others'
+    work the medians show their load as much as ours),
+    single_run_overhead_s, fleet_bag_overhead_s (per bag; *_best_s of the fastest runs),
+    bulk: {...}, machine_parallel_speedup(_best), load_average}.
     Raises RuntimeError if a run fails or writes wrong outputs.
     """
     tool = find_executable('steer_tyre_bag')
@@ -156,9 +182,11 @@ def measure(bags=16, messages=100_000, repeats=3):
             'one_bag': [[tool, one_bag, out / one_bag.name]],
         }
         runs = {mode: [] for mode in MODES}
+        ceiling = []
         output_bytes = None
         try:
             for repeat in range(repeats):
+                ceiling.append(parallel_ceiling())
                 for mode in (MODES if repeat % 2 == 0 else MODES[::-1]):
                     shutil.rmtree(out, ignore_errors=True)
                     out.mkdir()
@@ -172,19 +200,29 @@ def measure(bags=16, messages=100_000, repeats=3):
             cluster.close()
         bulk = measure_bulk(directory / 'bulk', tool, messages, repeats)
     seconds = {mode: statistics.median(runs[mode]) for mode in MODES}
+    best = {mode: min(runs[mode]) for mode in MODES}
     return {
         'bags': bags, 'messages_per_bag': messages, 'messages': total,
         'input_bytes': input_bytes, 'output_bytes': output_bytes, 'cores': os.cpu_count(),
         'cluster_startup_s': cluster_startup_s,
         'modes': {mode: {'s': seconds[mode], 'runs_s': runs[mode],
                          'msgs_per_s': total / seconds[mode],
-                         'input_mb_per_s': input_bytes / 1e6 / seconds[mode]}
+                         'input_mb_per_s': input_bytes / 1e6 / seconds[mode],
+                         'best_s': best[mode], 'best_msgs_per_s': total / best[mode]}
                   for mode in MODES},
         'jobs2_speedup': seconds['jobs1'] / seconds['jobs2'],
         'dask_speedup': seconds['jobs1'] / seconds['dask'],
+        # Of the fastest run of each mode: what the machine gives when others leave it alone.
+        'jobs2_speedup_best': best['jobs1'] / best['jobs2'],
+        'dask_speedup_best': best['jobs1'] / best['dask'],
+        # Two CPU-bound processes at once against one after the other, in the same repetitions.
+        'machine_parallel_speedup': statistics.median(one / two for one, two in ceiling),
+        'machine_parallel_speedup_best': max(one / two for one, two in ceiling),
         'sequential_speedup': seconds['sequential'] / seconds['jobs1'],
         'single_run_overhead_s': (seconds['sequential'] - seconds['one_bag']) / bags,
         'fleet_bag_overhead_s': (seconds['jobs1'] - seconds['one_bag']) / bags,
+        'single_run_overhead_best_s': (best['sequential'] - best['one_bag']) / bags,
+        'fleet_bag_overhead_best_s': (best['jobs1'] - best['one_bag']) / bags,
         'bulk': bulk,
         # The 1-minute load average before and after: others' work on a shared machine shows.
         'load_average': [load_before, os.getloadavg()[0]],
@@ -204,24 +242,32 @@ def measure_bulk(directory, tool, messages, repeats):
         check_outputs([directory / 'out'], messages)
     seconds = statistics.median(runs)
     return {'messages': messages, 'bytes': size, 's': seconds, 'runs_s': runs,
-            'msgs_per_s': messages / seconds, 'mb_per_s': size / 1e6 / seconds}
+            'msgs_per_s': messages / seconds, 'mb_per_s': size / 1e6 / seconds,
+            'best_s': min(runs), 'best_mb_per_s': size / 1e6 / min(runs)}
 
 
 def table_rows(figures):
     """Return the printed rows of a report's fleet section."""
     modes = figures['modes']
     rows = [f"fleet {mode:10s} {modes[mode]['s']:6.2f} s  {modes[mode]['msgs_per_s']:9,.0f} "
-            f"msg/s  {modes[mode]['input_mb_per_s']:5.1f} MB/s of input"
+            f"msg/s  {modes[mode]['input_mb_per_s']:5.1f} MB/s of input; fastest run "
+            f"{modes[mode]['best_s']:6.2f} s  {modes[mode]['best_msgs_per_s']:9,.0f} msg/s"
             for mode in MODES]
     rows.append(f"fleet speed-ups over --jobs 1: --jobs 2 {figures['jobs2_speedup']:.2f}x "
                 f"(target >= {TARGETS['jobs2_speedup']}x), Dask {figures['dask_speedup']:.2f}x "
-                f"(target >= {TARGETS['dask_speedup']}x); --jobs 1 over sequential single runs "
-                f"{figures['sequential_speedup']:.2f}x")
-    rows.append(f"fleet start-up per bag: single run {figures['single_run_overhead_s']:.3f} s, "
-                f"in a fleet run {figures['fleet_bag_overhead_s']:.3f} s; LocalCluster start-up "
+                f"(target >= {TARGETS['dask_speedup']}x); of the fastest runs "
+                f"{figures['jobs2_speedup_best']:.2f}x and {figures['dask_speedup_best']:.2f}x; "
+                f"--jobs 1 over sequential single runs {figures['sequential_speedup']:.2f}x")
+    rows.append('fleet machine: two CPU-bound processes at once '
+                f"{figures['machine_parallel_speedup']:.2f}x one after the other (best "
+                f"{figures['machine_parallel_speedup_best']:.2f}x)")
+    rows.append(f"fleet start-up per bag: single run {figures['single_run_overhead_s']:.3f} s "
+                f"(fastest runs {figures['single_run_overhead_best_s']:.3f} s), in a fleet run "
+                f"{figures['fleet_bag_overhead_s']:.3f} s "
+                f"({figures['fleet_bag_overhead_best_s']:.3f} s); LocalCluster start-up "
                 f"{figures['cluster_startup_s']:.2f} s; a bulky bag "
                 f"({figures['bulk']['bytes'] / 1e6:.0f} MB) {figures['bulk']['mb_per_s']:.0f} "
-                'MB/s')
+                f"MB/s (fastest {figures['bulk']['best_mb_per_s']:.0f})")
     return rows
 
 

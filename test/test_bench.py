@@ -104,6 +104,7 @@ def test_fleet_figures_count_every_mode(quick_run):
         (modes['sequential']['s'] - modes['one_bag']['s']) / settings['bags'])
     assert fleet['input_bytes'] > 0 and fleet['output_bytes'] > fleet['input_bytes']
     assert fleet['cluster_startup_s'] > 0 and fleet['bulk']['mb_per_s'] > 0
+    assert 0 < fleet['machine_parallel_speedup'] <= fleet['machine_parallel_speedup_best']
 
 
 def test_markdown_table_has_fleet_rows_only_with_a_fleet_section(quick_run):
