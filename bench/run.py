@@ -176,6 +176,32 @@ def listed(subject, key, style):
     return ', '.join(format(figures[key], style) for figures in subject['rates'])
 
 
+def outputs_markdown_rows(outputs):
+    """Return the README table's rows of the node's cost by subscribed outputs, at 1 kHz."""
+    cells = {(cell['subject'], cell['subscribed']): cell for cell in outputs['cells']}
+    paired = {ratio['subscribed']: ratio for ratio in outputs['paired_ratios']}
+    rows = []
+    for subscribed in outputs['subscribed_sets']:
+        node, relay = cells['node', subscribed], cells['relay', subscribed]
+        count = node['outputs_subscribed']
+        what = (f"node, `{outputs['executor']}`, {outputs['rate_hz']:.0f} Hz, {count} "
+                f"output{'' if count == 1 else 's'} subscribed ({subscribed})")
+        latency = ('' if node['p50_us'] is None else
+                   f", p50 {node['p50_us']:.0f} µs, p99 {node['p99_us']:.0f} µs")
+        relay_latency = '' if relay['p50_us'] is None else f", p50 {relay['p50_us']:.0f} µs"
+        lost = '' if node['lost'] is None else f", lost {node['lost']}"
+        rows.append(f"| {what}: CPU per input | {node['cpu_us_per_input']:.0f} µs{latency}"
+                    f"{lost} | relay: {relay['cpu_us_per_input']:.0f} µs{relay_latency} | "
+                    f"{node['cpu_us_per_input'] / relay['cpu_us_per_input']:.2f}× (paired "
+                    f"{paired[subscribed]['cpu']:.2f}×) | ≤ 1.05× |")
+    for subject in bench_node.NULL_SUBJECTS:
+        if (subject, 'none') in cells:
+            cpu = cells[subject, 'none']['cpu_us_per_input']
+            rows.append(f'| a subscription doing nothing ({subject}): CPU per input | '
+                        f'{cpu:.0f} µs | — | — | |')
+    return rows
+
+
 def markdown_table(report):
     """Return the README's Performance table of a report: figure, floor, ratio and target."""
     array, scalar = report['core']['array'], report['core']['scalar']
@@ -209,6 +235,7 @@ def markdown_table(report):
         if 'highest_lossless_hz' in node:
             rows.append(f'| node, `{executor}`: highest lossless rate | {lossless(node)} | '
                         f'relay: {lossless(relay)} | — | |')
+    rows += outputs_markdown_rows(report['outputs'])
     for storage, figures in report['bag'].items():
         rows.append(f'| `steer_tyre_bag`, 10⁶ Float64, {storage} | '
                     f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
