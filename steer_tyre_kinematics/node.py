@@ -48,6 +48,7 @@ The node spins on rclpy's EventsExecutor unless its read-only parameter ``execut
 
 import math
 import os
+import signal
 import sys
 import tempfile
 import time
@@ -72,6 +73,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
@@ -552,6 +554,19 @@ def spin(node, executor_name):
             raise
 
 
+def shut_down_on_signals():
+    """
+    Make SIGINT and SIGTERM shut rclpy down, without raising KeyboardInterrupt.
+
+    rclpy's own handler chains to Python's, whose KeyboardInterrupt can land in Python code
+    that the EventsExecutor calls from C++ (an event handler's __exit__), where it cannot
+    propagate: the process then aborts (SIGABRT) instead of exiting 0. The spin ends at the
+    next wake-up, within EVENTS_SPIN_TIMEOUT_S.
+    """
+    for signal_number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signal_number, lambda *_: rclpy.try_shutdown())
+
+
 def init_quietly(args):
     """
     Call rclpy.init(args=args), holding back what rcl logs to stderr meanwhile.
@@ -565,7 +580,7 @@ def init_quietly(args):
         stderr = os.dup(2)
         os.dup2(held.fileno(), 2)
         try:
-            rclpy.init(args=args)
+            rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
         finally:
             os.dup2(stderr, 2)
             os.close(stderr)
@@ -582,6 +597,7 @@ def main(args=None, node_class=SteerTyreNode, program=PROGRAM):
     """
     try:
         init_quietly(args)
+        shut_down_on_signals()
     except RuntimeError as error:
         print(f'{program}: cannot start: {" ".join(str(error).split())}', file=sys.stderr)
         return 1
