@@ -18,8 +18,8 @@ Demo: start steer_tyre_node, steer it lock to lock and print what it answers.
 ``steer_tyre_demo [--from DEG] [--to DEG] [--step DEG]`` runs the node in its own process with
 its default parameters, publishes each steering angle on steering_angle, waits for every
 output of interface.OUTPUTS and prints one table row per angle, then stops the node with SIGINT.
-The node runs
-in a namespace of its own, /steer_tyre_demo_<pid>, so other nodes on the domain do not answer.
+The node runs in a namespace of its own, /steer_tyre_demo_<pid>, so other nodes on the domain do
+not answer.
 """
 
 import math
