@@ -123,7 +123,7 @@ from .wire import decode_float64
 from .wire import decode_joint_state
 
 PROGRAM = 'steer_tyre_node'
-# The EventsExecutor loop wakes at least this often (s); shutdown wakes it at once.
+# The executor loop wakes at least this often (s), so a signal ends it within this time.
 EVENTS_SPIN_TIMEOUT_S = 1.0
 # Bad input is reported at most once per cause in this many seconds (wall time).
 WARNING_THROTTLE_S = 2.0
@@ -532,17 +532,18 @@ def spin(node, executor_name):
     """
     Run node's callbacks on the named executor (parameter executor) until its context shuts down.
 
-    'events' is rclpy.experimental.EventsExecutor driven by spin_once(timeout): its spin() busy-
-    loops without running callbacks in this rclpy. 'single_threaded' is rclpy.spin's executor.
+    'events' is rclpy.experimental.EventsExecutor, 'single_threaded' rclpy's
+    SingleThreadedExecutor, both driven by spin_once(timeout): the EventsExecutor's spin()
+    busy-loops without running callbacks in this rclpy, and the timeout lets the Python signal
+    handlers of shut_down_on_signals() run within EVENTS_SPIN_TIMEOUT_S of a signal.
     An error of rclpy's (a RuntimeError) raised because SIGINT or SIGTERM shut the context down
     under a callback (its publish or take finds the context invalid) ends the spin as the signal
     does; any other error raises.
     """
+    executor_class = SingleThreadedExecutor if executor_name == 'single_threaded' \
+        else EventsExecutor
     try:
-        if executor_name == 'single_threaded':
-            rclpy.spin(node, SingleThreadedExecutor(context=node.context))
-            return
-        executor = EventsExecutor(context=node.context)
+        executor = executor_class(context=node.context)
         executor.add_node(node)
         try:
             while node.context.ok():
