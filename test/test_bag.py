@@ -386,12 +386,8 @@ def test_cli_summary_and_no_progress_bar_without_tty(tmp_path):
     assert_outputs(tmp_path / 'out', [0.1, 0.2], times[:2], [stamp_of(t) for t in times[:2]])
 
 
-def test_cli_progress_bar_on_tty(tmp_path):
-    float64_bag(tmp_path / 'in', np.zeros(50))
-    controller, terminal = os.openpty()
-    process = subprocess.Popen([find_executable('steer_tyre_bag'), tmp_path / 'in',
-                                tmp_path / 'out'], stdout=subprocess.DEVNULL, stderr=terminal)
-    os.close(terminal)
+def read_terminal(controller):
+    """Return all a process wrote to the pty whose controller end is given, then close it."""
     shown = b''
     while True:
         try:
@@ -402,6 +398,16 @@ def test_cli_progress_bar_on_tty(tmp_path):
             break
         shown += data
     os.close(controller)
+    return shown
+
+
+def test_cli_progress_bar_on_tty(tmp_path):
+    float64_bag(tmp_path / 'in', np.zeros(50))
+    controller, terminal = os.openpty()
+    process = subprocess.Popen([find_executable('steer_tyre_bag'), tmp_path / 'in',
+                                tmp_path / 'out'], stdout=subprocess.DEVNULL, stderr=terminal)
+    os.close(terminal)
+    shown = read_terminal(controller)
     assert process.wait(timeout=60) == 0
     # tqdm's bar, 80 columns wide on a terminal that reports no size, as a new pty: first
     # empty, then full.

@@ -40,6 +40,7 @@ from test_bag import assert_outputs
 from test_bag import FLOAT64
 from test_bag import float64_bag
 from test_bag import read_bag
+from test_bag import read_terminal
 from test_bag import run_main
 from test_bag import stamp_of
 from test_bag import START_NS
@@ -243,16 +244,7 @@ def test_one_progress_bar_over_all_bags_on_a_tty(tmp_path, fleet_inputs):
                                 tmp_path / 'out', '--jobs', '2'],
                                stdout=subprocess.DEVNULL, stderr=terminal)
     os.close(terminal)
-    shown = b''
-    while True:
-        try:
-            data = os.read(controller, 4096)
-        except OSError:  # EIO: the process closed the terminal
-            break
-        if not data:
-            break
-        shown += data
-    os.close(controller)
+    shown = read_terminal(controller)
     assert process.wait(timeout=60) == 1
     # As their metadata count them: the corrupt bag's, intact, counts its messages.
     total = sum(count for count, _ in GOOD.values()) + CORRUPT_MESSAGES
