@@ -124,7 +124,7 @@ from .wire import decode_joint_state
 
 PROGRAM = 'steer_tyre_node'
 # The executor loop wakes at least this often (s), so a signal ends it within this time.
-EVENTS_SPIN_TIMEOUT_S = 1.0
+SPIN_TIMEOUT_S = 1.0
 # Bad input is reported at most once per cause in this many seconds (wall time).
 WARNING_THROTTLE_S = 2.0
 
@@ -419,8 +419,6 @@ class SteerTyreNode(Node):
 
     def _publish(self, angle, sec, nanosec):
         """Solve for the input angle and publish every read output with this header stamp."""
-        if not self.context.ok():
-            return  # shutting down: inputs still queued in the executor are dropped
         geometry = self._geometry
         delta = angle
         if self._road_wheel_input:
@@ -528,44 +526,53 @@ def describe_value(name, value):
     return f'{value!r} {unit}'
 
 
-def spin(node, executor_name):
+class StopRequest:
     """
-    Run node's callbacks on the named executor (parameter executor) until its context shuts down.
+    Whether SIGINT or SIGTERM asked the node to stop: set by the signal handlers, read by spin().
+
+    The handlers only set the flag. A Python signal handler runs between two bytecodes of
+    whatever the main thread runs, under a callback too; rclpy.try_shutdown() there waits for
+    the Context's lock, which never comes if the handler interrupted the Context's own ok()
+    (the node hung, about one stop in 20 under load on the EventsExecutor). spin() returns at
+    its next wake-up, and main() shuts rclpy down outside any callback.
+    """
+
+    def __init__(self):
+        self.requested = False
+
+    def install(self):
+        """
+        Handle SIGINT and SIGTERM by setting the flag, without raising KeyboardInterrupt.
+
+        A KeyboardInterrupt from rclpy's own handler can land in Python code that the
+        EventsExecutor calls from C++ (an event handler's __exit__), where it cannot propagate:
+        the process then aborts (SIGABRT) instead of exiting 0.
+        """
+        for signal_number in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(signal_number, self._on_signal)
+
+    def _on_signal(self, signal_number, frame):
+        self.requested = True
+
+
+def spin(node, executor_name, stop):
+    """
+    Run node's callbacks on the named executor (parameter executor) until stop is requested.
 
     'events' is rclpy.experimental.EventsExecutor, 'single_threaded' rclpy's
     SingleThreadedExecutor, both driven by spin_once(timeout): the EventsExecutor's spin()
-    busy-loops without running callbacks in this rclpy, and the timeout lets the Python signal
-    handlers of shut_down_on_signals() run within EVENTS_SPIN_TIMEOUT_S of a signal.
-    An error of rclpy's (a RuntimeError) raised because SIGINT or SIGTERM shut the context down
-    under a callback (its publish or take finds the context invalid) ends the spin as the signal
-    does; any other error raises.
+    busy-loops without running callbacks in this rclpy. spin_once returns after each callback,
+    or after SPIN_TIMEOUT_S on an idle node, so a stop ends the spin within that time.
     """
     executor_class = SingleThreadedExecutor if executor_name == 'single_threaded' \
         else EventsExecutor
+    executor = executor_class(context=node.context)
+    executor.add_node(node)
     try:
-        executor = executor_class(context=node.context)
-        executor.add_node(node)
-        try:
-            while node.context.ok():
-                executor.spin_once(timeout_sec=EVENTS_SPIN_TIMEOUT_S)
-        finally:
-            executor.shutdown()
-    except RuntimeError:
-        if node.context.ok():
-            raise
-
-
-def shut_down_on_signals():
-    """
-    Make SIGINT and SIGTERM shut rclpy down, without raising KeyboardInterrupt.
-
-    rclpy's own handler chains to Python's, whose KeyboardInterrupt can land in Python code
-    that the EventsExecutor calls from C++ (an event handler's __exit__), where it cannot
-    propagate: the process then aborts (SIGABRT) instead of exiting 0. The spin ends at the
-    next wake-up, within EVENTS_SPIN_TIMEOUT_S.
-    """
-    for signal_number in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signal_number, lambda *_: rclpy.try_shutdown())
+        while not stop.requested:
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
+    finally:
+        executor.shutdown()
 
 
 def init_quietly(args):
@@ -596,16 +603,17 @@ def main(args=None, node_class=SteerTyreNode, program=PROGRAM):
     node_class is any Node with the read-only parameter executor (the benchmark's relay is one);
     program names it in error messages, which are one line each.
     """
+    stop = StopRequest()
+    stop.install()
     try:
         init_quietly(args)
-        shut_down_on_signals()
     except RuntimeError as error:
         print(f'{program}: cannot start: {" ".join(str(error).split())}', file=sys.stderr)
         return 1
     node = None
     try:
         node = node_class()
-        spin(node, node.get_parameter('executor').value)
+        spin(node, node.get_parameter('executor').value, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParameterError as error:

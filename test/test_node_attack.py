@@ -38,13 +38,18 @@ from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.msg import ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rcl_interfaces.srv import SetParametersAtomically
+import rclpy
+from rclpy.signals import SignalHandlerOptions
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 from ros_harness import run_node
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
+from steer_tyre_kinematics.node import spin
+from steer_tyre_kinematics.node import StopRequest
 from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import PARAMETERS
 from steer_tyre_kinematics.parameters import SPECS
@@ -407,3 +412,35 @@ def test_signal_under_load_exits_zero_without_traceback(signal_number, executor)
             flood.send_signal(signal.SIGINT)
             flood.wait(timeout=20.0)
         assert 'Traceback' not in process.stderr() + process.stdout()
+
+
+@pytest.mark.parametrize('signal_number', [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize('executor', EXECUTOR_CHOICES)
+def test_a_signal_inside_a_callback_only_requests_the_stop(signal_number, executor):
+    """
+    The node's signal handler, run inside a callback, leaves rclpy alone; the spin then ends.
+
+    A handler that shut rclpy down there could wait for ever for the Context's lock, if it
+    interrupted Context.ok() (it hung one stop in about 20 under load, on CI first).
+    """
+    previous = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # the default context, as main()
+    context = rclpy.get_default_context()
+    node = rclpy.create_node('stop_request')
+    seen = []
+
+    def on_timer():
+        signal.raise_signal(signal_number)  # its Python handler runs before this returns
+        seen.append((stop.requested, context.ok()))
+
+    try:
+        stop = StopRequest()
+        stop.install()
+        node.create_timer(0.01, on_timer)
+        spin(node, executor, stop)
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    assert seen == [(True, True)]
