@@ -3,6 +3,7 @@
 #   make test   builds .venv and runs the whole test suite
 #   make bench  builds .venv, runs the benchmark (about 20 min), writes docs/benchmark.json
 #   make soak   builds .venv, runs the node at 1 kHz for 10 minutes, writes docs/soak.json
+#   make stops  builds .venv, stops the node 40 times per executor under load (docs/stops.json)
 # DDS stays on this machine, on a domain of its own (override ROS_DOMAIN_ID if it is taken).
 
 VENV ?= .venv
@@ -10,7 +11,7 @@ PYTHON ?= python3
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export ROS_DOMAIN_ID ?= 61
 
-.PHONY: bench demo soak test venv
+.PHONY: bench demo soak stops test venv
 
 venv: $(VENV)/.installed
 
@@ -37,3 +38,6 @@ bench: venv
 
 soak: venv
 	$(VENV)/bin/python bench/soak.py --rate 1000 --duration 600 --output docs/soak.json
+
+stops: venv
+	$(VENV)/bin/python bench/stops.py --stops 40 --output docs/stops.json

@@ -29,6 +29,7 @@ import pytest  # noqa: E402
 import run  # noqa: E402
 from steer_tyre_kinematics.interface import OUTPUTS  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
+import stops  # noqa: E402
 
 
 @pytest.fixture(scope='module')
@@ -211,3 +212,30 @@ def test_quick_run_has_a_short_soak(quick_run):
     settings = run.QUICK['soak']
     assert report['soak']['sent'] == round(settings['rate'] * settings['duration'])
     assert len(report['soak']['minutes']) == 1
+
+
+def test_stops_report_every_stop_on_every_executor(tmp_path):
+    output = tmp_path / 'stops.json'
+    completed = subprocess.run(
+        [sys.executable, str(BENCH / 'stops.py'), '--stops', '2', '--flood-s', '1', '--output',
+         str(output)], capture_output=True, text=True, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    report = json.loads(output.read_text())
+    assert list(report['executors']) == list(EXECUTOR_CHOICES)
+    for figures in report['executors'].values():
+        assert [stop['signal'] for stop in figures['stops']] == ['SIGINT', 'SIGTERM']
+        assert all(0.0 <= stop['delay_s'] <= 1.0 + stops.IDLE_S for stop in figures['stops'])
+        assert figures['summary'] == stops.summary(figures['stops'], 1.0)
+        assert figures['summary']['exit_0'] == 2, figures['stops']
+    assert stops.markdown(report) in completed.stdout
+
+
+def test_stop_summary_counts_each_outcome():
+    runs = [{'signal': 'SIGINT', 'delay_s': delay, 'code': code, 'seconds': seconds,
+             'traceback': traceback}
+            for delay, code, seconds, traceback in
+            ((0.5, 0, 0.3, False), (5.0, None, None, False), (1.0, 1, 0.1, True),
+             (2.0, 0, 0.5, False))]
+    assert stops.summary(runs, 4.0) == {
+        'stops': 4, 'exit_0': 2, 'hangs': 1, 'other_exits': 1, 'tracebacks': 1, 'in_flood': 3,
+        'median_s': 0.3, 'max_s': 0.5}

@@ -76,19 +76,16 @@ def test_eq21_table():
         assert eq21_deg == f'{math.degrees(math.acos(min(cos_eq21, 1.0))):.3f}'
 
 
-def test_performance_table_is_the_committed_benchmark_report():
+@pytest.mark.parametrize(('script', 'report'), [
+    ('run.py', 'benchmark.json'),  # the Performance table
+    ('soak.py', 'soak.json'),
+    ('stops.py', 'stops.json'),
+])
+def test_measured_table_is_the_committed_report(script, report):
     root = Path(__file__).resolve().parents[1]
     completed = subprocess.run(
-        [sys.executable, str(root / 'bench' / 'run.py'), '--markdown-from',
-         str(root / 'docs' / 'benchmark.json')], capture_output=True, text=True, check=True)
-    assert completed.stdout.strip() in README
-
-
-def test_soak_table_is_the_committed_soak_report():
-    root = Path(__file__).resolve().parents[1]
-    completed = subprocess.run(
-        [sys.executable, str(root / 'bench' / 'soak.py'), '--markdown-from',
-         str(root / 'docs' / 'soak.json')], capture_output=True, text=True, check=True)
+        [sys.executable, str(root / 'bench' / script), '--markdown-from',
+         str(root / 'docs' / report)], capture_output=True, text=True, check=True)
     assert completed.stdout.strip() in README
 
 
