@@ -533,8 +533,8 @@ class StopRequest:
     The handlers only set the flag. A Python signal handler runs between two bytecodes of
     whatever the main thread runs, under a callback too; rclpy.try_shutdown() there waits for
     the Context's lock, which never comes if the handler interrupted the Context's own ok()
-    (the node hung, about one stop in 20 under load on the EventsExecutor). spin() returns at
-    its next wake-up, and main() shuts rclpy down outside any callback.
+    (the node hung on 1 to 3 stops in 20 under load, on either executor: bench/stops.py).
+    spin() returns at its next wake-up, and main() shuts rclpy down outside any callback.
     """
 
     def __init__(self):

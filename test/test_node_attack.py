@@ -421,7 +421,7 @@ def test_a_signal_inside_a_callback_only_requests_the_stop(signal_number, execut
     The node's signal handler, run inside a callback, leaves rclpy alone; the spin then ends.
 
     A handler that shut rclpy down there could wait for ever for the Context's lock, if it
-    interrupted Context.ok() (it hung one stop in about 20 under load, on CI first).
+    interrupted Context.ok() (it hung 1 to 3 stops in 20 under load; CI found it).
     """
     previous = {number: signal.getsignal(number) for number in (signal.SIGINT, signal.SIGTERM)}
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # the default context, as main()
