@@ -106,11 +106,12 @@ class SubjectProcess:
     A subject in its own process and namespace, on one executor.
 
     'node', the relay floor 'relay', or the subscription that does nothing, 'null' (deserialised)
-    and 'null_raw' (raw bytes) of bench/null_node.py.
+    and 'null_raw' (raw bytes) of bench/null_node.py; in namespace /bench_<subject> unless told
+    another, its stderr where told (a file), else this process's.
     """
 
-    def __init__(self, subject, executor):
-        self.namespace = f'/bench_{subject}'
+    def __init__(self, subject, executor, namespace=None, stderr=None):
+        self.namespace = namespace or f'/bench_{subject}'
         ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}']
         if subject == 'node':
             command = [find_executable('steer_tyre_node'), *ros_args,
@@ -120,7 +121,7 @@ class SubjectProcess:
         else:
             command = [sys.executable, str(BENCH / 'null_node.py'), *ros_args,
                        '-p', f"raw:={'true' if subject == 'null_raw' else 'false'}"]
-        self.process = subprocess.Popen(command)
+        self.process = subprocess.Popen(command, stderr=stderr)
 
     def thread_cpu_ns(self):
         """Return the CPU time, ns, of each thread of the process so far: {tid: ns}."""

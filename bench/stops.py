@@ -41,8 +41,8 @@ import time
 from bench_node import read_line
 from bench_node import start_python
 from bench_node import START_TIMEOUT_S
+from bench_node import SubjectProcess
 import numpy as np
-from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.files import write_atomically
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 
@@ -53,14 +53,11 @@ HANG_S = 10.0
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
-def stop_once(executor, index, signal_number, delay, flood_s=FLOOD_S):
+def stop_once(executor, index, signal_number, delay, flood_s):
     """Flood a fresh node, signal it delay s after the flood starts; return what happened."""
     namespace = f'/stops_{executor}_{index}'
     with tempfile.TemporaryFile(mode='w+', encoding='utf-8') as stderr:
-        node = subprocess.Popen(
-            [find_executable('steer_tyre_node'), '--ros-args', '-r', f'__ns:={namespace}',
-             '-p', f'executor:={executor}', '-p', 'steering_joint:=steer'],
-            stdout=subprocess.DEVNULL, stderr=stderr)
+        node = SubjectProcess('node', executor, namespace, stderr).process
         sender = start_python('steering_sender.py', namespace, FLOOD_HZ, flood_s)
         try:
             if read_line(sender, START_TIMEOUT_S) != 'sending':
