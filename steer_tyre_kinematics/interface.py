@@ -26,10 +26,14 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .axle import rack_force
+from .axle import SIDES
+from .axle import steering_wheel_torque
 from .kinematics import kingpin_moment_at
 from .kinematics import WheelState
 
 NODE_NAME = 'steer_tyre_kinematics'
+AXLE_NODE_NAME = 'steer_axle_kinematics'
 
 STEERING_ANGLE_TOPIC = 'steering_angle'
 STEERING_ANGLE_TYPE = 'std_msgs/msg/Float64'
@@ -98,6 +102,8 @@ class Output(NamedTuple):
     """What the content is, with its paper symbol and sign, as the README shows it."""
     columns: tuple
     """One Column per number of the content, in message order."""
+    published: bool = True
+    """False: a column of the sweep only, not a topic (a number that is often undefined)."""
 
 
 OUTPUTS = (
@@ -136,6 +142,72 @@ OUTPUTS = (
 # Output topic -> message type, in table order.
 OUTPUT_TOPICS = {output.topic: output.msgtype for output in OUTPUTS}
 
+# The steered axle (axle.py). Each wheel publishes the wheel's outputs and its kingpin angle
+# under left/ and right/, positions in frame A; then the axle's own outputs. Quantities are
+# named side.quantity for a wheel's, plain for the axle's.
+STEERING_ANGLE_OUTPUT = Output(
+    'steering_angle', FLOAT64, ('steering_angle',), 'rad',
+    "kingpin angle δ of this wheel, the linkage's answer to the steering-wheel angle",
+    (Column('steering_angle_rad', 'delta[deg]', DEGREES),))
+# Of a wheel's outputs, these keep their title in the axle's readable tables.
+AXLE_TABLE_QUANTITIES = ('steering_angle', 'road_wheel_angle', 'camber')
+
+
+def side_output(side, output):
+    """Return the Output of one wheel of the axle: topic side/topic, columns side_column."""
+    shown = any(name in AXLE_TABLE_QUANTITIES for name in output.quantities)
+    return output._replace(
+        topic=f'{side}/{output.topic}',
+        quantities=tuple(f'{side}.{name}' for name in output.quantities),
+        meaning=f'{side} wheel: {output.meaning}',
+        columns=tuple(column._replace(csv=f'{side}_{column.csv}',
+                                      title=f'{side[0].upper()}_{column.title}' if shown else '')
+                      for column in output.columns))
+
+
+AXLE_OUTPUTS_BEFORE_WHEELS = (
+    Output('steering_wheel_angle', FLOAT64, ('steering_wheel_angle',), 'rad',
+           'steering-wheel angle θ, positive turns left (not published when it is the input)',
+           (Column('steering_wheel_angle_rad', 'theta[deg]', DEGREES),)),
+    Output('bicycle_angle', FLOAT64, ('bicycle_angle',), 'rad',
+           'bicycle angle ψ_b: cot ψ_b = (cot ψ_L + cot ψ_R)/2, the single road-wheel angle of '
+           'the stack, positive left',
+           (Column('bicycle_angle_rad', 'psi_b[deg]', DEGREES),)),
+)
+AXLE_OUTPUTS_AFTER_WHEELS = (
+    Output('steering_wheel_torque', FLOAT64, ('steering_wheel_torque',), 'N·m',
+           "torque Q = M_L ∂δ_L/∂θ + M_R ∂δ_R/∂θ of the ground's loads on the steering wheel, "
+           'positive turning it left (the self-centring torque is negative for θ > 0)',
+           (Column('steering_wheel_torque_nm', 'Q[Nm]'),)),
+    Output('rack_force', FLOAT64, ('rack_force',), 'N',
+           "force of the ground's loads on the rack along +y_A, Q = rack force · dr/dθ (rack "
+           'linkage only)',
+           (Column('rack_force_n', 'rack[N]'),)),
+    Output('body_lift', FLOAT64, ('body_lift',), 'm',
+           'body lift (h_L + h_R)/2 from the two jacking heights; positive: the body rises',
+           (Column('body_lift_m', 'lift[mm]', MILLIMETRES),)),
+    Output('body_roll', FLOAT64, ('body_roll',), 'rad',
+           'body roll atan2(h_L − h_R, track); positive: the left side rises more',
+           (Column('body_roll_rad', 'roll[deg]', DEGREES),)),
+    Output('ackermann_error', FLOAT64, ('ackermann_error',), 'rad',
+           "Ackermann error |ψ_o| − |ψ_o*|: the outer wheel's angle against ideal Ackermann's "
+           "for the inner wheel's; positive: towards parallel steer",
+           (Column('ackermann_error_rad', 'ack_err[deg]', DEGREES),)),
+    Output('ackermann_percentage', FLOAT64, ('ackermann_percentage',), '%',
+           'realised Ackermann percentage 100 (cot ψ_R − cot ψ_L)/(track/wheelbase), where '
+           '|ψ_b| ≥ 0.5°',
+           (Column('ackermann_percentage', 'ack[%]'),), published=False),
+)
+AXLE_OUTPUTS = AXLE_OUTPUTS_BEFORE_WHEELS + tuple(
+    side_output(side, output) for side in SIDES
+    for output in (STEERING_ANGLE_OUTPUT,) + OUTPUTS) + AXLE_OUTPUTS_AFTER_WHEELS
+
+# What fills the axle's outputs, in the order axle_quantity_values gives them.
+AXLE_QUANTITIES = ('steering_wheel_angle', 'bicycle_angle') + tuple(
+    f'{side}.{name}' for side in SIDES for name in ('steering_angle',) + QUANTITIES) + (
+    'steering_wheel_torque', 'rack_force', 'body_lift', 'body_roll', 'ackermann_error',
+    'ackermann_percentage')
+
 
 def quantity_values(geometry, state, force, torque=None):
     """
@@ -148,16 +220,34 @@ def quantity_values(geometry, state, force, torque=None):
     return (*state, kingpin_moment_at(geometry, state.contact_point, force, torque))
 
 
-def quantity_indices(output):
-    """Return the positions in QUANTITIES of the quantities that fill an Output."""
-    return tuple(QUANTITIES.index(name) for name in output.quantities)
+def axle_quantity_values(axle, state, wrenches):
+    """
+    Return the tuple over AXLE_QUANTITIES of an axle.AxleState of axle.
+
+    wrenches: ((force, torque) of the left wheel, the same of the right), the ground's wrench on
+    each tyre at its contact point, in A (N, N m; torque None: no couple), for the kingpin
+    moments and so the steering-wheel torque. Floats for a float state, arrays broadcast.
+    """
+    wheels = [quantity_values(side, wheel, force, torque) for side, wheel, (force, torque)
+              in zip(axle.sides, state.wheels, wrenches)]
+    torque = steering_wheel_torque(state, tuple(values[-1] for values in wheels))
+    (left_delta, right_delta), (left, right) = state.steering_angles, wheels
+    return (state.steering_wheel_angle, state.bicycle_angle, left_delta, *left, right_delta,
+            *right, torque, rack_force(axle, torque), state.body_lift, state.body_roll,
+            state.ackermann_error, state.ackermann_percentage)
 
 
-def output_numbers(output, values, shape=()):
+def quantity_indices(output, quantities=QUANTITIES):
+    """Return the positions in quantities (QUANTITIES, AXLE_QUANTITIES) that fill an Output."""
+    return tuple(quantities.index(name) for name in output.quantities)
+
+
+def output_numbers(output, values, shape=(), quantities=QUANTITIES):
     """
     Return the numbers of an Output, shape + (len(output.columns),), in its columns' order.
 
-    values: a tuple over QUANTITIES (quantity_values) of steering angles of this shape.
+    values: a tuple over quantities (quantity_values, axle_quantity_values) of steering angles
+    of this shape.
     """
-    return np.concatenate([np.reshape(values[QUANTITIES.index(name)], shape + (-1,))
+    return np.concatenate([np.reshape(values[quantities.index(name)], shape + (-1,))
                            for name in output.quantities], axis=-1)

@@ -22,7 +22,10 @@ render_parameters_yaml(). No rclpy import: the tools work without a ROS graph.
 Run ``python -m steer_tyre_kinematics.parameters CONFIG_DIR`` to rewrite config/.
 """
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from dataclasses import replace
+from functools import cached_property
 import math
 import os
 import re
@@ -30,6 +33,11 @@ import sys
 
 import yaml
 
+from .axle import AxleGeometry
+from .axle import AxleSide
+from .axle import LINKAGES
+from .axle import SIDES
+from .interface import AXLE_NODE_NAME
 from .interface import NODE_NAME
 from .kinematics import KingpinGeometry
 
@@ -53,6 +61,8 @@ class ParameterSpec:
     maximum: float = None
     choices: tuple = ()
     read_only: bool = False
+    length: int = 0
+    """0: a scalar; else a double array of this many elements, each in [minimum, maximum]."""
 
     @property
     def description(self):
@@ -64,6 +74,9 @@ class ParameterSpec:
 
     def allowed(self):
         """Return the allowed values in words, e.g. 'a double in [-1.5, 1.5] rad'."""
+        if self.length:
+            return (f'an array of {self.length} doubles, each in [{self.minimum}, '
+                    f'{self.maximum}] {self.unit}')
         if self.minimum is not None:
             return f'a double in [{self.minimum}, {self.maximum}] {self.unit}'
         if self.choices:
@@ -72,11 +85,23 @@ class ParameterSpec:
 
     def reason_to_reject(self, value):
         """Return why value is not allowed for this parameter, or None when it is."""
-        expected = float if self.minimum is not None else str
-        if not isinstance(value, expected):
-            return f'{self.name} must be {self.allowed()}, got {type(value).__name__} {value!r}'
-        if self.minimum is not None and not (
-                math.isfinite(value) and self.minimum <= value <= self.maximum):
+        if self.length:
+            if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+                return (f'{self.name} must be {self.allowed()}, got {type(value).__name__} '
+                        f'{value!r}')
+            elements = list(value)
+            if len(elements) != self.length or not all(
+                    isinstance(element, float) for element in elements):
+                return f'{self.name} must be {self.allowed()}, got {elements!r}'
+        else:
+            elements = [value]
+            expected = float if self.minimum is not None else str
+            if not isinstance(value, expected):
+                return (f'{self.name} must be {self.allowed()}, got {type(value).__name__} '
+                        f'{value!r}')
+        if self.minimum is not None and not all(
+                math.isfinite(element) and self.minimum <= element <= self.maximum
+                for element in elements):
             return f'{self.name} must be {self.allowed()}, got {value!r}'
         if self.choices and value not in self.choices:
             return f'{self.name} must be {self.allowed()}, got {value!r}'
@@ -156,11 +181,89 @@ SPECS = {spec.name: spec for spec in PARAMETERS}
 DEFAULTS = {spec.name: spec.default for spec in PARAMETERS}
 GEOMETRY_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
                        'wheel_radius')
+# Negated in the mirror-image wheel (y -> -y); of the arrays, the y component.
 MIRRORED_PARAMETERS = ('lean_angle', 'kingpin_offset_y')
+MIRRORED_ARRAYS = ('tie_rod_inner', 'tie_rod_outer')
+
+# The steered axle's own parameters; each wheel's come after, under left. and right.
+AXLE_PARAMETERS_OWN = (
+    ParameterSpec(
+        'track', 1.6,
+        'Track of the axle: the distance between its two unsteered wheel centres, which lie at '
+        'y_A = +-track/2', 'm', '', 0.1, 10.0),
+    ParameterSpec(
+        'wheelbase', 2.7,
+        'Wheelbase: the distance from this axle back to the rear axle, on whose line ideal '
+        'Ackermann steering places the turn centre', 'm', '', 0.1, 20.0),
+    ParameterSpec(
+        'wheel_radius', 0.3,
+        'Radius of both rigid wheel discs; the ground is at z_A = -R_w', 'm', 'R_w', 0.01, 5.0),
+    ParameterSpec(
+        'linkage', LINKAGES[0],
+        'How the steering-wheel angle steers the wheels: rack (a rack and two tie rods, from '
+        'the hardpoints) or ackermann (bicycle angle = steering-wheel angle / steering_ratio, '
+        'then an Ackermann map of ackermann_percentage)', choices=LINKAGES),
+    ParameterSpec(
+        'rack_gain', 0.008,
+        'Rack travel per radian of steering-wheel angle (rack linkage); 0.008: 50 mm per turn',
+        'm/rad', '', 0.0001, 1.0),
+    ParameterSpec(
+        'steering_ratio', 15.0,
+        'Steering-wheel angle per bicycle angle (ackermann linkage)', '', '', 1.0, 100.0),
+    ParameterSpec(
+        'ackermann_percentage', 100.0,
+        'Ackermann map of the ackermann linkage: 100 ideal Ackermann, 0 parallel steer, '
+        'negative anti-Ackermann', '%', '', -200.0, 200.0),
+)
+
+# Per wheel: the wheel's own kingpin and load parameters, then its tie rod in frame A.
+SIDE_WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
+                         'vertical_load')
+TIE_ROD_PARAMETERS = (
+    ParameterSpec(
+        'tie_rod_inner', [-0.14, 0.38, -0.05],
+        'Rack-end ball joint of the tie rod, (x, y, z) in the axle frame A with the rack '
+        'centred (rack linkage)', 'm', '', -5.0, 5.0, length=3),
+    ParameterSpec(
+        'tie_rod_outer', [-0.14, 0.68, -0.05],
+        'Steering-arm ball joint of the tie rod, (x, y, z) in A at delta = 0; it turns with '
+        'the knuckle about the kingpin (rack linkage)', 'm', '', -5.0, 5.0, length=3),
+)
+
+
+def mirrored(values):
+    """Return the parameter values of the mirror-image wheel (y -> -y)."""
+    def mirror(name, value):
+        if name in MIRRORED_PARAMETERS:
+            return -value
+        if name in MIRRORED_ARRAYS:
+            return [value[0], -value[1], value[2]]
+        return value
+    return {name: mirror(name, value) for name, value in values.items()}
+
+
+def _side_parameters(side):
+    """Return the ParameterSpecs of one wheel of the axle, named side.name; right: mirrored."""
+    specs = tuple(SPECS[name] for name in SIDE_WHEEL_PARAMETERS) + TIE_ROD_PARAMETERS
+    defaults = {spec.name: spec.default for spec in specs}
+    if side == 'right':
+        defaults = mirrored(defaults)
+    return tuple(replace(spec, name=f'{side}.{spec.name}', default=defaults[spec.name],
+                         meaning=f'{side.capitalize()} wheel: {spec.meaning[0].lower()}'
+                                 f'{spec.meaning[1:]}')
+                 for spec in specs)
 
 
 class ParameterError(ValueError):
     """A parameter value or params file that cannot be used; the message is one line."""
+
+
+def _check(specs, values):
+    """Raise ParameterError naming the first value in values that its spec rejects."""
+    for name, value in values.items():
+        reason = specs[name].reason_to_reject(value)
+        if reason:
+            raise ParameterError(reason)
 
 
 def geometry_from_parameters(values):
@@ -171,20 +274,65 @@ def geometry_from_parameters(values):
     spec. Raises ParameterError naming the parameter and its allowed values.
     """
     merged = {name: values.get(name, DEFAULTS[name]) for name in GEOMETRY_PARAMETERS}
-    for name, value in merged.items():
-        reason = SPECS[name].reason_to_reject(value)
-        if reason:
-            raise ParameterError(reason)
+    _check(SPECS, merged)
     try:
         return KingpinGeometry(**merged)
     except ValueError as error:
         raise ParameterError(str(error)) from None
 
 
-def mirrored(values):
-    """Return the parameter values of the mirror-image wheel (y -> -y)."""
-    return {name: -value if name in MIRRORED_PARAMETERS else value
-            for name, value in values.items()}
+def axle_from_parameters(values):
+    """
+    Return the axle.AxleGeometry of a mapping of the axle's parameter values.
+
+    Missing parameters take their defaults; every present one is checked against its spec,
+    then the geometry as a whole (a tie rod of zero length, a steering arm that toggles at
+    centre). Raises ParameterError naming the parameter.
+    """
+    merged = dict(AXLE_DEFAULTS)
+    merged.update((name, value) for name, value in values.items() if name in AXLE_SPECS)
+    _check(AXLE_SPECS, merged)
+    try:
+        sides = tuple(
+            AxleSide(side, KingpinGeometry(**{
+                name: merged[f'{side}.{name}'] for name in GEOMETRY_PARAMETERS[:4]},
+                wheel_radius=merged['wheel_radius']),
+                offset * 0.5 * merged['track'], tuple(merged[f'{side}.tie_rod_inner']),
+                tuple(merged[f'{side}.tie_rod_outer']))
+            for side, offset in zip(SIDES, (1.0, -1.0)))
+        return AxleGeometry(*sides, **{name: merged[name] for name in (
+            'track', 'wheelbase', 'linkage', 'rack_gain', 'steering_ratio',
+            'ackermann_percentage')})
+    except ValueError as error:
+        raise ParameterError(str(error)) from None
+
+
+@dataclass(frozen=True)
+class ParameterTable:
+    """The parameters of one node: its name, its specs in order and what builds its geometry."""
+
+    node_name: str
+    parameters: tuple
+    build: object
+    """values -> the geometry (KingpinGeometry, AxleGeometry); raises ParameterError."""
+
+    @cached_property
+    def specs(self):
+        """{name: ParameterSpec}."""
+        return {spec.name: spec for spec in self.parameters}
+
+    @cached_property
+    def defaults(self):
+        """{name: default value}."""
+        return {spec.name: spec.default for spec in self.parameters}
+
+
+AXLE_PARAMETERS = AXLE_PARAMETERS_OWN + tuple(
+    spec for side in SIDES for spec in _side_parameters(side))
+AXLE_SPECS = {spec.name: spec for spec in AXLE_PARAMETERS}
+AXLE_DEFAULTS = {spec.name: spec.default for spec in AXLE_PARAMETERS}
+WHEEL_TABLE = ParameterTable(NODE_NAME, PARAMETERS, geometry_from_parameters)
+AXLE_TABLE = ParameterTable(AXLE_NODE_NAME, AXLE_PARAMETERS, axle_from_parameters)
 
 
 def node_key_matches(key, fully_qualified_name):
@@ -196,13 +344,25 @@ def node_key_matches(key, fully_qualified_name):
     return re.fullmatch(pattern, fully_qualified_name) is not None
 
 
-def load_parameters_file(path, namespace='/', node_name=NODE_NAME):
+def flattened(parameters, prefix=''):
+    """Yield (name, value) of a ros__parameters mapping, nested mappings as dotted names."""
+    for key, value in parameters.items():
+        name = f'{prefix}{key}'
+        if isinstance(value, dict):
+            yield from flattened(value, name + '.')
+        else:
+            yield name, value
+
+
+def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
     """
-    Return the parameter values a ROS 2 params YAML file gives the node, over the defaults.
+    Return the parameter values a ROS 2 params YAML file gives the table's node, over defaults.
 
     Keys select the node as ros2 does: its name, its namespaced name or wildcards ('/**').
-    Entries apply in file order, later ones winning. Unknown parameters (use_sim_time, say)
-    are ignored; known ones are checked against their specs. Raises ParameterError.
+    Entries apply in file order, later ones winning; nested mappings are dotted names
+    (left: {caster_angle: ...} is left.caster_angle). Unknown parameters (use_sim_time, say)
+    are ignored; known ones are checked against their specs, then the geometry they give is
+    built (table.build). Raises ParameterError.
     """
     try:
         with open(path, encoding='utf-8') as stream:
@@ -214,40 +374,56 @@ def load_parameters_file(path, namespace='/', node_name=NODE_NAME):
                              f'{" ".join(str(error).split())}') from None
     if not isinstance(document, dict):
         raise ParameterError(f'params file {path} must map node names to ros__parameters')
-    fully_qualified_name = '/'.join(('', namespace.strip('/'), node_name)).replace('//', '/')
-    values = dict(DEFAULTS)
+    fully_qualified_name = '/'.join(('', namespace.strip('/'), table.node_name)).replace(
+        '//', '/')
+    values = dict(table.defaults)
     for key, entry in document.items():
         if not node_key_matches(str(key), fully_qualified_name):
             continue
         parameters = entry.get('ros__parameters') if isinstance(entry, dict) else None
         if not isinstance(parameters, dict):
             raise ParameterError(f'params file {path}: {key} has no ros__parameters mapping')
-        for name, value in parameters.items():
-            if name in SPECS:
-                reason = SPECS[name].reason_to_reject(value)
+        for name, value in flattened(parameters):
+            if name in table.specs:
+                reason = table.specs[name].reason_to_reject(value)
                 if reason:
                     raise ParameterError(f'params file {path}: {reason}')
                 values[name] = value
-    geometry_from_parameters(values)
+    try:
+        table.build(values)
+    except ParameterError as error:
+        raise ParameterError(f'params file {path}: {error}') from None
     return values
 
 
-def render_parameters_yaml(values, comment):
-    """Return a params YAML document for every node ('/**') holding the given values."""
+def render_parameters_yaml(values, comment, table=WHEEL_TABLE):
+    """
+    Return a params YAML document for every node ('/**') holding the given values.
+
+    Dotted names are written nested (left.caster_angle under left:), as ROS 2 reads them.
+    """
     lines = [f'# {comment}', '# Written by: python -m steer_tyre_kinematics.parameters config',
              '/**:', '  ros__parameters:']
-    for spec in PARAMETERS:
+    group = ''
+    for spec in table.parameters:
+        prefix, _, name = spec.name.rpartition('.')
+        if prefix != group:
+            lines.append(f'    {prefix}:')
+            group = prefix
+        indent = '      ' if prefix else '    '
         value = values[spec.name]
-        lines.append(f'    # {spec.description}')
-        lines.append(f'    {spec.name}: {value!r}' if not isinstance(value, str)
-                     else f"    {spec.name}: '{value}'")
+        lines.append(f'{indent}# {spec.description}')
+        lines.append(f"{indent}{name}: '{value}'" if isinstance(value, str)
+                     else f'{indent}{name}: {list(value) if spec.length else value!r}')
     return '\n'.join(lines) + '\n'
 
 
 CONFIG_FILES = {
-    'front_left.yaml': ("Front-left wheel: the node's defaults.", DEFAULTS),
+    'front_left.yaml': ("Front-left wheel: the node's defaults.", DEFAULTS, WHEEL_TABLE),
     'front_right.yaml': ('Front-right wheel: the mirror image of front_left.yaml.',
-                         mirrored(DEFAULTS)),
+                         mirrored(DEFAULTS), WHEEL_TABLE),
+    'axle.yaml': ("Steered front axle: the axle's defaults, a passenger car with the rack "
+                  'behind the axle.', AXLE_DEFAULTS, AXLE_TABLE),
 }
 
 
@@ -257,9 +433,9 @@ def main(argv=None):
     if len(argv) != 1:
         print('usage: python -m steer_tyre_kinematics.parameters CONFIG_DIR', file=sys.stderr)
         return 2
-    for file_name, (comment, values) in CONFIG_FILES.items():
+    for file_name, (comment, values, table) in CONFIG_FILES.items():
         with open(os.path.join(argv[0], file_name), 'w', encoding='utf-8') as stream:
-            stream.write(render_parameters_yaml(values, comment))
+            stream.write(render_parameters_yaml(values, comment, table))
     return 0
 
 

@@ -40,9 +40,9 @@ def test_front_right_is_the_mirror_image():
 
 @pytest.mark.parametrize('file_name', sorted(parameters.CONFIG_FILES))
 def test_config_files_are_as_written_by_the_parameter_table(file_name):
-    comment, values = parameters.CONFIG_FILES[file_name]
+    comment, values, table = parameters.CONFIG_FILES[file_name]
     assert (CONFIG / file_name).read_text(encoding='utf-8') == \
-        parameters.render_parameters_yaml(values, comment)
+        parameters.render_parameters_yaml(values, comment, table)
 
 
 def test_defaults_are_the_papers_example_for_a_front_left_wheel():

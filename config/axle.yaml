@@ -1,0 +1,48 @@
+# Steered front axle: the axle's defaults, a passenger car with the rack behind the axle.
+# Written by: python -m steer_tyre_kinematics.parameters config
+/**:
+  ros__parameters:
+    # Track of the axle: the distance between its two unsteered wheel centres, which lie at y_A = +-track/2 [m]
+    track: 1.6
+    # Wheelbase: the distance from this axle back to the rear axle, on whose line ideal Ackermann steering places the turn centre [m]
+    wheelbase: 2.7
+    # Radius of both rigid wheel discs; the ground is at z_A = -R_w [m], paper symbol R_w
+    wheel_radius: 0.3
+    # How the steering-wheel angle steers the wheels: rack (a rack and two tie rods, from the hardpoints) or ackermann (bicycle angle = steering-wheel angle / steering_ratio, then an Ackermann map of ackermann_percentage)
+    linkage: 'rack'
+    # Rack travel per radian of steering-wheel angle (rack linkage); 0.008: 50 mm per turn [m/rad]
+    rack_gain: 0.008
+    # Steering-wheel angle per bicycle angle (ackermann linkage)
+    steering_ratio: 15.0
+    # Ackermann map of the ackermann linkage: 100 ideal Ackermann, 0 parallel steer, negative anti-Ackermann [%]
+    ackermann_percentage: 100.0
+    left:
+      # Left wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
+      caster_angle: -0.08726646259971647
+      # Left wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta
+      lean_angle: 0.22689280275926285
+      # Left wheel: x_c of the point P where the kingpin axis meets the ground; positive is ahead of the wheel centre [m], paper symbol s_a
+      kingpin_offset_x: 0.03
+      # Left wheel: y_c of the point P where the kingpin axis meets the ground; negative is to the right, inboard of a left wheel [m], paper symbol s_b
+      kingpin_offset_y: -0.02
+      # Left wheel: vertical load of the ground on the tyre at T, used for kingpin_moment while no tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on the front axle) [N], paper symbol F_z
+      vertical_load: 4000.0
+      # Left wheel: rack-end ball joint of the tie rod, (x, y, z) in the axle frame A with the rack centred (rack linkage) [m]
+      tie_rod_inner: [-0.14, 0.38, -0.05]
+      # Left wheel: steering-arm ball joint of the tie rod, (x, y, z) in A at delta = 0; it turns with the knuckle about the kingpin (rack linkage) [m]
+      tie_rod_outer: [-0.14, 0.68, -0.05]
+    right:
+      # Right wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
+      caster_angle: -0.08726646259971647
+      # Right wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta
+      lean_angle: -0.22689280275926285
+      # Right wheel: x_c of the point P where the kingpin axis meets the ground; positive is ahead of the wheel centre [m], paper symbol s_a
+      kingpin_offset_x: 0.03
+      # Right wheel: y_c of the point P where the kingpin axis meets the ground; negative is to the right, inboard of a left wheel [m], paper symbol s_b
+      kingpin_offset_y: 0.02
+      # Right wheel: vertical load of the ground on the tyre at T, used for kingpin_moment while no tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on the front axle) [N], paper symbol F_z
+      vertical_load: 4000.0
+      # Right wheel: rack-end ball joint of the tie rod, (x, y, z) in the axle frame A with the rack centred (rack linkage) [m]
+      tie_rod_inner: [-0.14, -0.38, -0.05]
+      # Right wheel: steering-arm ball joint of the tie rod, (x, y, z) in A at delta = 0; it turns with the knuckle about the kingpin (rack linkage) [m]
+      tie_rod_outer: [-0.14, -0.68, -0.05]

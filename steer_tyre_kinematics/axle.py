@@ -1,0 +1,791 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Exact kinematics of a steered axle: one steering wheel, two kingpins and a linkage.
+
+Each wheel is kinematics.py's wheel, steered about its own tilted kingpin; this module adds the
+linkage that turns one steering-wheel angle into the two kingpin angles, and what a vehicle
+engineer asks of the pair.
+
+Frames (REP-103 axes, x forward, y left, z up):
+
+* A, the axle frame, fixed to the car midway between the two unsteered wheel centres; the ground
+  is at z_A = -R_w, one wheel radius for both wheels.
+* C_L = A shifted by (0, +track/2, 0) and C_R = A shifted by (0, -track/2, 0): each wheel's frame
+  C, in which its kingpin geometry (phi, theta, s_a, s_b) is the paper's. Their axes are A's, so
+  angles (camber, road-wheel angle psi) are the same in C_i and in A. Every position this module
+  returns (wheel centres, contact points, hardpoints) is in A.
+
+Sign conventions:
+
+* steering-wheel angle theta (rad): positive turns left (counter-clockwise seen by the driver).
+* kingpin angles delta_L, delta_R (rad): each wheel's delta, positive steers left.
+* bicycle angle psi_b (rad), in (-pi/2, pi/2): cot(psi_b) = (cot(psi_L) + cot(psi_R)) / 2, the
+  single road-wheel angle whose turn centre on the rear-axle line is the mean of the two wheels'.
+* Ackermann error (rad): |psi_o| - |psi_o*|, the outer wheel's road-wheel angle against the one
+  ideal Ackermann wants for the inner wheel's actual angle (cot(psi_o*) = cot(psi_i) +
+  track / wheelbase); positive: the outer wheel steers more than ideal, towards parallel steer.
+* steering-wheel torque Q (N m): the generalised force of the ground's loads on theta,
+  Q = M_L d(delta_L)/d(theta) + M_R d(delta_R)/d(theta), M_i each wheel's kingpin moment
+  (kinematics.kingpin_moment); positive turns the steering wheel left. Rack force (N): the same
+  loads as a force on the rack along +y_A, Q = rack force * dr/d(theta).
+* body lift (h_L + h_R) / 2 (m) and body roll atan2(h_L - h_R, track) (rad, positive: the left
+  side rises more), h_i each wheel's jacking height: rigid tyres, no suspension compliance.
+
+Linkages:
+
+* rack: the rack moves along y_A by r = +-rack_gain * theta, the sign being the one that steers
+  left for theta > 0. Each tie rod joins the rack-end ball joint J_i(r) = J_i + (0, r, 0) to the
+  steering-arm ball joint K_i(delta_i), which turns with the knuckle about the kingpin (the
+  paper's C_T_W); its length is |K_i - J_i| at centre. K(delta) = c + a cos(delta) +
+  b sin(delta) runs round a circle about the axis, so |K_i(delta) - J_i(r)| = l_i is linear in
+  cos(delta) and sin(delta): closed form, no iteration.
+* ackermann: psi_b = theta / steering_ratio, cot(psi_L) = cot(psi_b) - k, cot(psi_R) =
+  cot(psi_b) + k, k = (ackermann_percentage / 100) track / (2 wheelbase); then each delta_i from
+  the wheel's exact inverse of the road-wheel angle.
+
+Every function takes theta (or psi_b) as a Python float, giving floats without a numpy call per
+operation, or as a numpy array of any shape. Beyond the linkage's reach there is no answer: NaN.
+"""
+
+from dataclasses import dataclass
+from functools import cached_property
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .kinematics import _CHUNK
+from .kinematics import _FIELD_SHAPES
+from .kinematics import _solve_array
+from .kinematics import KingpinGeometry
+from .kinematics import solve_float
+from .kinematics import steering_angle_from_road_wheel_angle
+from .kinematics import WheelState
+
+LINKAGES = ('rack', 'ackermann')
+SIDES = ('left', 'right')
+
+# A steering arm closer than this (the sine of the angle between the tie rod and the motion of
+# its outer joint) to lining up with its tie rod at centre is taken as toggling there.
+_TOGGLE_SINE = 1e-6
+# The Ackermann percentage is reported where |psi_b| is at least this (rad): 0.5 deg.
+ACKERMANN_PERCENTAGE_MIN_ANGLE = math.radians(0.5)
+# Newton iterations of the rack's inverse; each is safeguarded by bisection. 60 bisections alone
+# shrink a bracket of 100 rad below 1e-16 rad.
+_INVERSE_ITERATIONS = 60
+
+
+def _vector(name, value):
+    """Return value as a tuple of 3 finite floats, or raise ValueError naming the field."""
+    try:
+        components = tuple(value)
+    except TypeError:
+        raise ValueError(f'{name} must be 3 real numbers (x, y, z) in m, got {value!r}') from None
+    if len(components) != 3 or not all(
+            isinstance(c, (int, float)) and not isinstance(c, bool) for c in components):
+        raise ValueError(f'{name} must be 3 real numbers (x, y, z) in m, got {value!r}')
+    if not all(math.isfinite(c) for c in components):
+        raise ValueError(f'{name} must be finite, got {value!r}')
+    return tuple(float(c) for c in components)
+
+
+def _real(name, value, low=-math.inf, high=math.inf, unit='', low_open=False):
+    """Return value as a finite float in [low, high] ((low, high] if low_open), or raise."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f'{name} must be a finite real number, got {value!r}')
+    if value < low or value > high or (low_open and value == low):
+        bracket = '(' if low_open else '['
+        raise ValueError(f'{name} must lie in {bracket}{low}, {high}] {unit}, got {value!r}')
+    return float(value)
+
+
+@dataclass(frozen=True)
+class AxleSide:
+    """
+    One side of the axle: the wheel's kingpin geometry in its own C, placed in A.
+
+    Duck-types the two attributes of a KingpinGeometry that kinematics.kingpin_moment_at and the
+    markers read (kingpin_axis, ground_point in A), plus wheel_radius, so that the wheel's code
+    works on it in frame A.
+
+    Attributes
+    ----------
+    name : str
+        'left' or 'right': what error messages call its fields (left.tie_rod_inner).
+    kingpin : KingpinGeometry
+        phi, theta, s_a, s_b and R_w of this wheel, in its frame C_i.
+    offset_y : float
+        y_A of the origin of C_i, m: +track/2 for the left wheel, -track/2 for the right.
+    tie_rod_inner : tuple
+        J_i, m, in A: the rack-end ball joint of the tie rod, rack centred.
+    tie_rod_outer : tuple
+        K_i, m, in A: the steering-arm ball joint of the tie rod at delta_i = 0.
+
+    """
+
+    name: str
+    kingpin: KingpinGeometry
+    offset_y: float
+    tie_rod_inner: tuple
+    tie_rod_outer: tuple
+
+    def __post_init__(self):
+        if not isinstance(self.kingpin, KingpinGeometry):
+            raise ValueError(f'{self.name}: kingpin must be a KingpinGeometry, got '
+                             f'{type(self.kingpin).__name__}')
+        object.__setattr__(self, 'offset_y', _real(f'{self.name}.offset_y', self.offset_y))
+        for field_name in ('tie_rod_inner', 'tie_rod_outer'):
+            object.__setattr__(self, field_name, _vector(f'{self.name}.{field_name}',
+                                                         getattr(self, field_name)))
+
+    @property
+    def kingpin_axis(self):
+        """Kingpin unit vector u, the same in A as in C_i (eq. 2)."""
+        return self.kingpin.kingpin_axis
+
+    @property
+    def wheel_radius(self):
+        """R_w, m."""
+        return self.kingpin.wheel_radius
+
+    @cached_property
+    def ground_point(self):
+        """P, m, in A: where the kingpin axis meets the ground (eq. 3)."""
+        p_x, p_y, p_z = self.kingpin.ground_point
+        return (p_x, p_y + self.offset_y, p_z)
+
+    @cached_property
+    def tie_rod_length(self):
+        """l_i = |K_i - J_i| at centre, m."""
+        return math.dist(self.tie_rod_outer, self.tie_rod_inner)
+
+    @cached_property
+    def rack_reach(self):
+        """
+        (r_lo, r_hi), m: the rack travels between which this side's tie rod reaches its arm.
+
+        At the ends the tie rod lines up with the steering arm (toggle): they are the roots
+        nearest r = 0 of the quartic A(r)^2 + B(r)^2 - D(r)^2, where the constraint's two roots
+        in delta meet. q(0) = A(0)^2 > 0 and q -> -inf at both ends, so a root lies on each side.
+        """
+        return _rack_reach(self)
+
+    @cached_property
+    def _circle(self):
+        """Return (c, a, b): K(delta) = c + a cos(delta) + b sin(delta), m, in A (eq. 5)."""
+        u = np.array(self.kingpin_axis)
+        v = np.array(self.tie_rod_outer) - np.array(self.ground_point)
+        along = (u @ v) * u
+        return np.array(self.ground_point) + along, v - along, np.cross(u, v)
+
+    @cached_property
+    def _tie_rod_terms(self):
+        """
+        Return the _TieRodTerms of this side: the constraint's coefficients as functions of r.
+
+        With d(r) = c - J(r) = d0 - r y, |K - J|^2 = l^2 reads
+        A(r) sin(delta) + B(r) cos(delta) + D(r) = 0, A = 2 d . b, B = 2 d . a,
+        D = |d|^2 + rho^2 - l^2 (a and b are orthogonal, both of length rho). Since
+        l^2 = |d0 + a|^2, D(0) = -B(0) exactly, which makes delta(0) = 0 to the bit.
+        """
+        centre, a, b = self._circle
+        d0 = centre - np.array(self.tie_rod_inner)
+        a0 = 2.0 * float(d0 @ b)
+        # The root on the branch through delta = 0 at r = 0 (see rack_steering_angle).
+        return _TieRodTerms(a0, -2.0 * float(b[1]), 2.0 * float(d0 @ a), -2.0 * float(a[1]),
+                            -2.0 * float(d0[1]), -math.copysign(1.0, a0))
+
+    def steering_arm_point(self, delta):
+        """Return K_i(delta), m, in A: the steering-arm ball joint at kingpin angle delta (rad)."""
+        centre, a, b = self._circle
+        if isinstance(delta, (int, float)):
+            cos_d, sin_d = math.cos(delta), math.sin(delta)
+            return tuple(float(c) for c in centre + a * cos_d + b * sin_d)
+        delta = np.asarray(delta, dtype=float)[..., np.newaxis]
+        return centre + a * np.cos(delta) + b * np.sin(delta)
+
+    def rack_point(self, rack_travel):
+        """Return J_i(r), m, in A: the rack-end ball joint with the rack moved by r (m) along y."""
+        j_x, j_y, j_z = self.tie_rod_inner
+        if isinstance(rack_travel, (int, float)):
+            return (j_x, j_y + rack_travel, j_z)
+        rack_travel = np.asarray(rack_travel, dtype=float)
+        return np.stack(np.broadcast_arrays(j_x, j_y + rack_travel, j_z), axis=-1)
+
+
+class _TieRodTerms(NamedTuple):
+    """A(r) = a0 + a1 r, B(r) = b0 + b1 r, D(r) = -b0 + e1 r + r^2, and the branch's sign."""
+
+    a0: float
+    a1: float
+    b0: float
+    b1: float
+    e1: float
+    sign: float
+
+
+def _check_tie_rod(side):
+    """Raise ValueError naming the side's tie rod if it cannot steer its wheel from centre."""
+    name = side.name
+    length = side.tie_rod_length
+    if not length > 1e-9 * side.wheel_radius:
+        raise ValueError(f'{name}.tie_rod_inner and {name}.tie_rod_outer must be apart: the tie '
+                         f'rod has zero length')
+    centre, a, b = side._circle
+    arm = math.sqrt(float(a @ a))
+    if not arm > 1e-9 * side.wheel_radius:
+        raise ValueError(f'{name}.tie_rod_outer must lie off the kingpin axis: on it, the '
+                         'steering arm has no length')
+    rod = np.array(side.tie_rod_outer) - np.array(side.tie_rod_inner)
+    if abs(float(rod @ b)) < _TOGGLE_SINE * length * arm:
+        raise ValueError(f'{name}.tie_rod_outer: the steering arm toggles at centre (the tie rod '
+                         'lines up with the motion of its outer joint: the rack cannot turn it)')
+    if abs(float(rod[1])) < _TOGGLE_SINE * length:
+        raise ValueError(f'{name}.tie_rod_inner: the tie rod is perpendicular to the rack, which '
+                         'then cannot turn the wheel')
+
+
+@dataclass(frozen=True)
+class AxleGeometry:
+    """
+    Geometry of a steered axle; immutable and validated (ValueError naming the field).
+
+    Attributes
+    ----------
+    left, right : AxleSide
+        The two wheels, each in its own C placed in A, with its tie-rod hardpoints in A.
+    track : float
+        Distance between the two unsteered wheel centres, m, > 0.
+    wheelbase : float
+        Distance from the front axle to the rear axle, m, > 0: the rear-axle line, on which
+        Ackermann steering places the turn centre, is at x_A = -wheelbase.
+    linkage : str
+        'rack' (tie rods from a rack) or 'ackermann' (an Ackermann map from the bicycle angle).
+    rack_gain : float
+        Rack travel per steering-wheel angle, m/rad, > 0 (rack linkage).
+    steering_ratio : float
+        Steering-wheel angle per bicycle angle, > 0 (ackermann linkage).
+    ackermann_percentage : float
+        100: ideal Ackermann, 0: parallel steer, negative: anti-Ackermann (ackermann linkage).
+
+    """
+
+    left: AxleSide
+    right: AxleSide
+    track: float
+    wheelbase: float
+    linkage: str = 'rack'
+    rack_gain: float = 0.008
+    steering_ratio: float = 15.0
+    ackermann_percentage: float = 100.0
+
+    def __post_init__(self):
+        for name in ('track', 'wheelbase', 'rack_gain', 'steering_ratio'):
+            object.__setattr__(self, name, _real(name, getattr(self, name), 0.0, math.inf, '',
+                                                 low_open=True))
+        object.__setattr__(self, 'ackermann_percentage',
+                           _real('ackermann_percentage', self.ackermann_percentage))
+        if self.linkage not in LINKAGES:
+            raise ValueError(f'linkage must be one of {", ".join(map(repr, LINKAGES))}, '
+                             f'got {self.linkage!r}')
+        if self.left.wheel_radius != self.right.wheel_radius:
+            raise ValueError('left and right wheels must have one wheel_radius, got '
+                             f'{self.left.wheel_radius!r} and {self.right.wheel_radius!r}')
+        if self.linkage == 'rack':
+            for side in self.sides:
+                _check_tie_rod(side)
+            left_rate, right_rate = (_rack_solution(side, 0.0)[1] for side in self.sides)
+            if not left_rate * right_rate > 0.0:
+                raise ValueError('right.tie_rod_inner: the tie rods steer the two wheels opposite '
+                                 'ways as the rack moves')
+
+    @property
+    def sides(self):
+        """(left, right) AxleSide."""
+        return (self.left, self.right)
+
+    @property
+    def wheel_radius(self):
+        """R_w, m, of both wheels."""
+        return self.left.wheel_radius
+
+    @cached_property
+    def rack_rate(self):
+        """
+        dr/d(theta), m/rad: +-rack_gain, the sign that steers left for theta > 0; NaN (ackermann).
+
+        A rack behind the axle with its steering arms pointing back moves right (-y) for a left
+        turn: the sign is the one with d(psi_b)/d(theta) > 0 at centre.
+        """
+        if self.linkage != 'rack':
+            return math.nan
+        turn = sum(side.kingpin_axis[2] * _rack_solution(side, 0.0)[1] for side in self.sides)
+        return math.copysign(self.rack_gain, turn)
+
+    @cached_property
+    def ackermann_shift(self):
+        """The ackermann linkage's k = (ackermann_percentage / 100) track / (2 wheelbase)."""
+        return self.ackermann_percentage / 100.0 * self.track / (2.0 * self.wheelbase)
+
+    @cached_property
+    def reach(self):
+        """
+        (theta_lo, theta_hi), rad: the steering-wheel angles the linkage reaches.
+
+        rack: where each tie rod lines up with its steering arm (toggle), the roots nearest
+        r = 0 of the quartic A(r)^2 + B(r)^2 - D(r)^2 (the constraint has a root while
+        |D| <= hypot(A, B)), the narrower of the two wheels, as theta = r / (dr/d(theta)).
+        ackermann: steering_ratio * (-pi/2, pi/2), narrowed where a wheel's road-wheel angle
+        leaves its kingpin's reach (kinematics.road_wheel_angle_reach); the ends are excluded.
+        """
+        if self.linkage == 'rack':
+            ends = np.array([side.rack_reach for side in self.sides]) / self.rack_rate
+            ends.sort(axis=1)
+            return (float(ends[:, 0].max()), float(ends[:, 1].min()))
+        return tuple(self.steering_ratio * angle for angle in _ackermann_bicycle_reach(self))
+
+    @cached_property
+    def bicycle_angle_reach(self):
+        """(psi_b_lo, psi_b_hi), rad: the bicycle angles over reach."""
+        if self.linkage == 'ackermann':
+            return _ackermann_bicycle_reach(self)
+        low, high = self.reach
+        return (solve_axle(self, low).bicycle_angle,
+                solve_axle(self, high).bicycle_angle)
+
+
+def _rack_reach(side):
+    """Return (r_lo, r_hi), m: the rack travels nearest 0 at which the side's tie rod toggles."""
+    t = side._tie_rod_terms
+    # q(r) = A^2 + (B - D)(B + D), highest power first.
+    quartic = np.polyadd(np.polymul([t.a1, t.a0], [t.a1, t.a0]),
+                         np.polymul([-1.0, t.b1 - t.e1, 2.0 * t.b0], [1.0, t.b1 + t.e1, 0.0]))
+    roots = np.roots(quartic)
+    scale = max(1.0, float(np.abs(roots).max()))
+    real = np.sort(roots[np.abs(roots.imag) < 1e-7 * scale].real)
+    # Each root is polished by Newton's method on q: np.roots finds them to about 1e-8 relative.
+    ends = [real[real < 0.0].max(), real[real > 0.0].min()]
+    derivative = np.polyder(quartic)
+    for _ in range(3):
+        ends = [end - np.polyval(quartic, end) / np.polyval(derivative, end) for end in ends]
+    return tuple(float(end) for end in ends)
+
+
+def _shifted_cotangent(angle, shift):
+    """Return the angle psi' with cot(psi') = cot(angle) + shift, on angle's side of 0 (rad)."""
+    if isinstance(angle, (int, float)):
+        sin_a = math.sin(angle)
+        return math.atan2(sin_a, math.cos(angle) + shift * sin_a)
+    sin_a = np.sin(angle)
+    return np.arctan2(sin_a, np.cos(angle) + shift * sin_a)
+
+
+def _ackermann_bicycle_reach(axle):
+    """Return (psi_b_lo, psi_b_hi), rad: (-pi/2, pi/2) narrowed to both wheels' reach."""
+    low, high = -0.5 * math.pi, 0.5 * math.pi
+    for side, shift in zip(axle.sides, (axle.ackermann_shift, -axle.ackermann_shift)):
+        # psi_b of a wheel angle psi: cot(psi_b) = cot(psi) + shift for the left wheel (-k ->
+        # +k), the mirror for the right; the map is increasing, so the ends map to the ends.
+        psi_low, psi_high = side.kingpin._road_wheel_terms.reach
+        if math.isfinite(psi_low):
+            low = max(low, _shifted_cotangent(psi_low, shift))
+        if math.isfinite(psi_high):
+            high = min(high, _shifted_cotangent(psi_high, shift))
+    return (low, high)
+
+
+class AxleState(NamedTuple):
+    """
+    Kinematic state of the steered axle; every position in A, m; angles in rad.
+
+    Floats for a float steering-wheel angle, else arrays of its shape (wheels: WheelStates of
+    that shape). NaN throughout beyond the linkage's reach.
+    """
+
+    steering_wheel_angle: object
+    """theta, rad: positive turns left."""
+    rack_travel: object
+    """r, m, along y_A; NaN for the ackermann linkage."""
+    bicycle_angle: object
+    """psi_b, rad: cot(psi_b) = (cot(psi_L) + cot(psi_R)) / 2."""
+    steering_angles: tuple
+    """(delta_L, delta_R), rad: the kingpin angles."""
+    steering_rates: tuple
+    """(d(delta_L)/d(theta), d(delta_R)/d(theta)), rad/rad: the linkage's gains."""
+    wheels: tuple
+    """(left, right) kinematics.WheelState, positions in A."""
+    body_lift: object
+    """(h_L + h_R) / 2, m: positive, the body rises."""
+    body_roll: object
+    """atan2(h_L - h_R, track), rad: positive, the left side rises more."""
+    ackermann_error: object
+    """|psi_o| - |psi_o*|, rad: positive, the outer wheel steers more than ideal Ackermann."""
+    ackermann_percentage: object
+    """100 (cot(psi_R) - cot(psi_L)) / (track / wheelbase), %; NaN where |psi_b| < 0.5 deg."""
+
+
+def bicycle_angle(psi_left, psi_right):
+    """
+    Return the bicycle angle psi_b, rad, in [-pi/2, pi/2], of two road-wheel angles (rad).
+
+    cot(psi_b) = (cot(psi_L) + cot(psi_R)) / 2, written without the cotangent's pole at 0:
+    tan(psi_b) = 2 sin(psi_L) sin(psi_R) / sin(psi_L + psi_R); 0 at centre. Floats or arrays.
+    """
+    lib = math if isinstance(psi_left + psi_right, float) else np
+    return _bicycle_angle(lib.sin(psi_left), lib.cos(psi_left), lib.sin(psi_right),
+                          lib.cos(psi_right))
+
+
+# The helpers below take each road-wheel angle psi as its heading vector (y, x) = n (sin(psi),
+# cos(psi)) for any n > 0, e.g. (r21, r11) of the wheel's rotation: what they return does not
+# depend on n, so the wheel states' rotations serve without a square root.
+
+def _bicycle_angle(y_left, x_left, y_right, x_right):
+    """Return psi_b, rad, of the heading vectors of psi_L and psi_R; floats or arrays."""
+    numerator = 2.0 * y_left * y_right
+    denominator = y_left * x_right + x_left * y_right
+    if isinstance(denominator, float):
+        if numerator == 0.0:
+            return 0.0 * denominator    # 0 at centre, NaN for NaN
+        return math.atan(numerator / denominator) if denominator != 0.0 \
+            else math.copysign(0.5 * math.pi, numerator)
+    # atan(y / x), not atan2: in [-pi/2, pi/2] as psi_b is, and half atan2's cost.
+    angle = np.arctan(numerator / denominator)
+    return np.where(numerator == 0.0, 0.0 * denominator, angle)
+
+
+def ackermann_road_wheel_angles(axle, psi_b):
+    """
+    Return (psi_L, psi_R), rad: the ackermann linkage's road-wheel angles for bicycle angle psi_b.
+
+    cot(psi_L) = cot(psi_b) - k, cot(psi_R) = cot(psi_b) + k (k: AxleGeometry.ackermann_shift),
+    written without a cotangent: psi = atan2(sin(psi_b), cos(psi_b) -+ k sin(psi_b)).
+    """
+    k = axle.ackermann_shift
+    return _shifted_cotangent(psi_b, -k), _shifted_cotangent(psi_b, k)
+
+
+def ackermann_error(axle, psi_left, psi_right):
+    """
+    Return the Ackermann error, rad, and the realised Ackermann percentage of two wheel angles.
+
+    Left turn (psi_b > 0): the inner wheel is the left one, ideal cot(psi_R*) = cot(psi_L) +
+    track / wheelbase, error |psi_R| - |psi_R*|; right turn (psi_b < 0) the mirror image,
+    cot(psi_L*) = cot(psi_R) - track / wheelbase; 0 at centre. Percentage:
+    100 (cot(psi_R) - cot(psi_L)) / (track / wheelbase), NaN where |psi_b| < 0.5 deg.
+    Floats or arrays.
+    """
+    lib = math if isinstance(psi_left + psi_right, float) else np
+    return _ackermann_terms(axle, psi_left, psi_right, lib.sin(psi_left), lib.cos(psi_left),
+                            lib.sin(psi_right), lib.cos(psi_right))[1:]
+
+
+def _ackermann_terms(axle, psi_left, psi_right, y_left, x_left, y_right, x_right):
+    """
+    Return (psi_b, Ackermann error, Ackermann percentage) of two road-wheel angles (rad).
+
+    The ideal outer angle: cot(psi_o*) = cot(psi_i) + t track / wheelbase (t = sign(psi_b)),
+    |psi_o*| = |atan2(z, x_i + z track / wheelbase)| with z = t y_i.
+    """
+    ideal = axle.track / axle.wheelbase
+    psi_b = _bicycle_angle(y_left, x_left, y_right, x_right)
+    spread = y_left * x_right - x_left * y_right
+    if isinstance(psi_b, float):
+        if not psi_b != 0.0:
+            error = psi_b       # 0 at centre, NaN for NaN
+        else:
+            left_turn = psi_b > 0.0
+            z, x_inner = (y_left, x_left) if left_turn else (-y_right, x_right)
+            error = (abs(psi_right if left_turn else psi_left)
+                     - abs(math.atan2(z, x_inner + ideal * z)))
+        if not abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE:
+            return psi_b, error, math.nan
+        return psi_b, error, 100.0 * spread / (y_left * y_right * ideal)
+    left_turn = psi_b > 0.0
+    z = np.where(left_turn, y_left, -y_right)
+    x_inner = np.where(left_turn, x_left, x_right)
+    # atan2(z, x) = sign(z) pi/2 - atan(x / z) for z != 0, at half atan2's cost.
+    ideal_outer = np.copysign(0.5 * np.pi, z) - np.arctan((x_inner + ideal * z) / z)
+    error = np.abs(np.where(left_turn, psi_right, psi_left)) - np.abs(ideal_outer)
+    error = np.where(psi_b == 0.0, psi_b, error)
+    percentage = 100.0 * spread / (y_left * y_right * ideal)
+    return psi_b, error, np.where(np.abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE, percentage,
+                                  np.nan)
+
+
+def rack_steering_angle(side, rack_travel):
+    """
+    Return delta_i, rad, of one AxleSide with the rack moved by r (m) along y_A.
+
+    The root of A(r) sin(delta) + B(r) cos(delta) + D(r) = 0 on the branch through delta = 0 at
+    r = 0. With s = sqrt(A^2 + B^2 - D^2) and sigma = -sign(A(0)), its cosine and sine are
+    (-B D - sigma A s) / (A^2 + B^2) and (-A D + sigma B s) / (A^2 + B^2) (the root
+    atan2(A, B) + sigma acos(-D / hypot(A, B))), so delta is one atan2 of them. NaN beyond the
+    side's rack_reach (its tie rod toggles at the ends). Floats or arrays.
+    """
+    return _rack_solution(side, *_within(rack_travel, side.rack_reach))[0]
+
+
+def rack_steering_rate(side, rack_travel):
+    """
+    Return d(delta_i)/dr, rad/m, of one AxleSide at rack travel r (m); infinite at a toggle.
+
+    Implicit differentiation of the constraint: d(delta)/dr = -(A' sin(delta) + B' cos(delta)
+    + D') / (A cos(delta) - B sin(delta)), whose denominator is -sigma s at the root.
+    """
+    return _rack_solution(side, *_within(rack_travel, side.rack_reach))[1]
+
+
+def _within(value, interval):
+    """Return (value, or NaN outside the closed interval (low, high)), floats or arrays."""
+    low, high = interval
+    if isinstance(value, (int, float)):
+        return (float(value) if low <= value <= high else math.nan,)
+    value = np.asarray(value, dtype=float)
+    return (np.where((value >= low) & (value <= high), value, np.nan),)
+
+
+def _rack_solution(side, rack_travel):
+    """Return (delta_i, d(delta_i)/dr) of one side at rack travel r (m) within its reach."""
+    t = side._tie_rod_terms
+    a = t.a0 + t.a1 * rack_travel
+    b = t.b0 + t.b1 * rack_travel
+    d = -t.b0 + (t.e1 + rack_travel) * rack_travel
+    # A^2 + B^2 - D^2 = A^2 + (B - D)(B + D): B + D vanishes at centre, where it is exact.
+    slack = a * a + (b - d) * (t.b1 + t.e1 + rack_travel) * rack_travel
+    d_prime = t.e1 + 2.0 * rack_travel
+    if isinstance(slack, float):
+        root = math.sqrt(max(0.0, slack)) * t.sign
+        cos_d, sin_d = -b * d - a * root, -a * d + b * root
+        norm = a * a + b * b
+        delta = math.atan2(sin_d, cos_d)
+        numerator = t.a1 * sin_d + t.b1 * cos_d + d_prime * norm
+        return delta, numerator / (root * norm) if root != 0.0 else math.inf * numerator
+    with np.errstate(invalid='ignore', divide='ignore'):
+        root = np.sqrt(np.maximum(0.0, slack)) * t.sign
+        cos_d = -b * d - a * root
+        sin_d = -a * d + b * root
+        norm = a * a + b * b
+        # atan2(sin, cos) as atan(sin / cos), plus or minus pi where cos < 0: half the cost.
+        delta = np.arctan(sin_d / cos_d)
+        if not (cos_d > 0.0).all():
+            delta = np.where(cos_d < 0.0, delta + np.copysign(np.pi, sin_d), delta)
+        return delta, (t.a1 * sin_d + t.b1 * cos_d + d_prime * norm) / (root * norm)
+
+
+def road_wheel_rate(kingpin, delta):
+    """
+    Return d(psi)/d(delta) of one wheel at kingpin angle delta (rad): u3 at delta = 0.
+
+    psi = atan2(r21, r11) with r11 = u1^2 + (1 - u1^2) cos(delta), r21 = u1 u2 vers(delta) +
+    u3 sin(delta) (eq. 5). Floats or arrays.
+    """
+    terms = kingpin._road_wheel_terms
+    lib = math if isinstance(delta, (int, float)) else np
+    cos_d, sin_d = lib.cos(delta), lib.sin(delta)
+    r11, r21 = terms.u1_sq + terms.w * cos_d, terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d
+    return (r11 * (terms.u1u2 * sin_d + terms.u3 * cos_d) + r21 * terms.w * sin_d) / (
+        r11 * r11 + r21 * r21)
+
+
+def _ackermann_wheel_gain(psi_b, shift):
+    """Return d(psi_i)/d(psi_b) = sin^2(psi_i) / sin^2(psi_b), cot(psi_i) = cot(psi_b) + shift."""
+    lib = math if isinstance(psi_b, (int, float)) else np
+    sin_b, cos_b = lib.sin(psi_b), lib.cos(psi_b)
+    return 1.0 / (1.0 + shift * (2.0 * sin_b * cos_b + shift * sin_b * sin_b))
+
+
+def _linkage(axle, theta):
+    """
+    Return (rack travel, (delta_L, delta_R), (d(delta_L)/d(theta), d(delta_R)/d(theta))).
+
+    theta: rad, within the reach or NaN; floats or arrays.
+    """
+    if axle.linkage == 'rack':
+        rack = axle.rack_rate * theta
+        (left_delta, left_rate), (right_delta, right_rate) = (
+            _rack_solution(side, rack) for side in axle.sides)
+        return rack, (left_delta, right_delta), (axle.rack_rate * left_rate,
+                                                 axle.rack_rate * right_rate)
+    psi_b = theta / axle.steering_ratio
+    shifts = (-axle.ackermann_shift, axle.ackermann_shift)
+    deltas = tuple(steering_angle_from_road_wheel_angle(side.kingpin, psi) for side, psi in
+                   zip(axle.sides, ackermann_road_wheel_angles(axle, psi_b)))
+    with np.errstate(invalid='ignore', divide='ignore'):
+        rates = tuple(_ackermann_wheel_gain(psi_b, shift)
+                      / (road_wheel_rate(side.kingpin, delta) * axle.steering_ratio)
+                      for side, delta, shift in zip(axle.sides, deltas, shifts))
+    return math.nan * theta, deltas, rates
+
+
+def solve_axle(axle, theta):
+    """
+    Return the AxleState of the axle at steering-wheel angle theta (rad; float or array).
+
+    rack: r = rack_rate * theta, each delta_i in closed form (rack_steering_angle); ackermann:
+    psi_b = theta / steering_ratio, psi_i (ackermann_road_wheel_angles), delta_i from each
+    wheel's exact inverse. Then each wheel is kinematics.solve at delta_i, positions moved into
+    A. Beyond the reach every field but theta is NaN. A float theta gives floats and calls no
+    numpy per operation (its wheel states are kinematics.solve_float's tuples); an array is
+    solved _CHUNK angles at a time, so that the temporaries stay in cache.
+    """
+    if not isinstance(theta, (int, float)):
+        return _solve_axle_array(axle, np.asarray(theta, dtype=float))
+    (theta_in_reach,) = _within(theta, axle.reach)
+    rack, deltas, rates = _linkage(axle, theta_in_reach)
+    wheels = []
+    for side, delta in zip(axle.sides, deltas):
+        state = solve_float(side.kingpin, delta)
+        wheels.append(state._replace(**{
+            name: (point[0], point[1] + side.offset_y, point[2]) for name, point in (
+                ('wheel_center', state.wheel_center), ('contact_point', state.contact_point),
+                ('original_contact_point', state.original_contact_point))}))
+    left, right = wheels
+    psi_b, error, percentage = _ackermann_terms(
+        axle, left.road_wheel_angle, right.road_wheel_angle,
+        left.rotation[1][0], left.rotation[0][0], right.rotation[1][0], right.rotation[0][0])
+    return AxleState(float(theta), rack, psi_b, deltas, rates, tuple(wheels),
+                     *_body_terms(axle, left.jacking_height, right.jacking_height), error,
+                     percentage)
+
+
+def _body_terms(axle, height_left, height_right):
+    """Return (body lift, m, body roll, rad) of the two jacking heights (m), floats or arrays."""
+    slope = (height_left - height_right) / axle.track
+    roll = math.atan(slope) if isinstance(slope, float) else np.arctan(slope)
+    return 0.5 * (height_left + height_right), roll
+
+
+def _solve_axle_array(axle, theta):
+    """Return the AxleState of a float array theta (rad), _CHUNK angles at a time."""
+    flat = theta.reshape(-1)
+    count = flat.size
+    low, high = axle.reach
+    wheels = [[np.empty((count, *own)) for own in _FIELD_SHAPES] for _ in axle.sides]
+    # rack, psi_b, delta_L, delta_R, rate_L, rate_R, lift, roll, error, percentage
+    numbers = np.empty((10, count))
+    with np.errstate(invalid='ignore', divide='ignore'):
+        for start in range(0, count, _CHUNK):
+            stop = min(start + _CHUNK, count)
+            chunk = flat[start:stop]
+            chunk = np.where((chunk >= low) & (chunk <= high), chunk, np.nan)
+            rack, deltas, rates = _linkage(axle, chunk)
+            numbers[0, start:stop] = rack
+            numbers[2:4, start:stop] = deltas
+            numbers[4:6, start:stop] = rates
+            states = []
+            for side, delta, fields in zip(axle.sides, deltas, wheels):
+                state = _solve_array(side.kingpin, delta, [field[start:stop] for field in fields])
+                for point in (state[0], state[4], state[6]):   # W, T and T0 into A
+                    point[:, 1] += side.offset_y
+                states.append(state)
+            (left_rotation, left_height), (right_rotation, right_height) = (
+                (state[1], state[7]) for state in states)
+            numbers[1, start:stop], numbers[8, start:stop], numbers[9, start:stop] = \
+                _ackermann_terms(axle, states[0][8], states[1][8],
+                                 left_rotation[:, 1, 0], left_rotation[:, 0, 0],
+                                 right_rotation[:, 1, 0], right_rotation[:, 0, 0])
+            numbers[6:8, start:stop] = _body_terms(axle, left_height, right_height)
+    shape = theta.shape
+    rack, psi_b, delta_left, delta_right, rate_left, rate_right, lift, roll, error, percentage = (
+        row.reshape(shape)[()] for row in numbers)
+    return AxleState(
+        theta[()], rack, psi_b, (delta_left, delta_right), (rate_left, rate_right),
+        tuple(WheelState(*(field.reshape(shape + field.shape[1:])[()] for field in fields))
+              for fields in wheels),
+        lift, roll, error, percentage)
+
+
+def steering_wheel_torque(state, moments):
+    """
+    Return Q, N m: the ground's loads as a torque on the steering wheel, positive turning left.
+
+    Q = M_L d(delta_L)/d(theta) + M_R d(delta_R)/d(theta), moments = (M_L, M_R) the kingpin
+    moments (N m, kinematics.kingpin_moment_at with each AxleSide and its contact point): the
+    generalised force of the loads on theta, by virtual work. For vertical loads F_z,i alone,
+    Q = -d(F_zL h_L + F_zR h_R)/d(theta). Floats or arrays.
+    """
+    (rate_left, rate_right), (moment_left, moment_right) = state.steering_rates, moments
+    return moment_left * rate_left + moment_right * rate_right
+
+
+def rack_force(axle, torque):
+    """
+    Return the force on the rack, N, along +y_A, of steering-wheel torque Q (N m).
+
+    Q / (dr/d(theta)): the same loads as a force on the rack (virtual work); NaN for the
+    ackermann linkage, which has no rack.
+    """
+    return torque / axle.rack_rate
+
+
+def steering_wheel_angle_from_bicycle_angle(axle, psi_b):
+    """
+    Return theta, rad, at which the axle's bicycle angle is psi_b (rad); NaN beyond its reach.
+
+    ackermann: theta = steering_ratio psi_b, exact. rack: psi_b(theta) increases over the reach,
+    so the root is bracketed by the reach and found by Newton's method with the closed-form
+    derivative d(psi_b)/d(theta) (from d(delta_i)/d(theta) and d(psi_i)/d(delta_i)), each step
+    safeguarded by bisection, to round-off. psi_b: a float (gives a float) or an array.
+    """
+    target = np.asarray(psi_b, dtype=float)
+    low, high = axle.bicycle_angle_reach
+    valid = (target >= low) & (target <= high)
+    if axle.linkage == 'ackermann':
+        theta = np.where(valid, axle.steering_ratio * target, np.nan)
+    else:
+        theta = _rack_inverse(axle, target, valid)
+    return float(theta) if isinstance(psi_b, (int, float)) else theta
+
+
+def _rack_inverse(axle, target, valid):
+    """Return theta of bicycle angles target (array) on the rack linkage; NaN where not valid."""
+    low, high = axle.reach
+    lower = np.where(valid, low, np.nan)
+    upper = np.where(valid, high, np.nan)
+    theta = np.clip(target / _bicycle_rate(axle, solve_axle(axle, np.zeros(1)))[0], lower, upper)
+    for _ in range(_INVERSE_ITERATIONS):
+        state = solve_axle(axle, theta)
+        residual = state.bicycle_angle - target
+        lower = np.where(residual <= 0.0, theta, lower)
+        upper = np.where(residual >= 0.0, theta, upper)
+        with np.errstate(invalid='ignore', divide='ignore'):
+            newton = theta - residual / _bicycle_rate(axle, state)
+        step = np.where((newton > lower) & (newton < upper), newton, 0.5 * (lower + upper))
+        done = ~valid | (residual == 0.0) | (np.abs(step - theta) <= 4e-16 * np.abs(theta))
+        theta = np.where(residual == 0.0, theta, step)
+        if done.all():
+            break
+    return np.where(valid, theta, np.nan)
+
+
+def _bicycle_rate(axle, state):
+    """
+    Return d(psi_b)/d(theta) of an array AxleState.
+
+    From cot(psi_b) = (cot(psi_L) + cot(psi_R)) / 2: d(psi_b) = (2 sin^2(psi_R) d(psi_L) +
+    2 sin^2(psi_L) d(psi_R)) / ((2 sin(psi_L) sin(psi_R))^2 + sin^2(psi_L + psi_R)), which
+    tends to the mean of the two at centre.
+    """
+    left, right = state.wheels
+    psi_left, psi_right = left.road_wheel_angle, right.road_wheel_angle
+    rate_left, rate_right = (rate * road_wheel_rate(side.kingpin, delta) for rate, side, delta in
+                             zip(state.steering_rates, axle.sides, state.steering_angles))
+    sin_left, sin_right = np.sin(psi_left), np.sin(psi_right)
+    denominator = (2.0 * sin_left * sin_right) ** 2 + np.sin(psi_left + psi_right) ** 2
+    with np.errstate(invalid='ignore', divide='ignore'):
+        rate = (2.0 * sin_right ** 2 * rate_left + 2.0 * sin_left ** 2 * rate_right) / denominator
+    return np.where(denominator > 0.0, rate, 0.5 * (rate_left + rate_right))
