@@ -337,7 +337,7 @@ class AxleGeometry:
 
     @cached_property
     def ackermann_shift(self):
-        """The ackermann linkage's k = (ackermann_percentage / 100) track / (2 wheelbase)."""
+        """Return the ackermann linkage's k = (ackermann_percentage / 100) track / (2 l)."""
         return self.ackermann_percentage / 100.0 * self.track / (2.0 * self.wheelbase)
 
     @cached_property
@@ -347,15 +347,19 @@ class AxleGeometry:
 
         rack: where each tie rod lines up with its steering arm (toggle), the roots nearest
         r = 0 of the quartic A(r)^2 + B(r)^2 - D(r)^2 (the constraint has a root while
-        |D| <= hypot(A, B)), the narrower of the two wheels, as theta = r / (dr/d(theta)).
-        ackermann: steering_ratio * (-pi/2, pi/2), narrowed where a wheel's road-wheel angle
-        leaves its kingpin's reach (kinematics.road_wheel_angle_reach); the ends are excluded.
+        |D| <= hypot(A, B)), the narrower of the two wheels, as theta = r / (dr/d(theta));
+        narrowed further, for linkages that steer the wheels that far, to where the bicycle
+        angle reaches +-pi/2 (psi_L + psi_R = +-pi, found by bisection), beyond which it is
+        undefined. ackermann: steering_ratio * (-pi/2, pi/2), narrowed where a wheel's
+        road-wheel angle leaves its kingpin's reach (kinematics.road_wheel_angle_reach); the
+        ends are excluded.
         """
-        if self.linkage == 'rack':
-            ends = np.array([side.rack_reach for side in self.sides]) / self.rack_rate
-            ends.sort(axis=1)
-            return (float(ends[:, 0].max()), float(ends[:, 1].min()))
-        return tuple(self.steering_ratio * angle for angle in _ackermann_bicycle_reach(self))
+        if self.linkage == 'ackermann':
+            return tuple(self.steering_ratio * angle for angle in _ackermann_bicycle_reach(self))
+        ends = np.array([side.rack_reach for side in self.sides]) / self.rack_rate
+        ends.sort(axis=1)
+        low, high = float(ends[:, 0].max()), float(ends[:, 1].min())
+        return (_within_right_angle(self, low), _within_right_angle(self, high))
 
     @cached_property
     def bicycle_angle_reach(self):
@@ -365,6 +369,30 @@ class AxleGeometry:
         low, high = self.reach
         return (solve_axle(self, low).bicycle_angle,
                 solve_axle(self, high).bicycle_angle)
+
+
+def _heading_sum(axle, theta):
+    """Return psi_L + psi_R, rad, of the rack linkage at theta (rad), within the toggles."""
+    rack = axle.rack_rate * theta
+    return sum(solve_float(side.kingpin, _rack_solution(side, rack)[0]).road_wheel_angle
+               for side in axle.sides)
+
+
+def _within_right_angle(axle, end):
+    """Return the toggle end (rad), or the theta before it where psi_L + psi_R = +-pi."""
+    if abs(_heading_sum(axle, end)) < math.pi:
+        return end
+    # psi_L + psi_R increases with theta, from 0 at centre.
+    inside, outside = 0.0, end
+    for _ in range(200):
+        middle = 0.5 * (inside + outside)
+        if middle in (inside, outside):
+            break
+        if abs(_heading_sum(axle, middle)) < math.pi:
+            inside = middle
+        else:
+            outside = middle
+    return inside
 
 
 def _rack_reach(side):
@@ -573,7 +601,9 @@ def _rack_solution(side, rack_travel):
         norm = a * a + b * b
         delta = math.atan2(sin_d, cos_d)
         numerator = t.a1 * sin_d + t.b1 * cos_d + d_prime * norm
-        return delta, numerator / (root * norm) if root != 0.0 else math.inf * numerator
+        if root == 0.0:     # at a toggle: as IEEE division by a signed zero
+            return delta, math.copysign(math.inf, numerator) * math.copysign(1.0, root)
+        return delta, numerator / (root * norm)
     with np.errstate(invalid='ignore', divide='ignore'):
         root = np.sqrt(np.maximum(0.0, slack)) * t.sign
         cos_d = -b * d - a * root
