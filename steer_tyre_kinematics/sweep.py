@@ -18,6 +18,10 @@ steer_tyre_sweep: the wheel state over a range of steering angles, as a table, a
 The geometry comes from a ROS 2 params file (the node's own loader), then the flags on top, then
 the node's defaults. Angles on this command line are in degrees and lengths in metres; the CSV is
 in SI units (rad, m) with one row per steering angle.
+
+With --axle PARAMS.yaml the sweep is of the steered axle (axle.py) instead: the steering-wheel
+angle theta (or with --input bicycle the bicycle angle psi_b), with the columns of
+interface.AXLE_OUTPUTS; the axle's parameters come from that file over the axle's defaults.
 """
 
 import importlib
@@ -27,8 +31,13 @@ import sys
 
 import numpy as np
 
+from .axle import solve_axle
+from .axle import steering_wheel_angle_from_bicycle_angle
 from .cli import ArgumentParser
 from .files import write_atomically
+from .interface import AXLE_OUTPUTS
+from .interface import AXLE_QUANTITIES
+from .interface import axle_quantity_values
 from .interface import Column
 from .interface import DEGREES
 from .interface import output_numbers
@@ -37,6 +46,8 @@ from .interface import quantity_values
 from .kinematics import road_wheel_angle_reach
 from .kinematics import solve
 from .kinematics import steering_angle_from_road_wheel_angle
+from .parameters import axle_from_parameters
+from .parameters import AXLE_TABLE
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
 from .parameters import INPUT_ANGLE_CHOICES
@@ -48,6 +59,13 @@ from .parameters import SPECS
 COLUMNS = (Column('delta_rad', 'delta[deg]', DEGREES),) + tuple(
     column for output in OUTPUTS for column in output.columns)
 CSV_COLUMNS = tuple(column.csv for column in COLUMNS)
+# The axle's: every column of interface.AXLE_OUTPUTS, the steering-wheel angle first.
+AXLE_COLUMNS = tuple(column for output in AXLE_OUTPUTS for column in output.columns)
+# What --input sweeps with --axle; the first is the default.
+AXLE_INPUT_CHOICES = ('steering_wheel', 'bicycle')
+# The default --from, --to and --step (deg) of what is swept.
+RANGES = {'kingpin': (-45.0, 45.0, 1.0), 'road_wheel': (-45.0, 45.0, 1.0),
+          'steering_wheel': (-540.0, 540.0, 10.0), 'bicycle': (-35.0, 35.0, 1.0)}
 
 # Flag destination -> (parameter name, factor from the flag's unit to the parameter's SI unit).
 PARAMETER_FLAGS = {
@@ -86,12 +104,22 @@ def build_parser():
                         help='what --from, --to and --step sweep: kingpin (delta, the default '
                              'unless the params file says otherwise) or road_wheel (psi, the '
                              'heading of the wheel in the ground plane)')
-    parser.add_argument('--from', dest='start', type=float, default=-45.0, metavar='DEG',
-                        help='first steering angle (delta, or psi), deg (default: -45)')
-    parser.add_argument('--to', dest='stop', type=float, default=45.0, metavar='DEG',
-                        help='last steering angle, deg, included (default: 45)')
-    parser.add_argument('--step', type=float, default=1.0, metavar='DEG',
-                        help='steering angle step, deg, > 0 (default: 1)')
+    parser.add_argument('--axle', metavar='YAML',
+                        help='sweep the steered axle of this ROS 2 params file (of the axle '
+                             'node, steer_axle_kinematics; config/axle.yaml) instead of one '
+                             'wheel')
+    parser.add_argument('--input', choices=AXLE_INPUT_CHOICES,
+                        help='with --axle, what --from, --to and --step sweep: steering_wheel '
+                             '(theta, the default) or bicycle (psi_b)')
+    parser.add_argument('--from', dest='start', type=float, metavar='DEG',
+                        help='first angle swept, deg (default: -45; with --axle -540, or -35 '
+                             'for --input bicycle)')
+    parser.add_argument('--to', dest='stop', type=float, metavar='DEG',
+                        help='last angle swept, deg, included (default: 45; with --axle 540, '
+                             'or 35 for --input bicycle)')
+    parser.add_argument('--step', type=float, metavar='DEG',
+                        help='step of the angle swept, deg, > 0 (default: 1; with --axle 10, '
+                             'or 1 for --input bicycle)')
     parser.add_argument('--csv', metavar='FILE',
                         help='write the sweep to FILE as CSV in SI units instead of the table')
     parser.add_argument('--plot-dir', metavar='DIR',
@@ -156,6 +184,63 @@ def values_from_arguments(arguments):
     return values
 
 
+def axle_arguments_problem(arguments):
+    """Return why the flags do not go with the way the sweep was asked for, or None."""
+    if arguments.axle is None:
+        return '--input needs --axle (one wheel sweeps --input-angle)' if arguments.input \
+            else None
+    wheel_flags = [f'--{flag.replace("_", "-")}' for flag in PARAMETER_FLAGS
+                   if flag != 'vertical_load' and getattr(arguments, flag) is not None]
+    wheel_flags += [flag for flag, value in (('--params-file', arguments.params_file),
+                                             ('--input-angle', arguments.input_angle))
+                    if value is not None]
+    if wheel_flags:
+        return (f'{", ".join(wheel_flags)} set one wheel; with --axle, set left.* and right.* '
+                'in the --axle file')
+    return None
+
+
+def axle_values_from_arguments(arguments):
+    """Return the axle's parameter values: the --axle file, then --vertical-load for both."""
+    values = load_parameters_file(arguments.axle, table=AXLE_TABLE)
+    if arguments.vertical_load is not None:
+        for side in ('left', 'right'):
+            name = f'{side}.vertical_load'
+            reason = AXLE_TABLE.specs[name].reason_to_reject(arguments.vertical_load)
+            if reason:
+                raise SweepError(f'--vertical-load {arguments.vertical_load!r}: {reason}')
+            values[name] = arguments.vertical_load
+    return values
+
+
+def axle_steering_wheel_angles(axle, angles, swept):
+    """Return theta (rad) of the swept angles (rad): theta or psi_b; SweepError if beyond."""
+    if swept == 'bicycle':
+        thetas, (low, high), what = (steering_wheel_angle_from_bicycle_angle(axle, angles),
+                                     axle.bicycle_angle_reach, 'bicycle angles')
+    else:
+        thetas, (low, high), what = angles, axle.reach, 'steering-wheel angles'
+    if not (np.isfinite(thetas).all() and low <= angles.min() and angles.max() <= high):
+        raise SweepError(f'{what} from {math.degrees(angles.min()):g} to '
+                         f'{math.degrees(angles.max()):g} deg go beyond the reach of this '
+                         f"axle's {axle.linkage} linkage, {math.degrees(low):.6g} to "
+                         f'{math.degrees(high):.6g} deg')
+    return thetas
+
+
+def axle_sweep_numbers(axle, thetas, values):
+    """
+    Return the (n, len(AXLE_COLUMNS)) numbers of an axle sweep over thetas (rad, (n,)), SI.
+
+    Each wheel's kingpin moment is that of its vertical load (side.vertical_load) alone, as the
+    node's without tyre wrenches.
+    """
+    wrenches = [((0.0, 0.0, values[f'{side.name}.vertical_load']), None) for side in axle.sides]
+    quantities = axle_quantity_values(axle, solve_axle(axle, thetas), wrenches)
+    return np.column_stack([output_numbers(output, quantities, thetas.shape, AXLE_QUANTITIES)
+                            for output in AXLE_OUTPUTS])
+
+
 def sweep_numbers(geometry, deltas, vertical_load):
     """
     Return the (n, len(COLUMNS)) numbers of a sweep over deltas (rad, (n,)), in SI units.
@@ -167,18 +252,24 @@ def sweep_numbers(geometry, deltas, vertical_load):
                                        for output in OUTPUTS])
 
 
-def csv_text(numbers):
-    """Return the CSV document (header and one row per angle, floats as repr) of a sweep."""
-    lines = [','.join(CSV_COLUMNS)]
-    lines.extend(','.join(repr(value) for value in row) for row in numbers.tolist())
+def csv_text(numbers, columns=COLUMNS):
+    """
+    Return the CSV document (header and one row per angle, floats as repr) of a sweep.
+
+    NaN, a number that is undefined there (the axle's Ackermann percentage near centre, its rack
+    force for the ackermann linkage), is an empty field.
+    """
+    lines = [','.join(column.csv for column in columns)]
+    lines.extend(','.join('' if value != value else repr(value) for value in row)
+                 for row in numbers.tolist())
     return '\n'.join(lines) + '\n'
 
 
-def table_text(numbers):
-    """Return a readable table of a sweep: the COLUMNS with a title, in their units, frame C."""
-    shown = [index for index, column in enumerate(COLUMNS) if column.title]
-    header = [COLUMNS[index].title for index in shown]
-    columns = numbers[:, shown] * np.array([COLUMNS[index].scale for index in shown])
+def table_text(numbers, columns=COLUMNS):
+    """Return a readable table of a sweep: the columns with a title, in their units."""
+    shown = [index for index, column in enumerate(columns) if column.title]
+    header = [columns[index].title for index in shown]
+    columns = numbers[:, shown] * np.array([columns[index].scale for index in shown])
     width = max(len(title) for title in header) + 1
     lines = [''.join(title.rjust(width) for title in header)]
     # Adding 0.0 turns -0.0 into 0.0, so that the unsteered row reads 0.000, not -0.000.
@@ -213,10 +304,57 @@ def _check_outputs(arguments):
                              f'{error.strerror or error}') from None
 
 
+def swept_angles(arguments, swept):
+    """Return the angles (rad) of --from, --to and --step, each defaulting for what is swept."""
+    defaults = RANGES[swept]
+    return steering_angles(*(default if value is None else value for value, default in zip(
+        (arguments.start, arguments.stop, arguments.step), defaults)))
+
+
+def run_axle(arguments):
+    """Run the axle sweep the parsed arguments describe; raises SweepError or ParameterError."""
+    swept = arguments.input or AXLE_INPUT_CHOICES[0]
+    angles = swept_angles(arguments, swept)
+    values = axle_values_from_arguments(arguments)
+    axle = axle_from_parameters(values)
+    thetas = axle_steering_wheel_angles(axle, angles, swept)
+    figures = _figures_module() if arguments.plot_dir else None
+    _check_outputs(arguments)
+    numbers = axle_sweep_numbers(axle, thetas, values)
+    _write_outputs(arguments, numbers, AXLE_COLUMNS, figures and (
+        lambda: figures.write_axle_figures(axle, thetas, arguments.plot_dir, tuple(
+            values[f'{side}.vertical_load'] for side in ('left', 'right')))))
+
+
+def _write_outputs(arguments, numbers, columns, write_figures):
+    """Write the CSV (or the table on stdout) and the figures (write_figures() or None)."""
+    if arguments.csv:
+        try:
+            write_atomically(arguments.csv, csv_text(numbers, columns))
+        except OSError as error:
+            raise SweepError(f'cannot write --csv {arguments.csv}: '
+                             f'{error.strerror or error}') from None
+    if write_figures:
+        try:
+            paths = write_figures()
+        except OSError as error:
+            raise SweepError(f'cannot write figures into --plot-dir {arguments.plot_dir}: '
+                             f'{error.strerror or error}') from None
+        for path in paths:
+            print(f'wrote {path}')
+    if not arguments.csv:
+        sys.stdout.write(table_text(numbers, columns))
+
+
 def run(arguments):
     """Run the sweep the parsed arguments describe; raises SweepError or ParameterError."""
-    deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
+    problem = axle_arguments_problem(arguments)
+    if problem:
+        raise SweepError(problem)
+    if arguments.axle is not None:
+        return run_axle(arguments)
     values = values_from_arguments(arguments)
+    deltas = swept_angles(arguments, values['input_angle'])
     geometry = geometry_from_parameters(values)
     if values['input_angle'] == 'road_wheel':
         deltas = steering_angles_of_road_wheel_angles(geometry, deltas)
@@ -226,23 +364,9 @@ def run(arguments):
                          f"lever arm, got {values['vertical_load']!r}")
     _check_outputs(arguments)
     numbers = sweep_numbers(geometry, deltas, values['vertical_load'])
-    if arguments.csv:
-        try:
-            write_atomically(arguments.csv, csv_text(numbers))
-        except OSError as error:
-            raise SweepError(f'cannot write --csv {arguments.csv}: '
-                             f'{error.strerror or error}') from None
-    if figures:
-        try:
-            paths = figures.write_sweep_figures(geometry, deltas, arguments.plot_dir,
-                                                values['vertical_load'])
-        except OSError as error:
-            raise SweepError(f'cannot write figures into --plot-dir {arguments.plot_dir}: '
-                             f'{error.strerror or error}') from None
-        for path in paths:
-            print(f'wrote {path}')
-    if not arguments.csv:
-        sys.stdout.write(table_text(numbers))
+    _write_outputs(arguments, numbers, COLUMNS, figures and (
+        lambda: figures.write_sweep_figures(geometry, deltas, arguments.plot_dir,
+                                            values['vertical_load'])))
 
 
 def main(argv=None):

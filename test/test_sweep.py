@@ -17,17 +17,25 @@
 import csv
 import math
 import os
+from pathlib import Path
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from steer_tyre_kinematics.axle import solve_axle
+from steer_tyre_kinematics.axle import steering_wheel_torque
 from steer_tyre_kinematics.kinematics import kingpin_moment
+from steer_tyre_kinematics.kinematics import kingpin_moment_at
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
+from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
+from steer_tyre_kinematics.parameters import axle_from_parameters
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.sweep import main
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
 
 # The columns of the first release, then those appended since, in their order.
 COLUMNS = ['delta_rad', 'camber_rad', 'contact_drift_rad', 'wheel_x_m', 'wheel_y_m', 'wheel_z_m',
@@ -209,6 +217,11 @@ BAD_INPUTS = {
     'missing params file': ['--params-file', '{tmp}/missing.yaml'],
     'params file not YAML': ['--params-file', '{tmp}/broken.yaml'],
     'params file out of range': ['--params-file', '{tmp}/out_of_range.yaml'],
+    'axle file missing': ['--axle', '{tmp}/missing.yaml'],
+    'axle file with a zero tie rod': ['--axle', '{tmp}/zero_tie_rod.yaml'],
+    'axle beyond its reach': ['--axle', '{tmp}/axle.yaml', '--from', '-3000', '--to', '3000'],
+    'axle with a wheel flag': ['--axle', '{tmp}/axle.yaml', '--caster', '-3'],
+    'axle input without axle': ['--input', 'bicycle'],
 }
 
 
@@ -219,6 +232,10 @@ def prepared_dir(tmp_path):
     write_params(tmp_path / 'broken.yaml', '/**: [unclosed\n')
     write_params(tmp_path / 'out_of_range.yaml',
                  '/**:\n  ros__parameters:\n    lean_angle: 2.0\n')
+    write_params(tmp_path / 'axle.yaml', '/**:\n  ros__parameters:\n    track: 1.5\n')
+    write_params(tmp_path / 'zero_tie_rod.yaml',
+                 '/**:\n  ros__parameters:\n    left:\n'
+                 '      tie_rod_inner: [-0.14, 0.68, -0.05]\n')
     return tmp_path
 
 
@@ -283,3 +300,90 @@ def test_plot_dir_gets_every_figure(capsys, tmp_path):
         data = (plots / name).read_bytes()
         assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
         assert f'wrote {plots / name}' in out
+
+
+AXLE_COLUMNS = (['steering_wheel_angle_rad', 'bicycle_angle_rad']
+                + [f'{side}_{name}' for side in ('left', 'right')
+                   for name in ['steering_angle_rad'] + COLUMNS[1:]]
+                + ['steering_wheel_torque_nm', 'rack_force_n', 'body_lift_m', 'body_roll_rad',
+                   'ackermann_error_rad', 'ackermann_percentage'])
+
+
+def read_axle_csv(path):
+    """Return the header and the rows of an axle CSV, empty fields as NaN."""
+    with open(path, newline='', encoding='utf-8') as stream:
+        rows = list(csv.reader(stream))
+    return rows[0], np.array([[float(value) if value else math.nan for value in row]
+                              for row in rows[1:]])
+
+
+def expected_axle_row(axle, theta, loads):
+    """Return the CSV row of one steering-wheel angle, from the core's scalar path."""
+    state = solve_axle(axle, theta)
+    moments = [kingpin_moment_at(side, wheel.contact_point, (0.0, 0.0, load))
+               for side, wheel, load in zip(axle.sides, state.wheels, loads)]
+    torque = steering_wheel_torque(state, moments)
+    wheels = [[delta, wheel.camber, wheel.contact_drift, *wheel.wheel_center,
+               *wheel.quaternion, *wheel.contact_point, wheel.jacking_height, moment,
+               wheel.road_wheel_angle] for delta, wheel, moment in
+              zip(state.steering_angles, state.wheels, moments)]
+    return [theta, state.bicycle_angle, *wheels[0], *wheels[1], torque,
+            torque / axle.rack_rate, state.body_lift, state.body_roll, state.ackermann_error,
+            state.ackermann_percentage]
+
+
+@pytest.mark.parametrize('linkage', ['rack', 'ackermann'])
+def test_axle_csv_columns_and_values_equal_the_core(capsys, tmp_path, linkage):
+    params = write_params(tmp_path / 'axle.yaml', (
+        '/**:\n  ros__parameters:\n    track: 1.55\n'
+        f'    linkage: {linkage}\n    left:\n      vertical_load: 4100.0\n'))
+    output = tmp_path / 'axle.csv'
+    status, out, err = run_sweep(capsys, '--axle', params, '--from', -500, '--to', 500,
+                                 '--step', 125, '--csv', output)
+    assert (status, out, err) == (0, '', '')
+    header, rows = read_axle_csv(output)
+    assert header == AXLE_COLUMNS
+    axle = axle_from_parameters(dict(AXLE_DEFAULTS, track=1.55, linkage=linkage))
+    np.testing.assert_allclose(np.degrees(rows[:, 0]), np.arange(-500.0, 500.1, 125.0),
+                               rtol=0, atol=1e-12)
+    expected = np.array([expected_axle_row(axle, theta, (4100.0, 4000.0))
+                         for theta in rows[:, 0]])
+    np.testing.assert_allclose(rows, expected, rtol=1e-12, atol=1e-12)
+    # Undefined numbers are empty fields: near centre, and the ackermann linkage's rack.
+    assert np.isnan(rows[4, AXLE_COLUMNS.index('ackermann_percentage')])
+    assert np.isnan(rows[:, AXLE_COLUMNS.index('rack_force_n')]).all() == (linkage ==
+                                                                           'ackermann')
+
+
+def test_axle_bicycle_input_sweeps_the_bicycle_angle(capsys, tmp_path):
+    output = tmp_path / 'axle.csv'
+    status, _, err = run_sweep(capsys, '--axle', CONFIG / 'axle.yaml', '--input', 'bicycle',
+                               '--from', -30, '--to', 30, '--step', 15, '--csv', output)
+    assert (status, err) == (0, '')
+    _, rows = read_axle_csv(output)
+    np.testing.assert_allclose(np.degrees(rows[:, 1]), np.arange(-30.0, 30.1, 15.0), rtol=0,
+                               atol=1e-10)
+
+
+def test_axle_beyond_the_reach_is_one_line_with_the_reach(capsys):
+    status, out, err = run_sweep(capsys, '--axle', CONFIG / 'axle.yaml', '--input', 'bicycle',
+                                 '--from', -50, '--to', 10)
+    assert (status, out) == (1, '')
+    low, high = axle_from_parameters(AXLE_DEFAULTS).bicycle_angle_reach
+    assert err == ('steer_tyre_sweep: error: bicycle angles from -50 to 10 deg go beyond the '
+                   f"reach of this axle's rack linkage, {math.degrees(low):.6g} to "
+                   f'{math.degrees(high):.6g} deg\n')
+
+
+def test_axle_table_on_stdout(capsys):
+    status, out, err = run_sweep(capsys, '--axle', CONFIG / 'axle.yaml', '--from', -360,
+                                 '--to', 360, '--step', 360, '--vertical-load', 3000)
+    assert (status, err) == (0, '')
+    header, *rows = [line.split() for line in out.splitlines()]
+    assert header[:4] == ['theta[deg]', 'psi_b[deg]', 'L_delta[deg]', 'L_camber[deg]']
+    assert 'Q[Nm]' in header and 'ack_err[deg]' in header
+    assert [float(value) for value in rows[1][:3]] == [0.0, 0.0, 0.0]
+    axle = axle_from_parameters(AXLE_DEFAULTS)
+    torque = expected_axle_row(axle, math.radians(360.0), (3000.0, 3000.0))[
+        AXLE_COLUMNS.index('steering_wheel_torque_nm')]
+    assert float(rows[2][header.index('Q[Nm]')]) == pytest.approx(torque, abs=5e-4)
