@@ -19,7 +19,10 @@ Time the kinematics core against a floor measured in the same run.
   of an earlier call (out=), both against the floor np.sin(delta) + np.cos(delta) on the same
   array into fresh outputs; the three alternate within each repetition;
 * scalar: solve(geometry, delta) for one float at a time, and solve_float(geometry, delta), what
-  the node calls.
+  the node calls;
+* axle: axle.solve_axle of the default axle (config/axle.yaml) on an array of as many
+  steering-wheel angles over its reach, against the one-wheel solve of the same run (two wheels
+  plus the linkage), and on one float at a time.
 
 Every figure is the median of the repetitions. Results are freed outside the timed calls.
 
@@ -31,11 +34,15 @@ import statistics
 import time
 
 import numpy as np
+from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
+from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
+from steer_tyre_kinematics.parameters import axle_from_parameters
 
 GEOMETRY = KingpinGeometry(math.radians(-5.0), math.radians(13.0), 0.03, -0.02, 0.3)
+AXLE = axle_from_parameters(AXLE_DEFAULTS)
 
 
 def seconds(function):
@@ -52,14 +59,25 @@ def measure(repeats=5, angles=1_000_000, scalar_calls=20_000):
     Return the core's figures, each the median of repeats repetitions.
 
     {'array': {'angles', 'solve_ms', 'floor_ms', 'ratio', 'states_per_s', 'solve_reused_ms',
-    'reused_ratio'}, 'scalar': {'calls', 'us_per_call', 'solve_float_us'}}: ratio = solve_ms /
-    floor_ms for fresh outputs, reused_ratio = solve_reused_ms / floor_ms for solve(...,
-    out=buffer) into the result of an earlier call; the array's angles spanning two turns each
-    way, the floats one turn. us_per_call is solve() per float, solve_float_us solve_float().
+    'reused_ratio'}, 'scalar': {'calls', 'us_per_call', 'solve_float_us'}, 'axle': {'angles',
+    'solve_axle_ms', 'ratio_to_wheel', 'us_per_call'}}: ratio = solve_ms / floor_ms for fresh
+    outputs, reused_ratio = solve_reused_ms / floor_ms for solve(..., out=buffer) into the
+    result of an earlier call; the array's angles spanning two turns each way, the floats one
+    turn. us_per_call is solve() per float, solve_float_us solve_float(). ratio_to_wheel =
+    solve_axle_ms / solve_ms; the axle's us_per_call is solve_axle() per float.
     """
     deltas = np.linspace(-2.0 * math.pi, 2.0 * math.pi, angles)
     floats = np.linspace(-math.pi, math.pi, scalar_calls).tolist()
     buffer = solve(GEOMETRY, deltas)
+    thetas = np.linspace(*AXLE.reach, angles)
+    axle_floats = np.linspace(*AXLE.reach, scalar_calls).tolist()
+
+    def solve_axle_array():
+        return solve_axle(AXLE, thetas)
+
+    def solve_axle_each_float():
+        for theta in axle_floats:
+            solve_axle(AXLE, theta)
 
     def solve_array():
         return solve(GEOMETRY, deltas)
@@ -78,20 +96,25 @@ def measure(repeats=5, angles=1_000_000, scalar_calls=20_000):
         for delta in floats:
             solve_float(GEOMETRY, delta)
 
-    timed = (solve_array, floor, solve_reused, solve_each_float, solve_float_each)
+    timed = (solve_array, floor, solve_reused, solve_each_float, solve_float_each,
+             solve_axle_array, solve_axle_each_float)
     for function in timed:      # warm up: the geometry's terms, the allocator, BLAS
         function()
     times = [[] for _ in timed]
     for _ in range(repeats):
         for function, function_times in zip(timed, times):
             function_times.append(seconds(function))
-    solve_s, floor_s, reused_s, scalar_s, float_s = map(statistics.median, times)
+    solve_s, floor_s, reused_s, scalar_s, float_s, axle_s, axle_scalar_s = map(
+        statistics.median, times)
     return {
         'array': {'angles': angles, 'solve_ms': solve_s * 1e3, 'floor_ms': floor_s * 1e3,
                   'ratio': solve_s / floor_s, 'states_per_s': angles / solve_s,
                   'solve_reused_ms': reused_s * 1e3, 'reused_ratio': reused_s / floor_s},
         'scalar': {'calls': scalar_calls, 'us_per_call': scalar_s / scalar_calls * 1e6,
                    'solve_float_us': float_s / scalar_calls * 1e6},
+        'axle': {'angles': angles, 'solve_axle_ms': axle_s * 1e3,
+                 'ratio_to_wheel': axle_s / solve_s,
+                 'us_per_call': axle_scalar_s / scalar_calls * 1e6},
     }
 
 
@@ -108,6 +131,10 @@ def main():
     print(f"solve(geometry, float): {scalar['us_per_call']:.2f} us per call; "
           f"solve_float(geometry, float): {scalar['solve_float_us']:.2f} us per call "
           f"({scalar['calls']} calls each)")
+    axle = figures['axle']
+    print(f"solve_axle(default axle, array of {axle['angles']} steering-wheel angles): "
+          f"{axle['solve_axle_ms']:.1f} ms, {axle['ratio_to_wheel']:.2f}x the one-wheel solve; "
+          f"one float: {axle['us_per_call']:.2f} us per call")
 
 
 if __name__ == '__main__':

@@ -587,7 +587,11 @@ def _within(value, interval):
 
 
 def _rack_solution(side, rack_travel):
-    """Return (delta_i, d(delta_i)/dr) of one side at rack travel r (m) within its reach."""
+    """
+    Return (delta_i, d(delta_i)/dr, (cos(delta_i), sin(delta_i))) at rack travel r (m).
+
+    r within the side's reach (or NaN); floats or arrays.
+    """
     t = side._tie_rod_terms
     a = t.a0 + t.a1 * rack_travel
     b = t.b0 + t.b1 * rack_travel
@@ -602,8 +606,10 @@ def _rack_solution(side, rack_travel):
         delta = math.atan2(sin_d, cos_d)
         numerator = t.a1 * sin_d + t.b1 * cos_d + d_prime * norm
         if root == 0.0:     # at a toggle: as IEEE division by a signed zero
-            return delta, math.copysign(math.inf, numerator) * math.copysign(1.0, root)
-        return delta, numerator / (root * norm)
+            rate = math.copysign(math.inf, numerator) * math.copysign(1.0, root)
+        else:
+            rate = numerator / (root * norm)
+        return delta, rate, (cos_d / norm, sin_d / norm)
     with np.errstate(invalid='ignore', divide='ignore'):
         root = np.sqrt(np.maximum(0.0, slack)) * t.sign
         cos_d = -b * d - a * root
@@ -613,7 +619,8 @@ def _rack_solution(side, rack_travel):
         delta = np.arctan(sin_d / cos_d)
         if not (cos_d > 0.0).all():
             delta = np.where(cos_d < 0.0, delta + np.copysign(np.pi, sin_d), delta)
-        return delta, (t.a1 * sin_d + t.b1 * cos_d + d_prime * norm) / (root * norm)
+        rate = (t.a1 * sin_d + t.b1 * cos_d + d_prime * norm) / (root * norm)
+        return delta, rate, (cos_d / norm, sin_d / norm)
 
 
 def road_wheel_rate(kingpin, delta):
@@ -640,16 +647,17 @@ def _ackermann_wheel_gain(psi_b, shift):
 
 def _linkage(axle, theta):
     """
-    Return (rack travel, (delta_L, delta_R), (d(delta_L)/d(theta), d(delta_R)/d(theta))).
+    Return (rack travel, (delta_L, delta_R), their rates d(delta_i)/d(theta), cosines and sines).
 
-    theta: rad, within the reach or NaN; floats or arrays.
+    theta: rad, within the reach or NaN; floats or arrays. The last is ((cos(delta_L),
+    sin(delta_L)), (cos(delta_R), sin(delta_R))) for the rack linkage, None for ackermann.
     """
     if axle.linkage == 'rack':
         rack = axle.rack_rate * theta
-        (left_delta, left_rate), (right_delta, right_rate) = (
+        (left_delta, left_rate, left_cs), (right_delta, right_rate, right_cs) = (
             _rack_solution(side, rack) for side in axle.sides)
         return rack, (left_delta, right_delta), (axle.rack_rate * left_rate,
-                                                 axle.rack_rate * right_rate)
+                                                 axle.rack_rate * right_rate), (left_cs, right_cs)
     psi_b = theta / axle.steering_ratio
     shifts = (-axle.ackermann_shift, axle.ackermann_shift)
     deltas = tuple(steering_angle_from_road_wheel_angle(side.kingpin, psi) for side, psi in
@@ -658,7 +666,7 @@ def _linkage(axle, theta):
         rates = tuple(_ackermann_wheel_gain(psi_b, shift)
                       / (road_wheel_rate(side.kingpin, delta) * axle.steering_ratio)
                       for side, delta, shift in zip(axle.sides, deltas, shifts))
-    return math.nan * theta, deltas, rates
+    return math.nan * theta, deltas, rates, (None, None)
 
 
 def solve_axle(axle, theta):
@@ -675,7 +683,7 @@ def solve_axle(axle, theta):
     if not isinstance(theta, (int, float)):
         return _solve_axle_array(axle, np.asarray(theta, dtype=float))
     (theta_in_reach,) = _within(theta, axle.reach)
-    rack, deltas, rates = _linkage(axle, theta_in_reach)
+    rack, deltas, rates, _ = _linkage(axle, theta_in_reach)
     wheels = []
     for side, delta in zip(axle.sides, deltas):
         state = solve_float(side.kingpin, delta)
@@ -712,13 +720,15 @@ def _solve_axle_array(axle, theta):
             stop = min(start + _CHUNK, count)
             chunk = flat[start:stop]
             chunk = np.where((chunk >= low) & (chunk <= high), chunk, np.nan)
-            rack, deltas, rates = _linkage(axle, chunk)
+            rack, deltas, rates, cosines_sines = _linkage(axle, chunk)
             numbers[0, start:stop] = rack
             numbers[2:4, start:stop] = deltas
             numbers[4:6, start:stop] = rates
             states = []
-            for side, delta, fields in zip(axle.sides, deltas, wheels):
-                state = _solve_array(side.kingpin, delta, [field[start:stop] for field in fields])
+            for side, delta, cosine_sine, fields in zip(axle.sides, deltas, cosines_sines,
+                                                        wheels):
+                state = _solve_array(side.kingpin, delta, [field[start:stop] for field in fields],
+                                     cosine_sine)
                 for point in (state[0], state[4], state[6]):   # W, T and T0 into A
                     point[:, 1] += side.offset_y
                 states.append(state)

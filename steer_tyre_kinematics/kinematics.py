@@ -293,8 +293,13 @@ def _check_out(out, shape):
                              f'out.{WheelState._fields[second]} share memory')
 
 
-def _solve_array(geometry, delta, out=None):
-    """Return the WheelState for a float array delta, rad, _CHUNK angles at a time, into out."""
+def _solve_array(geometry, delta, out=None, cosine_sine=None):
+    """
+    Return the WheelState for a float array delta, rad, _CHUNK angles at a time, into out.
+
+    cosine_sine: None, or (cos(delta), sin(delta)) as flat arrays, which a caller that has them
+    (the axle's linkage) passes to save the half angle's sine and cosine.
+    """
     flat = delta.reshape(-1)
     count = flat.size
     if out is None:
@@ -307,7 +312,8 @@ def _solve_array(geometry, delta, out=None):
         for start in range(0, count, _CHUNK):
             stop = min(start + _CHUNK, count)
             _solve_chunk(geometry._terms, geometry.wheel_radius, flat[start:stop],
-                         rows[:, :stop - start], [field[start:stop] for field in state])
+                         rows[:, :stop - start], [field[start:stop] for field in state],
+                         cosine_sine and tuple(part[start:stop] for part in cosine_sine))
     if out is not None:
         return out
     state = WheelState(*(field.reshape(delta.shape + field.shape[1:]) for field in state))
@@ -318,15 +324,32 @@ def _solve_array(geometry, delta, out=None):
     return state
 
 
-def _solve_chunk(terms, radius, delta, rows, out):
-    """Solve delta, rad, into out (slices of the fields); rows: (18, len(delta)) scratch."""
+def _solve_chunk(terms, radius, delta, rows, out, cosine_sine=None):
+    """
+    Solve delta, rad, into out (slices of the fields); rows: (18, len(delta)) scratch.
+
+    With cosine_sine = (cos(delta), sin(delta)) the half-angle terms come from them:
+    s^2 = (1 - cos(delta)) / 2, s c = sin(delta) / 2, |c| = sqrt((1 + cos(delta)) / 2) and
+    sign(c) s = s c / |c|, for |delta| < pi.
+    """
     ss, sc, _, a_ss, a_sc, a, b_ss, b_sc, b, q_xyz, q_w, neg_r31, r32, r33, s, c, n, tmp = rows
     wheel_center, rotation, quaternion, camber, contact, drift, original, jacking, heading = out
-    np.multiply(delta, 0.5, out=tmp)
-    np.sin(tmp, out=s)
-    np.cos(tmp, out=c)
-    np.multiply(s, s, out=ss)
-    np.multiply(s, c, out=sc)
+    if cosine_sine is None:
+        np.multiply(delta, 0.5, out=tmp)
+        np.sin(tmp, out=s)
+        np.cos(tmp, out=c)
+        np.multiply(s, s, out=ss)
+        np.multiply(s, c, out=sc)
+        np.copysign(s, sc, out=q_xyz)
+        np.abs(c, out=q_w)
+    else:
+        cosine, sine = cosine_sine
+        np.multiply(cosine, -0.5, out=ss)
+        np.add(ss, 0.5, out=ss)
+        np.multiply(sine, 0.5, out=sc)
+        np.subtract(1.0, ss, out=q_w)
+        np.sqrt(q_w, out=q_w)
+        np.divide(sc, q_w, out=q_xyz)
     # One (m, 3) @ (3, k) product per field writes its rows in place: no (m, 3, 3) broadcasting.
     linear = rows[:3].T
     np.matmul(linear, terms.linear[:, :9], out=rotation.reshape(-1, 9))
@@ -362,8 +385,6 @@ def _solve_chunk(terms, radius, delta, rows, out):
     np.multiply(b, ss, out=b_ss)
     np.multiply(b, sc, out=b_sc)
     np.matmul(rows[:9].T, terms.contact_point, out=contact)
-    np.copysign(s, sc, out=q_xyz)
-    np.abs(c, out=q_w)
     np.matmul(rows[9:11].T, terms.quaternion, out=quaternion)
     if unusual:
         contact[np.isinf(n)] = original[np.isinf(n)]

@@ -150,8 +150,12 @@ def test_each_wheel_is_the_wheel_core_moved_into_the_axle_frame(axle):
         np.testing.assert_allclose(wheel.contact_point, own.contact_point + shift, atol=1e-15)
         np.testing.assert_allclose(wheel.original_contact_point,
                                    own.original_contact_point + shift, atol=1e-15)
-        np.testing.assert_array_equal(wheel.rotation, own.rotation)
-        np.testing.assert_array_equal(wheel.road_wheel_angle, own.road_wheel_angle)
+        np.testing.assert_allclose(wheel.camber, own.camber, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(wheel.contact_drift, own.contact_drift, rtol=0, atol=1e-15)
+        # The rack linkage hands the wheel cos and sin of delta, not delta: round-off apart.
+        np.testing.assert_allclose(wheel.rotation, own.rotation, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(wheel.quaternion, own.quaternion, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(wheel.road_wheel_angle, own.road_wheel_angle, atol=1e-15)
         heading = np.arctan2(wheel.rotation[:, 1, 0], wheel.rotation[:, 0, 0])
         np.testing.assert_allclose(wheel.road_wheel_angle, heading, atol=1e-15)
 
