@@ -23,22 +23,68 @@ import sys
 import pytest
 
 from steer_tyre_kinematics import kinematics
+from steer_tyre_kinematics.axle import solve_axle
+from steer_tyre_kinematics.interface import AXLE_QUANTITIES
+from steer_tyre_kinematics.interface import axle_quantity_values
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.parameters import AXLE_DEFAULTS, axle_from_parameters, AXLE_PARAMETERS
 from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
 
 README = (Path(__file__).resolve().parents[1] / 'README.md').read_text(encoding='utf-8')
 
 
-def table_row(first_cell):
-    rows = [line for line in README.splitlines() if line.startswith(f'| {first_cell} |')]
+def section(heading):
+    """Return the README's text from the heading to the next heading of its level."""
+    level = heading.split()[0]
+    text = README.split(f'\n{heading}\n', 1)[1]
+    return re.split(rf'^{level} ', text, maxsplit=1, flags=re.MULTILINE)[0]
+
+
+def table_row(first_cell, text=README):
+    rows = [line for line in text.splitlines() if line.startswith(f'| {first_cell} |')]
     assert len(rows) == 1, f'expected one README table row for {first_cell}'
     return [cell.strip() for cell in rows[0].strip('|').split('|')]
 
 
+@pytest.mark.parametrize('spec', AXLE_PARAMETERS, ids=lambda spec: spec.name)
+def test_axle_parameter_table(spec):
+    _, unit, default, allowed = table_row(f'`{spec.name}`', section('## Steered axle'))
+    assert unit == (spec.unit or '—')
+    if spec.length:
+        assert default == '[' + ', '.join(map(repr, spec.default)) + ']'
+    elif spec.choices:
+        assert default == f'`{spec.default}`'
+        assert allowed == ' or '.join(f'`{choice}`' for choice in spec.choices)
+    else:
+        assert default.split()[0] == repr(spec.default)
+    if spec.minimum is not None:
+        assert allowed.startswith(f'[{spec.minimum}, {spec.maximum}]')
+
+
+def test_axle_example_table_is_the_default_car():
+    axle = axle_from_parameters(AXLE_DEFAULTS)
+    rows = re.findall(r'^\| (\d+) \| ([\d.]+), ([\d.]+) \| ([\d.]+) \| ([\d.]+) \| (\d+) % \| '
+                      r'(\S+) \| (\d+) \| ([\d.]+) \| ([\d.]+) \|$', section('## Steered axle'),
+                      re.MULTILINE)
+    assert len(rows) == 4
+    for row in rows:
+        theta = math.radians(float(row[0]))
+        state = solve_axle(axle, theta)
+        values = axle_quantity_values(axle, state, [((0.0, 0.0, 4000.0), None)] * 2)
+        torque = values[AXLE_QUANTITIES.index('steering_wheel_torque')]
+        rack = values[AXLE_QUANTITIES.index('rack_force')]
+        assert row[1:] == (
+            *(f'{math.degrees(delta):.3f}' for delta in state.steering_angles),
+            f'{math.degrees(state.bicycle_angle):.3f}',
+            f'{math.degrees(state.ackermann_error):.3f}',
+            f'{state.ackermann_percentage:.0f}', f'{torque:.2f}'.replace('-', '−'), f'{rack:.0f}',
+            f'{state.body_lift * 1e3:.2f}', f'{math.degrees(state.body_roll):.3f}')
+
+
 @pytest.mark.parametrize('spec', PARAMETERS, ids=lambda spec: spec.name)
 def test_parameter_table(spec):
-    cells = table_row(f'`{spec.name}`')
+    cells = table_row(f'`{spec.name}`', section('## Parameters'))
     if spec.minimum is not None:
         assert cells[2] == spec.unit
         assert cells[3].split()[0] == repr(spec.default)
