@@ -31,6 +31,10 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 import numpy as np
 
+from .axle import ACKERMANN_PERCENTAGE_MIN_ANGLE
+from .axle import bicycle_angle
+from .axle import solve_axle
+from .axle import steering_wheel_torque
 from .files import atomic_output
 from .kinematics import contact_drift
 from .kinematics import kingpin_moment_at
@@ -40,6 +44,7 @@ from .kinematics import paper_original_contact_height_eq18
 from .kinematics import road_wheel_angle_reach
 from .kinematics import small_angle_camber
 from .kinematics import solve
+from .mujoco_reference import MujocoAxle
 from .mujoco_reference import MujocoWheel
 from .parameters import DEFAULTS
 
@@ -73,6 +78,50 @@ def _marker_angles(deltas, count=31):
     """Return at most count of the steering angles, evenly spread, for the reference markers."""
     return deltas[np.unique(np.linspace(0, len(deltas) - 1, min(count, len(deltas))).round()
                             .astype(int))]
+
+
+def vertical_load_torques(axle, state, vertical_loads):
+    """
+    Return the steering-wheel torques (Q, Q_T0), N m, of the two wheels' vertical loads.
+
+    state: axle.solve_axle's AxleState; vertical_loads (F_zL, F_zR), N, the ground's upward
+    force on each tyre. Q puts each load at the wheel's contact point T (exact), Q_T0 at its
+    original contact point T0 (the fixed-contact assumption): axle.steering_wheel_torque of
+    the kingpin moments kinematics.kingpin_moment_at; positive turns the steering wheel left.
+    """
+    return tuple(steering_wheel_torque(state, [
+        kingpin_moment_at(side, getattr(wheel, point), (0.0, 0.0, load))
+        for side, wheel, load in zip(axle.sides, state.wheels, vertical_loads)])
+        for point in ('contact_point', 'original_contact_point'))
+
+
+# Central differences of virtual_work_torque: the step in theta, rad, at most this, and at
+# most this share of the distance to the nearer end of the reach, where delta(theta) has a
+# square-root singularity (the tie rod toggles).
+VIRTUAL_WORK_STEP = 1e-5
+VIRTUAL_WORK_STEP_SHARE = 1e-3
+
+
+def virtual_work_torque(axle, thetas, vertical_loads):
+    """
+    Return -d(F_zL h_L + F_zR h_R)/d(theta), N m, by central differences of the jacking heights.
+
+    thetas: steering-wheel angles (rad, array) within the reach; vertical_loads (F_zL, F_zR),
+    N. The virtual work of vertical loads: what Q (vertical_load_torques) must be. The step is
+    VIRTUAL_WORK_STEP, or VIRTUAL_WORK_STEP_SHARE of the distance to the nearer end of the
+    reach where that is smaller; the truncation error is O(step^2).
+    """
+    thetas = np.asarray(thetas, dtype=float)
+    low, high = axle.reach
+    step = np.minimum(VIRTUAL_WORK_STEP,
+                      VIRTUAL_WORK_STEP_SHARE * np.minimum(thetas - low, high - thetas))
+
+    def energy(angles):
+        state = solve_axle(axle, angles)
+        return sum(load * wheel.jacking_height
+                   for load, wheel in zip(vertical_loads, state.wheels))
+
+    return (energy(thetas - step) - energy(thetas + step)) / (2.0 * step)
 
 
 def save_figure(figure, path):
@@ -332,4 +381,176 @@ def write_sweep_figures(geometry, deltas, directory, vertical_load=DEFAULT_VERTI
     kingpin_moment_of_load(geometry, deltas, paths[4], vertical_load)
     jacking_height(geometry, deltas, paths[5])
     road_wheel_angle(geometry, paths[6])
+    return paths
+
+
+AXLE_FIGURE_FILES = ('axle_road_wheel_angles.png', 'axle_ackermann_percentage.png',
+                     'axle_steering_wheel_torque.png', 'axle_body_lift_roll.png')
+
+
+def describe_axle(axle):
+    """Return a two-line description of an axle.AxleGeometry, lengths in mm."""
+    linkage = (f'rack linkage, {1e3 * axle.rack_gain:g} mm/rad' if axle.linkage == 'rack' else
+               f'ackermann linkage, steering ratio {axle.steering_ratio:g}, '
+               f'{axle.ackermann_percentage:g} %')
+    return (f'{linkage}; track {1e3 * axle.track:g} mm, wheelbase {1e3 * axle.wheelbase:g} mm\n'
+            f'left wheel: {describe(axle.left.kingpin)}')
+
+
+def _steering_axis(axes):
+    axes.set_xlabel('steering-wheel angle theta [deg], positive turns left')
+    axes.grid(True, alpha=0.3)
+
+
+def ideal_outer_angle(axle, inner_angle):
+    """
+    Return the outer road-wheel angle (rad) ideal Ackermann wants for the inner one's (rad).
+
+    cot(psi_o*) = cot(psi_i) + sign(psi_i) track / wheelbase: both wheels' turn centres on one
+    point of the rear-axle line.
+    """
+    sin_inner = np.sin(inner_angle)
+    return np.arctan2(sin_inner, np.cos(inner_angle)
+                      + axle.track / axle.wheelbase * np.abs(sin_inner))
+
+
+def axle_road_wheel_angles(axle, state, reference, path):
+    """
+    Plot psi_L and psi_R against theta with the outer wheel's ideal-Ackermann angle; return path.
+
+    state: solve_axle's AxleState over the sweep, reference: MujocoAxle's state at the marker
+    angles. Below, the Ackermann error |psi_o| - |psi_o*|.
+    """
+    degrees = np.degrees(state.steering_wheel_angle)
+    marker_degrees = np.degrees(reference.steering_wheel_angle)
+    psi_left, psi_right = (wheel.road_wheel_angle for wheel in state.wheels)
+    left_turn = state.bicycle_angle > 0.0
+    inner = np.where(left_turn, psi_left, psi_right)
+    figure = Figure(figsize=(8, 7.5))
+    angles, error = figure.subplots(2, 1, sharex=True, height_ratios=(2, 1))
+    angles.plot(degrees, np.degrees(psi_left), label='left wheel psi_L')
+    angles.plot(degrees, np.degrees(psi_right), label='right wheel psi_R')
+    angles.plot(degrees, np.degrees(ideal_outer_angle(axle, inner)), linestyle='--',
+                color='grey', label='ideal Ackermann for the outer wheel')
+    for side, label in zip(reference.road_wheel_angles, ('MuJoCo reference', None)):
+        angles.plot(marker_degrees, np.degrees(side), **{**MUJOCO_STYLE, 'label': label})
+    angles.set_title(f'Road-wheel angles of the steered axle\n{describe_axle(axle)}', fontsize=9)
+    angles.set_ylabel('road-wheel angle psi [deg], positive left')
+    angles.grid(True, alpha=0.3)
+    angles.legend()
+    error.plot(degrees, np.degrees(state.ackermann_error), color='tab:red')
+    error.axhline(0.0, color='grey', linewidth=0.5)
+    error.set_ylabel('Ackermann error [deg]\n|psi_o| - |psi_o*|')
+    _steering_axis(error)
+    figure.tight_layout()
+    return save_figure(figure, path)
+
+
+def axle_ackermann_percentage(axle, state, reference, path):
+    """Plot the realised Ackermann percentage against theta, with MuJoCo's; return path."""
+    psi_left, psi_right = reference.road_wheel_angles
+    with np.errstate(divide='ignore', invalid='ignore'):
+        mujoco_percentage = 100.0 * (1.0 / np.tan(psi_right) - 1.0 / np.tan(psi_left)) / (
+            axle.track / axle.wheelbase)
+    figure = Figure(figsize=(8, 5.5))
+    axes = figure.add_subplot()
+    axes.plot(np.degrees(state.steering_wheel_angle), state.ackermann_percentage,
+              label='100 (cot psi_R - cot psi_L) / (track / wheelbase)')
+    measured = np.abs(bicycle_angle(psi_left, psi_right)) >= ACKERMANN_PERCENTAGE_MIN_ANGLE
+    axes.plot(np.degrees(reference.steering_wheel_angle[measured]), mujoco_percentage[measured],
+              **MUJOCO_STYLE)
+    axes.axhline(100.0, color='grey', linestyle='--', linewidth=0.8, label='ideal Ackermann')
+    axes.axhline(0.0, color='grey', linewidth=0.5)
+    axes.set_title('Realised Ackermann percentage (where |psi_b| >= 0.5 deg)\n'
+                   f'{describe_axle(axle)}', fontsize=9)
+    axes.set_ylabel('Ackermann [%]: 100 ideal, 0 parallel steer')
+    _steering_axis(axes)
+    axes.legend()
+    return save_figure(figure, path)
+
+
+def axle_steering_wheel_torque(axle, state, reference, vertical_loads, path):
+    """
+    Plot the steering-wheel torque of the vertical loads against theta: at T and at T0.
+
+    Q of the loads at the exact contact points T and Q_T0 at the fixed rim points T0
+    (vertical_load_torques), with MuJoCo's generalised forces; below, Q_T0 - Q in N m and as a
+    share of abs(Q) where abs(Q) is at least a tenth of its largest. Return path.
+    """
+    exact, fixed = vertical_load_torques(axle, state, vertical_loads)
+    degrees = np.degrees(state.steering_wheel_angle)
+    marker_degrees = np.degrees(reference.steering_wheel_angle)
+    figure = Figure(figsize=(8, 7.5))
+    torques, difference = figure.subplots(2, 1, sharex=True, height_ratios=(2, 1))
+    torques.plot(degrees, exact, label='loads at the contact points T (exact)')
+    torques.plot(degrees, fixed, linestyle='--',
+                 label='loads at the fixed rim points T0 (fixed-contact assumption)')
+    torques.plot(marker_degrees, reference.steering_wheel_torque, **MUJOCO_STYLE)
+    torques.plot(marker_degrees, reference.fixed_contact_torque, **{**MUJOCO_STYLE, 'label': None})
+    torques.axhline(0.0, color='grey', linewidth=0.5)
+    loads = ' and '.join(f'{load:g}' for load in vertical_loads)
+    torques.set_title(f'Steering-wheel torque of vertical loads of {loads} N (left, right)\n'
+                      f'{describe_axle(axle)}', fontsize=9)
+    torques.set_ylabel('steering-wheel torque Q [N m], positive turns left')
+    torques.grid(True, alpha=0.3)
+    torques.legend(fontsize=8)
+    difference.plot(degrees, fixed - exact, color='tab:red', label='Q_T0 - Q [N m]')
+    difference.axhline(0.0, color='grey', linewidth=0.5)
+    difference.set_ylabel('Q_T0 - Q [N m]')
+    share = difference.twinx()
+    with np.errstate(divide='ignore', invalid='ignore'):
+        percent = np.where(np.abs(exact) >= 0.1 * np.nanmax(np.abs(exact)),
+                           100.0 * (fixed - exact) / np.abs(exact), np.nan)
+    share.plot(degrees, percent, color='tab:purple', linestyle=':',
+               label='(Q_T0 - Q) / |Q| [%]')
+    share.set_ylabel('(Q_T0 - Q) / |Q| [%]')
+    lines = difference.get_lines()[:1] + share.get_lines()
+    difference.legend(lines, [line.get_label() for line in lines], fontsize=8)
+    _steering_axis(difference)
+    figure.tight_layout()
+    return save_figure(figure, path)
+
+
+def axle_body_lift_roll(axle, state, reference, path):
+    """Plot the body lift (mm) and roll (deg) against theta, with MuJoCo's; return path."""
+    degrees = np.degrees(state.steering_wheel_angle)
+    marker_degrees = np.degrees(reference.steering_wheel_angle)
+    figure = Figure(figsize=(8, 7))
+    lift, roll = figure.subplots(2, 1, sharex=True)
+    lift.plot(degrees, 1e3 * state.body_lift, label='(h_L + h_R) / 2')
+    lift.plot(marker_degrees, 1e3 * reference.body_lift, **MUJOCO_STYLE)
+    lift.set_title('Body lift and roll of the steered axle (rigid tyres, no suspension)\n'
+                   f'{describe_axle(axle)}', fontsize=9)
+    lift.set_ylabel('body lift [mm], positive: the body rises')
+    lift.grid(True, alpha=0.3)
+    lift.legend()
+    roll.plot(degrees, np.degrees(state.body_roll), label='atan2(h_L - h_R, track)')
+    roll.plot(marker_degrees, np.degrees(reference.body_roll), **MUJOCO_STYLE)
+    roll.axhline(0.0, color='grey', linewidth=0.5)
+    roll.set_ylabel('body roll [deg], positive: the left side rises more')
+    _steering_axis(roll)
+    roll.legend()
+    figure.tight_layout()
+    return save_figure(figure, path)
+
+
+def write_axle_figures(axle, thetas, directory, vertical_loads=(DEFAULT_VERTICAL_LOAD,) * 2):
+    """
+    Write the figures of AXLE_FIGURE_FILES of an axle.AxleGeometry into directory; return paths.
+
+    thetas: the steering-wheel angles of the sweep, rad, within the axle's reach;
+    vertical_loads: (F_zL, F_zR), N (> 0; checked before any figure is written), of the
+    steering-wheel torque. Each figure shows MuJoCo's values (mujoco_reference.MujocoAxle) at
+    up to 31 of the angles.
+    """
+    for load in vertical_loads:
+        _check_vertical_load(load)
+    thetas = np.asarray(thetas, dtype=float)
+    state = solve_axle(axle, thetas)
+    reference = MujocoAxle(axle).solve_many(_marker_angles(thetas), vertical_loads)
+    paths = [os.path.join(directory, name) for name in AXLE_FIGURE_FILES]
+    axle_road_wheel_angles(axle, state, reference, paths[0])
+    axle_ackermann_percentage(axle, state, reference, paths[1])
+    axle_steering_wheel_torque(axle, state, reference, vertical_loads, paths[2])
+    axle_body_lift_roll(axle, state, reference, paths[3])
     return paths
