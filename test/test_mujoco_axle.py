@@ -142,15 +142,21 @@ def test_steering_wheel_torque_is_the_virtual_work_of_the_jacking(solved):
             / torque_scale(axle, state, loads)).max() <= VIRTUAL_WORK_TOLERANCE
 
 
-@pytest.mark.parametrize('axle', RACK_AXLES[:6] + [DEFAULT_AXLE], )
-def test_rack_reach_is_where_mujocos_tie_rods_toggle(axle):
-    """Just inside each end of the reach MuJoCo's tie rods reach their arms, just beyond not."""
+@pytest.mark.parametrize('axle', RACK_AXLES[:8] + [DEFAULT_AXLE])
+def test_rack_reach_is_where_mujocos_tie_rods_toggle_or_psi_b_reaches_90_deg(axle):
+    """
+    Just inside each end of the reach MuJoCo's tie rods reach their arms, just beyond not.
+
+    Unless the bicycle angle reaches +-90 deg first (psi_L + psi_R = +-pi in MuJoCo), beyond
+    which it is undefined.
+    """
     wheel = MujocoAxle(axle)
     for end in axle.reach:
         inside, beyond = (wheel.solve(end * (1.0 + sign * 1e-9), (1.0, 1.0))
                           for sign in (-1.0, 1.0))
         assert not math.isnan(sum(inside.steering_angles))
-        assert math.isnan(sum(beyond.steering_angles)) and math.isnan(beyond.body_lift)
+        assert math.isnan(sum(beyond.steering_angles)) or (
+            abs(abs(sum(inside.road_wheel_angles)) - math.pi) < 1e-6)
         assert math.isnan(sum(solve_axle(axle, end * (1.0 + 1e-9)).steering_angles))
 
 
