@@ -452,11 +452,11 @@ def axle_ackermann_percentage(axle, state, reference, path):
     with np.errstate(divide='ignore', invalid='ignore'):
         mujoco_percentage = 100.0 * (1.0 / np.tan(psi_right) - 1.0 / np.tan(psi_left)) / (
             axle.track / axle.wheelbase)
+        measured = np.abs(bicycle_angle(psi_left, psi_right)) >= ACKERMANN_PERCENTAGE_MIN_ANGLE
     figure = Figure(figsize=(8, 5.5))
     axes = figure.add_subplot()
     axes.plot(np.degrees(state.steering_wheel_angle), state.ackermann_percentage,
               label='100 (cot psi_R - cot psi_L) / (track / wheelbase)')
-    measured = np.abs(bicycle_angle(psi_left, psi_right)) >= ACKERMANN_PERCENTAGE_MIN_ANGLE
     axes.plot(np.degrees(reference.steering_wheel_angle[measured]), mujoco_percentage[measured],
               **MUJOCO_STYLE)
     axes.axhline(100.0, color='grey', linestyle='--', linewidth=0.8, label='ideal Ackermann')
