@@ -32,6 +32,7 @@ import sys
 import mujoco
 import numpy as np
 from steer_tyre_kinematics import figures
+from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.files import write_atomically
 from steer_tyre_kinematics.kinematics import kingpin_moment
 from steer_tyre_kinematics.kinematics import kingpin_moment_at
@@ -41,7 +42,11 @@ from steer_tyre_kinematics.kinematics import paper_original_contact_height_eq18
 from steer_tyre_kinematics.kinematics import small_angle_camber
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.mujoco_reference import DEFAULT_DISC_HALF_THICKNESS
+from steer_tyre_kinematics.mujoco_reference import generated_axle
+from steer_tyre_kinematics.mujoco_reference import MujocoAxle
 from steer_tyre_kinematics.mujoco_reference import MujocoWheel
+from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
+from steer_tyre_kinematics.parameters import axle_from_parameters
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import mirrored
@@ -99,6 +104,47 @@ WRENCH_CHECK = ('moment of a random wrench at T, `kingpin_moment`',
 FIXED_POINT_CHECK = ('moment of a vertical load at T0, `kingpin_moment_at`',
                      "MuJoCo's generalised force of the load at W - R_w k",
                      'relative to F_z R_w')
+
+# The steered axle: axles drawn by mujoco_reference.generated_axle from one generator of this
+# seed (rack axles first, then ackermann ones), each at AXLE_SWEEP_ANGLES steering-wheel angles
+# evenly over AXLE_REACH_SHARE of its reach and AXLE_RANDOM_ANGLES drawn anywhere in it, with
+# vertical loads drawn uniformly from AXLE_LOADS_N, N.
+AXLE_SEED = 1515
+AXLE_COUNTS = (('rack', 40), ('ackermann', 20))
+AXLE_REACH_SHARE = 0.999
+AXLE_SWEEP_ANGLES = 21
+AXLE_RANDOM_ANGLES = 4
+AXLE_LOADS_N = (2000.0, 6000.0)
+# The issue's tolerances: angles rad, lengths m, torques relative to the sum over the wheels of
+# F_z R_w abs(d(delta)/d(theta)).
+ANGLE_TOLERANCE = 1e-9
+LENGTH_TOLERANCE = 1e-12
+VIRTUAL_WORK_TOLERANCE = 1e-6
+MUJOCO_TORQUE_TOLERANCE = 1e-9
+TORQUE_UNIT = 'relative to sum F_z R_w abs(d(delta)/d(theta))'
+# (quantity, unit, tolerance, whether only the rack linkage has it).
+AXLE_CHECKS = (
+    ('kingpin angles delta_L, delta_R', 'rad', ANGLE_TOLERANCE, False),
+    ('road-wheel angles psi_L, psi_R (heading of x_w)', 'rad', ANGLE_TOLERANCE, False),
+    ("tie-rod length residual of the core's (r, delta_i) set on MuJoCo's joints", 'm',
+     LENGTH_TOLERANCE, True),
+    ("tie-rod length residual of the core's own hardpoints", 'm', LENGTH_TOLERANCE, True),
+    ('wheel centres W_L, W_R', 'm', LENGTH_TOLERANCE, False),
+    ('contact points T_L, T_R', 'm', LENGTH_TOLERANCE, False),
+    ('body lift', 'm', LENGTH_TOLERANCE, False),
+    ('body roll', 'rad', ANGLE_TOLERANCE, False),
+    ('d(delta_i)/d(theta), relative', '-', None, False),
+    ("Q of the loads at T, against MuJoCo's generalised forces", TORQUE_UNIT,
+     MUJOCO_TORQUE_TOLERANCE, False),
+    ("Q_T0 of the loads at T0, against MuJoCo's generalised forces", TORQUE_UNIT,
+     MUJOCO_TORQUE_TOLERANCE, False),
+    ('Q against -d(F_zL h_L + F_zR h_R)/d(theta), central differences', TORQUE_UNIT,
+     VIRTUAL_WORK_TOLERANCE, False),
+)
+# The default car's figures and headline: steering-wheel angles, deg.
+AXLE_FIGURE_STEERING_DEG = (-600.0, 600.0, 5.0)
+HEADLINE_STEERING_DEG = (180.0, 360.0, 540.0)
+HEADLINE_SWEEP_STEP_DEG = 1.0
 
 
 def virtual_work_check(step):
@@ -387,6 +433,202 @@ def _degrees_list(values):
     return ', '.join(f'{value:g}' for value in values)
 
 
+def generated_axles():
+    """Yield (axle, steering-wheel angles rad, vertical loads N) of the documented population."""
+    rng = np.random.default_rng(AXLE_SEED)
+    for linkage, count in AXLE_COUNTS:
+        for _ in range(count):
+            axle = generated_axle(rng, linkage)
+            low, high = axle.reach
+            thetas = np.concatenate([
+                np.linspace(AXLE_REACH_SHARE * low, AXLE_REACH_SHARE * high, AXLE_SWEEP_ANGLES),
+                rng.uniform(low, high, AXLE_RANDOM_ANGLES)])
+            yield axle, thetas, tuple(rng.uniform(*AXLE_LOADS_N, 2))
+
+
+def axle_errors(axle, thetas, loads):
+    """
+    Return the errors of the axle's closed forms against MujocoAxle: {check: (n,) error}.
+
+    thetas: steering-wheel angles (rad) within the reach; loads: (F_zL, F_zR), N. Angles are
+    compared wrapped to [-pi, pi]; the rack-only checks are absent for the ackermann linkage.
+    """
+    state = solve_axle(axle, thetas)
+    wheel = MujocoAxle(axle)
+    reference = wheel.solve_many(thetas, loads)
+    if np.isnan(reference.steering_angles).any():
+        raise RuntimeError('MujocoAxle found no linkage pose within the reach')
+    exact, fixed = figures.vertical_load_torques(axle, state, loads)
+    scale = axle.wheel_radius * sum(load * np.abs(rate)
+                                    for load, rate in zip(loads, state.steering_rates))
+
+    def per_wheel(error):
+        return np.maximum(*(error(side) for side in range(2)))
+
+    def distance(field):
+        return per_wheel(lambda side: _distance(getattr(state.wheels[side], field),
+                                                getattr(reference.wheels[side], field)))
+
+    names = [check[0] for check in AXLE_CHECKS]
+    errors = dict(zip(names, (
+        per_wheel(lambda side: _wrapped(state.steering_angles[side]
+                                        - reference.steering_angles[side])),
+        per_wheel(lambda side: _wrapped(state.wheels[side].road_wheel_angle
+                                        - reference.road_wheel_angles[side])),
+        None, None,
+        distance('wheel_center'),
+        distance('contact_point'),
+        np.abs(state.body_lift - reference.body_lift),
+        np.abs(state.body_roll - reference.body_roll),
+        per_wheel(lambda side: np.abs(state.steering_rates[side] / reference.steering_rates[side]
+                                      - 1.0)),
+        np.abs(exact - reference.steering_wheel_torque) / scale,
+        np.abs(fixed - reference.fixed_contact_torque) / scale,
+        np.abs(exact - figures.virtual_work_torque(axle, thetas, loads)) / scale)))
+    if axle.linkage == 'rack':
+        errors[names[2]] = np.abs(np.array([
+            wheel.tie_rod_residuals(float(rack), (float(left), float(right)))
+            for rack, left, right in zip(state.rack_travel, *state.steering_angles)]))
+        errors[names[3]] = per_wheel(lambda side: np.abs(_distance(
+            axle.sides[side].steering_arm_point(state.steering_angles[side]),
+            axle.sides[side].rack_point(state.rack_travel)) - axle.sides[side].tie_rod_length))
+    else:
+        del errors[names[2]], errors[names[3]]
+    return errors
+
+
+def axle_results():
+    """
+    Return the largest errors over the generated axles per linkage, and the population's counts.
+
+    ({linkage: {check: largest error}}, {linkage: {'axles', 'poses', 'ahead', 'behind'}}).
+    """
+    largest = {linkage: {} for linkage, _ in AXLE_COUNTS}
+    counts = {linkage: dict.fromkeys(('axles', 'poses', 'ahead', 'behind'), 0)
+              for linkage, _ in AXLE_COUNTS}
+    for axle, thetas, loads in generated_axles():
+        totals, tally = largest[axle.linkage], counts[axle.linkage]
+        for check, values in axle_errors(axle, thetas, loads).items():
+            totals[check] = max(totals.get(check, 0.0), float(values.max()))
+        tally['axles'] += 1
+        tally['poses'] += thetas.size
+        tally['ahead' if axle.left.tie_rod_outer[0] > 0.0 else 'behind'] += 1
+    return largest, counts
+
+
+def _bound(value):
+    """Return an error as its power-of-ten bound, '< 1e-13' for round-off (machine-proof)."""
+    if value < ROUNDOFF:
+        return f'< {ROUNDOFF:.0e}'
+    return f'< 1e{math.floor(math.log10(value)) + 1:d}'
+
+
+def _axle_table(largest):
+    linkages = [linkage for linkage, _ in AXLE_COUNTS]
+    lines = ['| quantity | unit | tolerance (issue 15) | '
+             + ' | '.join(f'largest, {linkage}' for linkage in linkages) + ' |',
+             '| --- | --- | --- |' + ' --- |' * len(linkages)]
+    for quantity, unit, tolerance, rack_only in AXLE_CHECKS:
+        cells = [_bound(largest[linkage][quantity]) if quantity in largest[linkage]
+                 else 'no tie rods' for linkage in linkages]
+        limit = '-' if tolerance is None else f'{tolerance:.0e}'
+        lines.append(f'| {quantity} | {unit} | {limit} | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(lines)
+
+
+def default_axle():
+    """Return the default car's axle and its vertical loads (F_zL, F_zR), N."""
+    return axle_from_parameters(AXLE_DEFAULTS), tuple(
+        AXLE_DEFAULTS[f'{side}.vertical_load'] for side in ('left', 'right'))
+
+
+def headline_rows():
+    """
+    Return the fixed-contact rows of the default car: one dict per signed HEADLINE angle.
+
+    'theta' (deg), 'exact' Q and 'fixed' Q_T0 (N m) of the core, 'mujoco_exact' and
+    'mujoco_fixed' MuJoCo's, 'largest' abs(Q_T0 - Q) within abs(theta) <= the angle (N m,
+    steps of HEADLINE_SWEEP_STEP_DEG) and 'share' (Q_T0 - Q) / abs(Q).
+    """
+    axle, loads = default_axle()
+    limit = max(HEADLINE_STEERING_DEG)
+    sweep = steering_angles(-limit, limit, HEADLINE_SWEEP_STEP_DEG)
+    exact, fixed = figures.vertical_load_torques(axle, solve_axle(axle, sweep), loads)
+    thetas = np.radians([sign * angle for angle in HEADLINE_STEERING_DEG for sign in (1, -1)])
+    state = solve_axle(axle, thetas)
+    reference = MujocoAxle(axle).solve_many(thetas, loads)
+    at_exact, at_fixed = figures.vertical_load_torques(axle, state, loads)
+    rows = []
+    for index, theta in enumerate(np.degrees(thetas)):
+        within = np.abs(np.degrees(sweep)) <= abs(theta) + 1e-9
+        rows.append({
+            'theta': float(theta), 'exact': float(at_exact[index]),
+            'fixed': float(at_fixed[index]),
+            'mujoco_exact': float(reference.steering_wheel_torque[index]),
+            'mujoco_fixed': float(reference.fixed_contact_torque[index]),
+            'largest': float(np.abs(fixed - exact)[within].max()),
+            'share': float((at_fixed[index] - at_exact[index]) / abs(at_exact[index])),
+        })
+    return rows
+
+
+def _headline_table(rows):
+    lines = ['| theta [deg] | Q, loads at T [N m] | Q_T0, loads at T0 [N m] | Q_T0 - Q [N m] '
+             '| (Q_T0 - Q) / abs(Q) | MuJoCo Q, Q_T0 [N m] '
+             '| largest abs(Q_T0 - Q) within +-theta [N m] |',
+             '| ---: | ---: | ---: | ---: | ---: | ---: | ---: |']
+    lines.extend(f"| {row['theta']:+g} | {row['exact']:+.3f} | {row['fixed']:+.3f} "
+                 f"| {row['fixed'] - row['exact']:+.3f} | {100.0 * row['share']:+.0f} % "
+                 f"| {row['mujoco_exact']:+.3f}, {row['mujoco_fixed']:+.3f} "
+                 f"| {row['largest']:.3f} |" for row in rows)
+    return '\n'.join(lines)
+
+
+def _misjudged(row):
+    """Return how Q_T0 misjudges Q in a headline row, as a phrase."""
+    exact, fixed = row['exact'], row['fixed']
+    if np.sign(exact) != np.sign(fixed):
+        verdict = 'the wrong sign'
+    else:
+        verdict = (f"{abs(fixed - exact):.2f} N m ({100.0 * abs(row['share']):.0f} %) too "
+                   + ('little' if abs(fixed) < abs(exact) else 'much'))
+    return (f"at {row['theta']:g} deg, Q_T0 = {fixed:+.2f} N m for Q = {exact:+.2f} N m: "
+            f'{verdict}')
+
+
+def axle_fields():
+    """Return the template fields of the steered-axle section."""
+    largest, counts = axle_results()
+    rows = headline_rows()
+    axle, loads = default_axle()
+    low, high = axle.reach
+    fields = {
+        'axle_seed': AXLE_SEED,
+        'axle_sweep_angles': AXLE_SWEEP_ANGLES,
+        'axle_reach_share': f'{AXLE_REACH_SHARE:g}',
+        'axle_random_angles': AXLE_RANDOM_ANGLES,
+        'axle_loads': ' to '.join(f'{load:g}' for load in AXLE_LOADS_N),
+        'axle_table': _axle_table(largest),
+        'virtual_work_step': f'{figures.VIRTUAL_WORK_STEP:g}',
+        'virtual_work_share': f'{figures.VIRTUAL_WORK_STEP_SHARE:g}',
+        'default_axle': figures.describe_axle(axle).replace('\n', '; '),
+        'default_loads': ' and '.join(f'{load:g}' for load in loads),
+        'default_reach': f'{math.degrees(low):.1f} to {math.degrees(high):.1f}',
+        'headline_table': _headline_table(rows),
+        'axle_figure_steering': '{:g} to {:g} deg in steps of {:g} deg'.format(
+            *AXLE_FIGURE_STEERING_DEG),
+    }
+    for linkage, tally in counts.items():
+        fields.update({f'{linkage}_{name}': value for name, value in tally.items()})
+    by_angle = {row['theta']: row for row in rows}
+    for angle in HEADLINE_STEERING_DEG:
+        row = by_angle[angle]
+        fields[f'headline_{angle:.0f}'] = _misjudged(row)
+    fields.update(zip(('figure_axle_angles', 'figure_axle_ackermann', 'figure_axle_torque',
+                       'figure_axle_lift_roll'), figures.AXLE_FIGURE_FILES, strict=True))
+    return fields
+
+
 def render_document():
     """Compute every number and return the text of docs/VALIDATION.md."""
     deltas = grid_steering_angles()
@@ -461,13 +703,17 @@ def render_document():
     fields.update(zip(('figure_drift', 'figure_kingpin', 'figure_camber', 'figure_jacking',
                        'figure_moment', 'figure_jacking_height', 'figure_road_wheel'),
                       figures.FIGURE_FILES, strict=True))
+    fields.update(axle_fields())
     return string.Template(TEMPLATE).substitute(fields)
 
 
 def write_figures(directory):
-    """Write the figures of the paper's example geometry into directory; return their paths."""
+    """Write the figures of the paper's example geometry and the default car; return paths."""
+    axle, loads = default_axle()
     return figures.write_sweep_figures(
-        paper_geometry(), steering_angles(*FIGURE_STEERING_DEG), directory)
+        paper_geometry(), steering_angles(*FIGURE_STEERING_DEG), directory) + (
+        figures.write_axle_figures(axle, steering_angles(*AXLE_FIGURE_STEERING_DEG), directory,
+                                   loads))
 
 
 def check(directory):
@@ -710,6 +956,87 @@ geometry (psi reaches every heading) and a steep kingpin (its rising branch thro
 psi turns back, which bounds the reach of the inverse), with MuJoCo's heading of x_w.
 
 ![Road-wheel angle]($figure_road_wheel)
+
+## Steered axle
+
+The steered axle (`steer_tyre_kinematics.axle`) joins two such wheels, each about its own
+kingpin in its frame C_L or C_R at y_A = +-track/2 of the axle frame A, by a linkage: a rack
+and two tie rods (`rack`), or an Ackermann map of the bicycle angle (`ackermann`). Its closed
+forms (the tie-rod constraint solved in cos(delta) and sin(delta), its implicit derivative,
+the Ackermann map and the wheels' exact inverse) are compared with
+`steer_tyre_kinematics.mujoco_reference.MujocoAxle`: a MuJoCo model of the mechanism in frame
+A, with two knuckle bodies hinged about the kingpin axes through P_L and P_R (each carrying the
+wheel disc above and a site at its steering-arm ball joint K_i) and a rack body on a slide
+along y_A (a site at each rack-end ball joint J_i). For a steering-wheel angle it sets the
+rack's travel and finds each delta_i by bisection on the sites' distance, |K_i - J_i| - l_i
+(`mj_kinematics`), on the flank of that function (one rise and one fall per turn, the
+extremes found to the bit by bisection on its slope from `mj_jacSite`) that carries delta = 0
+at centre; the ackermann linkage's delta_i by bisection on the heading of the knuckle's x axis
+(`xmat`) against the Ackermann map's road-wheel angle, along the branch through 0. Its
+d(delta_i)/dr is -(dg/dr) / (dg/d(delta_i)) of g = |K_i - J_i|^2 from the two sites' Jacobians
+(`mj_jacSite`), and the ackermann linkage's from the knuckle's rotational Jacobian
+(`mj_jacBody`); the kingpin moment of each wheel's vertical load is MuJoCo's generalised force
+on its hinge (`mj_applyFT` at MuJoCo's contact point, or at its T0), and
+Q_MuJoCo = M_L d(delta_L)/d(theta) + M_R d(delta_R)/d(theta). The rack's direction (which way
+it moves for a left turn) is MuJoCo's own, from the sign of the road-wheel angles' rate at
+centre.
+
+The axles are drawn by `mujoco_reference.generated_axle` (numpy generator seed $axle_seed):
+track, wheelbase, wheel radius, each wheel's caster (-20 to 10 deg), lean (-5 to 20 deg,
+mirrored on the right), kingpin offsets and tie-rod hardpoints drawn independently (the sides
+are not mirror images), the rack ahead of or behind the axle; the geometries AxleGeometry
+rejects are drawn again. $rack_axles rack axles ($rack_ahead with the rack ahead of the axle,
+$rack_behind behind), $ackermann_axles ackermann axles; each at $axle_sweep_angles
+steering-wheel angles evenly over $axle_reach_share of its reach and $axle_random_angles drawn
+anywhere in it ($rack_poses and $ackermann_poses poses), with vertical loads drawn from
+$axle_loads N per wheel. Largest errors (as a bound, a power of ten; round-off below
+$roundoff is shown as < $roundoff):
+
+$axle_table
+
+The virtual-work row is the identity Q = -d(F_zL h_L + F_zR h_R)/d(theta) of vertical loads
+with central differences of the core's jacking heights (`figures.virtual_work_torque`), the
+step $virtual_work_step rad, or $virtual_work_share of the distance to the nearer end of the
+reach where that is smaller (there the tie rod toggles and delta(theta) has a square-root
+singularity). The torques are compared relative to the sum over the wheels of
+F_z R_w abs(d(delta_i)/d(theta)), the size of the torque a lever arm R_w would give.
+
+### The fixed-contact assumption on the steering wheel
+
+For the default car, the rack behind the axle (config/axle.yaml: $default_axle; vertical
+loads $default_loads N; reach $default_reach deg of steering-wheel angle), the torque the
+wheel loads put on the steering wheel, Q with each load at its wheel's contact point T and Q_T0
+with it at the fixed rim point T0 (the usual assumption), with MuJoCo's values of both:
+
+$headline_table
+
+Positive Q turns the steering wheel left: for theta > 0 a negative Q centres it. Of the
+centring torque the driver feels, the fixed-contact assumption gives
+
+* $headline_180,
+* $headline_360,
+* $headline_540,
+
+and the same at -theta with the signs turned (the default car is its own mirror image).
+
+**Fig. 8** The road-wheel angles of the default car against the steering-wheel angle, with
+the outer wheel's ideal-Ackermann angle and the Ackermann error, and MuJoCo's headings
+($axle_figure_steering).
+
+![Road-wheel angles of the steered axle]($figure_axle_angles)
+
+**Fig. 9** The realised Ackermann percentage, with MuJoCo's.
+
+![Realised Ackermann percentage]($figure_axle_ackermann)
+
+**Fig. 10** The steering-wheel torque of the vertical loads at the contact points T and at
+the fixed rim points T0, with MuJoCo's generalised forces; below, their difference.
+
+![Steering-wheel torque of the vertical loads]($figure_axle_torque)
+
+**Fig. 11** Body lift and roll, with MuJoCo's.
+
+![Body lift and roll]($figure_axle_lift_roll)
 """
 
 

@@ -90,7 +90,7 @@ def test_grid_is_as_documented():
 
 def test_documented_figures_are_committed(fresh_document):
     names = re.findall(r'!\[[^\]]*\]\(([^)]+)\)', fresh_document)
-    assert names == list(validate.figures.FIGURE_FILES)
+    assert names == list(validate.figures.FIGURE_FILES + validate.figures.AXLE_FIGURE_FILES)
     for name in names:
         data = (DOCS / name).read_bytes()
         assert data.startswith(b'\x89PNG\r\n\x1a\n') and len(data) > 10000
@@ -145,3 +145,33 @@ def test_readme_quotes_the_fixed_contact_numbers_of_the_document(fresh_document)
     assert match.groups() == tuple(numbers[lock][column] for column in range(3)
                                    for lock in (15, 30, 45))
     assert f'< {validate.ROUNDOFF:.0e} relative to |F| R_w' in section
+
+
+def test_axle_agrees_with_mujoco_within_the_issue_tolerances(fresh_document):
+    section = fresh_document.split('\n## Steered axle\n')[1]
+    checked = 0
+    for quantity, unit, tolerance, rack_only in validate.AXLE_CHECKS:
+        match = re.search(rf'^\| {re.escape(quantity)} \| {re.escape(unit)} \| [^|]+ \| '
+                          r'< (\S+) \| (< (\S+)|no tie rods) \|$', section, re.M)
+        rack, ackermann = float(match.group(1)), match.group(3)
+        assert (ackermann is None) == rack_only
+        if tolerance is not None:
+            assert rack <= tolerance and (rack_only or float(ackermann) <= tolerance)
+            checked += 1
+    assert checked == len(validate.AXLE_CHECKS) - 1
+
+
+def test_headline_rows_are_the_torques_of_the_default_car(fresh_document):
+    rows = re.findall(r'^\| ([+-]\d+) \| ([+-][\d.]+) \| ([+-][\d.]+) \| ([+-][\d.]+) \| '
+                      r'([+-]\d+) % \| ([+-][\d.]+), ([+-][\d.]+) \| ([\d.]+) \|$',
+                      fresh_document, re.M)
+    assert [int(row[0]) for row in rows] == [sign * int(angle) for angle in
+                                             validate.HEADLINE_STEERING_DEG for sign in (1, -1)]
+    for theta, exact, fixed, difference, share, mujoco_exact, mujoco_fixed, largest in rows:
+        exact, fixed = float(exact), float(fixed)
+        assert (mujoco_exact, mujoco_fixed) == (f'{exact:+.3f}', f'{fixed:+.3f}')
+        assert float(difference) == pytest.approx(fixed - exact, abs=2e-3)
+        assert int(share) == round(100.0 * (fixed - exact) / abs(exact))
+        assert float(largest) >= abs(float(difference))
+        # Caster and kingpin inclination centre the steering wheel: Q opposes theta.
+        assert math.copysign(1.0, exact) == -math.copysign(1.0, int(theta))
