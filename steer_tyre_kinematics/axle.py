@@ -491,7 +491,8 @@ def _bicycle_angle(y_left, x_left, y_right, x_right):
         return math.atan(numerator / denominator) if denominator != 0.0 \
             else math.copysign(0.5 * math.pi, numerator)
     # atan(y / x), not atan2: in [-pi/2, pi/2] as psi_b is, and half atan2's cost.
-    angle = np.arctan(numerator / denominator)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        angle = np.arctan(numerator / denominator)
     return np.where(numerator == 0.0, 0.0 * denominator, angle)
 
 

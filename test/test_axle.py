@@ -15,6 +15,7 @@
 """The steered axle's core against a brute-force linkage, statics and its own identities."""
 
 import math
+import warnings
 
 from brute_force import kingpin_direction
 from brute_force import rotation_exponential
@@ -276,6 +277,9 @@ def test_bicycle_angle_is_the_mean_turn_centre():
     expected = np.arctan(2.0 / (1.0 / np.tan(psi_left) + 1.0 / np.tan(psi_right)))
     np.testing.assert_allclose(bicycle_angle(psi_left, psi_right), expected, atol=1e-14)
     assert bicycle_angle(0.0, 0.0) == 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        np.testing.assert_array_equal(bicycle_angle(np.zeros(2), np.array([0.0, 0.1])), 0.0)
     assert bicycle_angle(0.3, 0.3) == pytest.approx(0.3, abs=1e-15)
     assert bicycle_angle(-0.3, -0.2) == pytest.approx(float(bicycle_angle(
         np.array(-0.3), np.array(-0.2))), abs=1e-15)
