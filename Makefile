@@ -1,4 +1,5 @@
-# Set-up and the two everyday jobs, on a fresh machine with Python 3.11 and no ROS:
+# Set-up and the two everyday jobs, on a fresh machine with Python 3.11, cmake, a C/C++ compiler
+# and no ROS:
 #   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
 #   make test   builds .venv and runs the whole test suite
 #   make bench  builds .venv, runs the benchmark (about 20 min), writes docs/benchmark.json
@@ -15,10 +16,13 @@ export ROS_DOMAIN_ID ?= 61
 
 venv: $(VENV)/.installed
 
-$(VENV)/.installed: requirements.txt setup.py
+$(VENV)/.installed: requirements.txt setup.py interfaces/build.sh
 	$(PYTHON) -m venv $(VENV)
 	touch $(VENV)/COLCON_IGNORE  # its ROS wheels ship package.xml files colcon would crawl
 	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r requirements.txt
+	# tf2_msgs and ackermann_msgs, which the registry lacks, built into the venv unless they
+	# import already (from a ROS installation); needs cmake and a C/C++ compiler.
+	interfaces/build.sh $(VENV)
 	# setup.cfg installs the executables into lib/<package>, where ros2 run looks; here they go
 	# into .venv/bin, on the PATH of the venv.
 	printf '[develop]\nscript_dir=$$base/bin\n[install]\ninstall_scripts=$$base/bin\n' \

@@ -1,0 +1,3 @@
+# A time-stamped driving command of a car-like vehicle.
+std_msgs/Header header
+AckermannDrive drive
