@@ -26,6 +26,8 @@
     input_timeout: 1.0
     # Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel centre
     frame_id: 'wheel_body'
+    # TF frame of the wheel: when set, the node publishes on /tf (tf2_msgs/msg/TFMessage) per input the transforms from frame_id to it (the wheel pose) and from it to <tf_child_frame>_contact (the tyre contact frame); empty: no TF
+    tf_child_frame: ''
     # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead
     steering_joint: ''
     # What the steering input is: kingpin (delta [rad], the rotation about the kingpin axis) or road_wheel (psi [rad], the heading of the wheel in the ground plane, positive left; the node solves delta from it)

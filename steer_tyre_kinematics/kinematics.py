@@ -422,6 +422,41 @@ def kingpin_moment_at(geometry, point, force, torque=None):
     return wrench @ axis
 
 
+def contact_frame(state):
+    """
+    Return (translation, quaternion) of the tyre contact frame relative to W, of a WheelState.
+
+    The contact frame is the one tyre models use (TYDEX's C-axis system, ISO z up): origin at
+    the contact point T, z along the ground normal (0, 0, 1) of C, x along the wheel's heading
+    in the ground plane, at the road-wheel angle psi from x_c, (cos psi, sin psi, 0), and
+    y = z x x. In C it is (T, q_z(psi)), q_z(psi) = (0, 0, sin(psi / 2), cos(psi / 2)); this
+    returns it relative to W, which the wheel pose (W, q_W) places in C: translation
+    R^T (T - W), m, and rotation q_W^-1 q_z(psi) as (x, y, z, w), w >= 0, so that C -> W ->
+    contact frame composes to (T, q_z(psi)). T, W, R and psi as solve gives them (eqs. 5, 9).
+    A state of solve_float gives two tuples of floats without numpy; an array state arrays
+    (..., 3) and (..., 4).
+    """
+    if isinstance(state.wheel_center, tuple):
+        (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = state.rotation
+        t1, t2, t3 = (t - w for t, w in zip(state.contact_point, state.wheel_center))
+        qx, qy, qz, qw = state.quaternion
+        s, c = math.sin(0.5 * state.road_wheel_angle), math.cos(0.5 * state.road_wheel_angle)
+        x, y, z, w = -qx * c - qy * s, qx * s - qy * c, qw * s - qz * c, qw * c + qz * s
+        if w < 0.0:
+            x, y, z, w = -x, -y, -z, -w
+        return ((r11 * t1 + r21 * t2 + r31 * t3, r12 * t1 + r22 * t2 + r32 * t3,
+                 r13 * t1 + r23 * t2 + r33 * t3), (x, y, z, w))
+    lever = np.asarray(state.contact_point) - np.asarray(state.wheel_center)
+    translation = np.einsum('...ji,...j->...i', np.asarray(state.rotation), lever)
+    half = 0.5 * np.asarray(state.road_wheel_angle, dtype=float)
+    s, c = np.sin(half), np.cos(half)
+    qx, qy, qz, qw = np.moveaxis(np.asarray(state.quaternion), -1, 0)
+    quaternion = np.stack((-qx * c - qy * s, qx * s - qy * c, qw * s - qz * c, qw * c + qz * s),
+                          axis=-1)
+    quaternion *= np.where(quaternion[..., 3:] < 0.0, -1.0, 1.0)
+    return translation, quaternion
+
+
 def small_angle_camber(caster_angle, lean_angle, delta):
     """
     Return the classical small-angle camber, rad: the caster and lean effects superposed.

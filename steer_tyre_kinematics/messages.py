@@ -24,7 +24,7 @@ Without a message, the node publishes the serialised bytes of each output direct
 encoder(frame_id) returns encode(sec, nanosec, values, indices), the CDR (little-endian plain
 CDR, as rmw_fastrtps serialises on this machine) of the message that fill() gives, byte-equal to
 rclpy's serialize_message of it (test_messages.py). The frame_id's part of the bytes is built
-once per frame_id.
+once per frame_id. tf_message_encoder does the same for the node's /tf.
 """
 
 import struct
@@ -91,6 +91,38 @@ def _encode_pose_stamped(frame_id):
 
     def encode(sec, nanosec, values, indices):
         return pack(CDR_LE_HEADER, sec, nanosec, tail, *values[indices[0]], *values[indices[1]])
+    return encode
+
+
+def tf_message_encoder(frames):
+    """
+    Return encode(sec, nanosec, transforms) -> bytes of a tf2_msgs/msg/TFMessage.
+
+    frames: the (parent, child) frame ids of its TransformStamped entries, in order
+    (tf_frames.wheel_frames); transforms: one (translation, rotation) per entry, m and
+    (x, y, z, w), all stamped (sec, nanosec). The CDR is rclpy's serialize_message of the
+    message: encapsulation header, uint32 entry count, then per entry Header (int32 sec, uint32
+    nanosec, string frame_id), string child_frame_id at 4-byte alignment, padding to 8, the 7
+    float64 of the Transform; the frame ids and paddings are packed once, here.
+    """
+    layout, tails, offset = ['<4sI'], [], 4    # offset counted after the encapsulation header
+    for parent, child in frames:
+        offset += 8     # sec, nanosec
+        tail = b''
+        for name in (parent, child):
+            encoded = name.encode() + b'\x00'
+            tail += bytes(-(offset + len(tail)) % 4) + struct.pack('<I', len(encoded)) + encoded
+        tail += bytes(-(offset + len(tail)) % 8)
+        offset += len(tail) + 7 * 8
+        layout.append(f'iI{len(tail)}s7d')
+        tails.append(tail)
+    pack, count = struct.Struct(''.join(layout)).pack, len(tails)
+
+    def encode(sec, nanosec, transforms):
+        fields = []
+        for tail, (translation, rotation) in zip(tails, transforms, strict=True):
+            fields += (sec, nanosec, tail, *translation, *rotation)
+        return pack(CDR_LE_HEADER, count, *fields)
     return encode
 
 

@@ -27,7 +27,10 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
   ``tyre_wrench_timeout`` s on the node's clock; else the static load (0, 0, ``vertical_load``).
 
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
-(header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says. Besides, on timers of
+(header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says; with ``tf_child_frame`` set,
+also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped as the outputs, of the
+transforms frame_id -> tf_child_frame (the wheel pose) and tf_child_frame ->
+<tf_child_frame>_contact (the tyre contact frame), as tf_frames.py says. Besides, on timers of
 the steady clock (so they run with use_sim_time before any /clock):
 
 * ``markers`` (visualization_msgs/msg/MarkerArray): the wheel, the kingpin, T, T0 and the drift
@@ -119,6 +122,10 @@ from .parameters import GEOMETRY_PARAMETERS
 from .parameters import ParameterError
 from .parameters import PARAMETERS
 from .parameters import SPECS
+from .tf_frames import frames_problem
+from .tf_frames import wheel_frames
+from .tf_frames import wheel_transforms
+from .tf_publisher import TfPublisher
 from .wire import decode_float64
 from .wire import decode_joint_state
 
@@ -186,6 +193,8 @@ class SteerTyreNode(Node):
         self._marker_subscribers = 0
         self._markers_published = 0
         self._marker_timer = self._diagnostics_timer = None
+        # The /tf publisher while tf_child_frame is set, else None.
+        self._tf_publisher = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in PARAMETERS:
             self._declare(spec)
@@ -247,6 +256,11 @@ class SteerTyreNode(Node):
             geometry = geometry_from_parameters(values)
         except ParameterError as error:
             return SetParametersResult(successful=False, reason=str(error))
+        if values['tf_child_frame']:
+            reason = frames_problem(values['frame_id'], values['tf_child_frame'],
+                                    'tf_child_frame')
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
         # An empty steering_joint means the steering_angle topic, a name the joint_states topic.
         input_changed = (self._input_subscription is not None and
                          bool(values['steering_joint']) != bool(self._values['steering_joint']))
@@ -254,6 +268,7 @@ class SteerTyreNode(Node):
         self._values, self._geometry = values, geometry
         self._static_force = (0.0, 0.0, values['vertical_load'])
         self._road_wheel_input = values['input_angle'] == 'road_wheel'
+        self._update_tf_publisher()
         if input_changed:
             old_input = self._input_subscription.topic_name
             self._subscribe_input()
@@ -277,6 +292,20 @@ class SteerTyreNode(Node):
             self._restart_diagnostics_timer()
         # Draw the markers again with the new wheel_width, frame_id or geometry.
         self._markers_shown = None
+
+    def _update_tf_publisher(self):
+        """Create, re-frame or destroy the /tf publisher for tf_child_frame and frame_id."""
+        child = self._values['tf_child_frame']
+        if not child:
+            if self._tf_publisher is not None:
+                self._tf_publisher.destroy()
+                self._tf_publisher = None
+            return
+        frames = wheel_frames(self._values['frame_id'], child)
+        if self._tf_publisher is None:
+            self._tf_publisher = TfPublisher(self, frames)
+        elif frames != self._tf_publisher.frames:
+            self._tf_publisher.set_frames(frames)
 
     def _restart_marker_timer(self):
         """(Re-)create the markers timer at marker_rate Hz; none for 0."""
@@ -318,6 +347,9 @@ class SteerTyreNode(Node):
                    f'subscribed)' if marker_rate > 0.0 else 'no markers (marker_rate 0)')
         diagnostics = (f'{DIAGNOSTICS_TOPIC} (every {period!r} s)' if period > 0.0
                        else 'no diagnostics (diagnostics_period 0)')
+        if self._tf_publisher is not None:
+            outputs += ', /tf (' + ', '.join(
+                f'{parent} -> {child}' for parent, child in self._tf_publisher.frames) + ')'
         return (f'started: geometry {geometry}; static load '
                 f'{describe_value("vertical_load", self._values["vertical_load"])}; input '
                 f'{self._input_description()}; outputs in frame {self._values["frame_id"]!r}: '
@@ -444,6 +476,9 @@ class SteerTyreNode(Node):
             # Nobody to read it (a recorder is a subscriber too): skip its encoding and write.
             if publisher.get_subscription_count():
                 publisher.publish(encode(sec, nanosec, values, indices))
+        if self._tf_publisher is not None:
+            # With or without subscribers, as a TransformBroadcaster: TF listeners join late.
+            self._tf_publisher.publish(sec, nanosec, wheel_transforms(state))
         # For the timers: the markers' latest state, the count and time of valid inputs.
         self._latest = (geometry, state, (sec, nanosec))
         self._accepted += 1

@@ -133,6 +133,11 @@ PARAMETERS = (
         'Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel '
         'centre'),
     ParameterSpec(
+        'tf_child_frame', '',
+        'TF frame of the wheel: when set, the node publishes on /tf (tf2_msgs/msg/TFMessage) '
+        'per input the transforms from frame_id to it (the wheel pose) and from it to '
+        '<tf_child_frame>_contact (the tyre contact frame); empty: no TF'),
+    ParameterSpec(
         'steering_joint', '',
         'JointState joint whose position is the steering angle delta [rad]; empty: subscribe '
         'to steering_angle (std_msgs/msg/Float64) instead'),
