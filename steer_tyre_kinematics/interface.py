@@ -37,8 +37,12 @@ JOINT_STATES_TOPIC = 'joint_states'
 JOINT_STATES_TYPE = 'sensor_msgs/msg/JointState'
 TYRE_WRENCH_TOPIC = 'tyre_wrench'
 TYRE_WRENCH_TYPE = 'geometry_msgs/msg/WrenchStamped'
-# The wheel pose as TF, written by steer_tyre_bag --tf only (the node does not publish it: the
-# README says why). Absolute: TF is one global tree, not under the node's namespace.
+# A car-like stack's steering command; its drive.steering_angle is a road-wheel (bicycle)
+# angle. steer_tyre_bag reads it from a bag's --topic.
+ACKERMANN_TYPE = 'ackermann_msgs/msg/AckermannDriveStamped'
+# The wheel pose and the tyre contact frame as TF (tf_frames.py), published by the node when
+# tf_child_frame is set and written by steer_tyre_bag --tf. Absolute: TF is one global tree,
+# not under the node's namespace.
 TF_TOPIC = '/tf'
 TF_TYPE = 'tf2_msgs/msg/TFMessage'
 # tf2_ros's TransformBroadcaster offers RELIABLE, VOLATILE, KEEP_LAST of this depth

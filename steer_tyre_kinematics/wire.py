@@ -21,7 +21,8 @@ what it needs here. Plain CDR (XCDR1) only, either byte order: a 4-byte encapsul
 (representation id 0x0000 big-endian, 0x0001 little-endian, then 2 option bytes), the fields
 aligned to their size counted after the header. Malformed bytes (too short, an unknown
 representation, a length beyond the data) give None, never an exception; bytes after the
-message are ignored, as rmw_fastrtps ignores them.
+message are ignored, as rmw_fastrtps ignores them. steer_tyre_bag decodes AckermannDriveStamped
+here too.
 """
 
 import struct
@@ -32,6 +33,10 @@ HEADER_SIZE = 4
 _UINT32 = {order: struct.Struct(order + 'I') for order in BYTE_ORDERS.values()}
 _FLOAT64 = {order: struct.Struct(order + 'd') for order in BYTE_ORDERS.values()}
 _STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in BYTE_ORDERS.values()}
+_FLOAT32 = {order: struct.Struct(order + 'f') for order in BYTE_ORDERS.values()}
+# ackermann_msgs/msg/AckermannDrive: steering_angle, steering_angle_velocity, speed,
+# acceleration, jerk, float32 each.
+ACKERMANN_DRIVE_SIZE = 5 * 4
 
 
 def decode_float64(data):
@@ -88,3 +93,27 @@ def decode_joint_state(data):
     except struct.error:
         return None
     return sec, nanosec, names, positions
+
+
+def decode_ackermann_drive_stamped(data):
+    """
+    Return (sec, nanosec, drive.steering_angle) of a serialised AckermannDriveStamped.
+
+    ackermann_msgs/msg/AckermannDriveStamped: the header stamp, and the steering angle, rad, the
+    float32 as a float (the yaw of a virtual wheel: a road-wheel or bicycle angle, positive
+    left); the other fields of the drive are checked to be in the data and not returned. None if
+    malformed.
+    """
+    order = BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None:
+        return None
+    body = memoryview(data)[HEADER_SIZE:]
+    try:
+        sec, nanosec, length = _STAMP_AND_LENGTH[order].unpack_from(body, 0)
+    except struct.error:
+        return None
+    offset = 12 + length    # frame_id, not used
+    offset += -offset % 4
+    if offset + ACKERMANN_DRIVE_SIZE > len(body):
+        return None
+    return sec, nanosec, _FLOAT32[order].unpack_from(body, offset)[0]

@@ -13,10 +13,10 @@
 # limitations under the License.
 
 """
-steer_tyre_bag --tf: the wheel pose as tf2_msgs/msg/TFMessage on /tf, read back with rosbags.
+steer_tyre_bag --tf: the wheel pose and contact frame as tf2_msgs/msg/TFMessage on /tf.
 
-Expected bytes come from rosbags' serialize_cdr, expected poses from kinematics.solve per float
-(the node's path).
+Read back with rosbags. Expected bytes come from rosbags' serialize_cdr, expected poses from
+kinematics.solve per float (the node's path).
 """
 
 import math
@@ -32,7 +32,10 @@ from steer_tyre_kinematics.bag import conversion
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.tf_frames import wheel_frames
+from steer_tyre_kinematics.tf_frames import wheel_transforms
 from test_bag import bag_times
 from test_bag import DEFAULT_GEOMETRY
 from test_bag import float64_bag
@@ -45,6 +48,7 @@ from test_bag import stamp_of
 from test_bag import TYPESTORE
 from test_bag import write_bag
 from test_bag import write_params_file
+from test_tf_frames import compose
 
 TF = '/tf'
 TF_MESSAGE = 'tf2_msgs/msg/TFMessage'
@@ -53,18 +57,20 @@ JOINT_STATE = 'sensor_msgs/msg/JointState'
 BROADCASTER_QOS = (QosHistory.KEEP_LAST, 100, QosReliability.RELIABLE, QosDurability.VOLATILE)
 
 
-def tf_message_cdr(sec, nanosec, frame_id, child_frame_id, position, orientation):
-    """Return tf2_msgs/msg/TFMessage of one TransformStamped as rosbags serialises it."""
+def tf_message_cdr(sec, nanosec, frames, transforms):
+    """Return tf2_msgs/msg/TFMessage of (parent, child) frames and transforms, as rosbags does."""
     types = TYPESTORE.types
-    header = types['std_msgs/msg/Header'](
-        stamp=types['builtin_interfaces/msg/Time'](sec=int(sec), nanosec=int(nanosec)),
-        frame_id=frame_id)
-    transform = types['geometry_msgs/msg/Transform'](
-        translation=types['geometry_msgs/msg/Vector3'](*map(float, position)),
-        rotation=types['geometry_msgs/msg/Quaternion'](*map(float, orientation)))
-    message = types[TF_MESSAGE](transforms=[types['geometry_msgs/msg/TransformStamped'](
-        header=header, child_frame_id=child_frame_id, transform=transform)])
-    return bytes(TYPESTORE.serialize_cdr(message, TF_MESSAGE))
+    entries = []
+    for (frame_id, child_frame_id), (position, orientation) in zip(frames, transforms):
+        header = types['std_msgs/msg/Header'](
+            stamp=types['builtin_interfaces/msg/Time'](sec=int(sec), nanosec=int(nanosec)),
+            frame_id=frame_id)
+        transform = types['geometry_msgs/msg/Transform'](
+            translation=types['geometry_msgs/msg/Vector3'](*map(float, position)),
+            rotation=types['geometry_msgs/msg/Quaternion'](*map(float, orientation)))
+        entries.append(types['geometry_msgs/msg/TransformStamped'](
+            header=header, child_frame_id=child_frame_id, transform=transform))
+    return bytes(TYPESTORE.serialize_cdr(types[TF_MESSAGE](transforms=entries), TF_MESSAGE))
 
 
 # --- The encoder against rosbags ----------------------------------------------------------------
@@ -77,47 +83,65 @@ FRAME_PAIRS = [(frame_id, child) for frame_id in ('', 'c', 'ab', 'abc')
     ('front_left/wheel_body', 'front_left/wheel'), ('ö', 'ü'), ('wheel_body', '')]
 
 
+def random_transforms(rng, count, transforms):
+    """Return transforms (positions (count, 3), orientations (count, 4)) with special floats."""
+    return [(special_floats(rng, 3 * count).reshape(count, 3), rng.standard_normal((count, 4)))
+            for _ in range(transforms)]
+
+
 @pytest.mark.parametrize('frame_id, child_frame_id', FRAME_PAIRS)
 def test_tf_message_cdr_is_rosbags_bytes(frame_id, child_frame_id):
     rng = np.random.default_rng(len(frame_id.encode()) * 16 + len(child_frame_id.encode()))
     count = 60
     sec = rng.integers(-2**31, 2**31, count)
     nanosec = rng.integers(0, 1_000_000_000, count)
-    positions = special_floats(rng, 3 * count).reshape(count, 3)
-    orientations = rng.standard_normal((count, 4))
-    messages = cdr.cdr_tf_message(sec, nanosec, frame_id, child_frame_id, positions,
-                                  orientations)
-    assert messages.shape == (count,)
-    for index in range(count):
-        assert messages[index].tobytes() == tf_message_cdr(
-            sec[index], nanosec[index], frame_id, child_frame_id, positions[index],
-            orientations[index])
-        (decoded,) = TYPESTORE.deserialize_cdr(messages[index].tobytes(), TF_MESSAGE).transforms
-        assert (decoded.header.frame_id, decoded.child_frame_id) == (frame_id, child_frame_id)
+    # One transform, the wheel's two (the second's names shift every padding), an axle's four.
+    for frames in ([(frame_id, child_frame_id)], wheel_frames(frame_id, child_frame_id),
+                   wheel_frames(frame_id, child_frame_id) + wheel_frames(child_frame_id, 'r')):
+        transforms = random_transforms(rng, count, len(frames))
+        messages = cdr.cdr_tf_message(sec, nanosec, frames, transforms)
+        assert messages.shape == (count,)
+        for index in range(count):
+            assert messages[index].tobytes() == tf_message_cdr(
+                sec[index], nanosec[index], frames,
+                [(positions[index], orientations[index]) for positions, orientations
+                 in transforms])
+            decoded = TYPESTORE.deserialize_cdr(messages[index].tobytes(), TF_MESSAGE).transforms
+            assert [(entry.header.frame_id, entry.child_frame_id) for entry in decoded] == list(
+                frames)
 
 
 def test_tf_message_cdr_of_no_messages():
-    messages = cdr.cdr_tf_message(np.zeros(0, int), np.zeros(0, int), 'a', 'b', np.zeros((0, 3)),
-                                  np.zeros((0, 4)))
+    frames = wheel_frames('a', 'b')
+    messages = cdr.cdr_tf_message(np.zeros(0, int), np.zeros(0, int), frames,
+                                  [(np.zeros((0, 3)), np.zeros((0, 4)))] * 2)
     assert messages.shape == (0,)
-    assert messages.dtype.itemsize == len(tf_message_cdr(0, 0, 'a', 'b', (0,) * 3, (0,) * 4))
+    assert messages.dtype.itemsize == len(tf_message_cdr(0, 0, frames,
+                                                         [((0,) * 3, (0,) * 4)] * 2))
 
 
 # --- /tf in output bags -------------------------------------------------------------------------
 
 def transforms_by_time(messages):
-    """Return {bag time: (topics at that time, the one TransformStamped on /tf)}."""
+    """Return {bag time: (topics at that time, the two TransformStamped on /tf)}."""
     topics, transforms = {}, {}
     for topic, timestamp, message in messages:
         topics.setdefault(timestamp, []).append(topic)
         if topic == TF:
-            (transforms[timestamp],) = message.transforms
+            transforms[timestamp] = message.transforms
     return {timestamp: (topics[timestamp], transforms.get(timestamp)) for timestamp in topics}
+
+
+def transform_of(entry):
+    """Return (translation, rotation) of a TransformStamped as rosbags reads it."""
+    translation, rotation = entry.transform.translation, entry.transform.rotation
+    return ((translation.x, translation.y, translation.z),
+            (rotation.x, rotation.y, rotation.z, rotation.w))
 
 
 def assert_tf(path, angles, times, stamps, geometry=DEFAULT_GEOMETRY, namespace='',
               frame_id='wheel_body', child_frame_id='wheel'):
-    """Check /tf: one transform per kept angle, at its outputs' bag time, stamp and pose."""
+    """Check /tf: two transforms per kept angle, at its outputs' bag time, stamp and pose."""
     _, connections, messages = read_bag(path)
     output_topics = [f'{namespace}/{output.topic}' for output in OUTPUTS]
     assert [(c.topic, c.msgtype) for c in connections] == [
@@ -131,24 +155,28 @@ def assert_tf(path, angles, times, stamps, geometry=DEFAULT_GEOMETRY, namespace=
     assert list(by_time) == list(times)
     poses = {timestamp: message.pose for topic, timestamp, message in messages
              if topic == f'{namespace}/wheel_pose'}
+    points = {timestamp: message.point for topic, timestamp, message in messages
+              if topic == f'{namespace}/contact_point'}
     for delta, timestamp, stamp in zip(angles, times, stamps):
-        topics, transform = by_time[timestamp]
+        topics, (wheel, contact) = by_time[timestamp]
         assert topics == output_topics + [TF]
-        assert transform.header.frame_id == frame_id
-        assert transform.child_frame_id == child_frame_id
-        assert (transform.header.stamp.sec, transform.header.stamp.nanosec) == stamp
-        state = solve(geometry, float(delta))
-        translation, rotation = transform.transform.translation, transform.transform.rotation
-        np.testing.assert_allclose([translation.x, translation.y, translation.z],
-                                   state.wheel_center, rtol=0, atol=1e-12)
-        np.testing.assert_allclose([rotation.x, rotation.y, rotation.z, rotation.w],
-                                   state.quaternion, rtol=0, atol=1e-12)
-        # The same numbers as the wheel_pose output: one pose, two messages.
+        assert [(entry.header.frame_id, entry.child_frame_id) for entry in (wheel, contact)] == [
+            (frame_id, child_frame_id), (child_frame_id, child_frame_id + '_contact')]
+        for entry in (wheel, contact):
+            assert (entry.header.stamp.sec, entry.header.stamp.nanosec) == stamp
+        state = solve_float(geometry, float(delta))
+        for transform, expected in zip((wheel, contact), wheel_transforms(state)):
+            for got, want in zip(transform_of(transform), expected):
+                np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+        # The same numbers as the wheel_pose output: one pose, two messages; C -> W -> contact
+        # frame lands on the contact_point output.
         pose = poses[timestamp]
-        assert [translation.x, translation.y, translation.z, rotation.x, rotation.y, rotation.z,
-                rotation.w] == [pose.position.x, pose.position.y, pose.position.z,
-                                pose.orientation.x, pose.orientation.y, pose.orientation.z,
-                                pose.orientation.w]
+        assert transform_of(wheel) == (
+            (pose.position.x, pose.position.y, pose.position.z),
+            (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w))
+        point, _ = compose(transform_of(wheel), transform_of(contact))
+        np.testing.assert_allclose(point, (points[timestamp].x, points[timestamp].y,
+                                           points[timestamp].z), rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -164,8 +192,9 @@ def test_tf_of_a_float64_bag(tmp_path, capsys, storage):
     kept = [index for index, angle in enumerate(angles) if math.isfinite(angle)]
     assert_tf(tmp_path / 'out', [angles[i] for i in kept], [times[i] for i in kept],
               [stamp_of(times[i]) for i in kept], child_frame_id='front_left_wheel')
-    assert (f'Also wrote {len(kept)} on /tf ({TF_MESSAGE}), the wheel pose as the transform '
-            "from 'wheel_body' to 'front_left_wheel'.") in out
+    assert (f'Also wrote {len(kept)} on /tf ({TF_MESSAGE}), each the transforms from '
+            "'wheel_body' to 'front_left_wheel' (the wheel pose) and from 'front_left_wheel' to "
+            "'front_left_wheel_contact' (the tyre contact frame).") in out
     assert f'wrote {len(OUTPUTS) * len(kept)} ({len(kept)} on each of' in out
 
 
@@ -215,16 +244,14 @@ def test_tf_over_many_chunks(tmp_path, capsys):
     tf = [(timestamp, message.transforms) for topic, timestamp, message in messages
           if topic == TF]
     assert [timestamp for timestamp, _ in tf] == times
-    assert all(len(transforms) == 1 for _, transforms in tf)
-    transforms = [transforms[0] for _, transforms in tf]
-    assert [(t.header.stamp.sec, t.header.stamp.nanosec) for t in transforms] == [
-        stamp_of(t) for t in times]
+    assert all(len(transforms) == 2 for _, transforms in tf)
     state = solve(DEFAULT_GEOMETRY, angles)
-    np.testing.assert_allclose(
-        [(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z,
-          t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-          t.transform.rotation.w) for t in transforms],
-        np.concatenate((state.wheel_center, state.quaternion), axis=1), rtol=0, atol=1e-12)
+    for index, expected in enumerate(wheel_transforms(state)):
+        transforms = [transforms[index] for _, transforms in tf]
+        assert [(t.header.stamp.sec, t.header.stamp.nanosec) for t in transforms] == [
+            stamp_of(t) for t in times]
+        np.testing.assert_allclose([sum(transform_of(t), ()) for t in transforms],
+                                   np.concatenate(expected, axis=1), rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -253,6 +280,8 @@ BAD_FRAMES = [  # (case id, extra arguments, text the error line must contain)
      "frame_id '' (the parent frame of --tf): tf2 frame ids cannot be empty"),
     ('frame_id with a leading slash', ['--frame-id', '/wheel_body', '--tf', 'wheel'],
      "frame_id '/wheel_body' (the parent frame of --tf): tf2 frame ids cannot start with '/'"),
+    ('contact frame is the frame_id', ['--frame-id', 'hub_contact', '--tf', 'hub'],
+     "--tf 'hub': its contact frame 'hub_contact' is frame_id, a loop in the TF tree"),
 ]
 
 

@@ -17,7 +17,8 @@ CDR of the outputs and the steering input: whole numpy arrays of messages, littl
 
 Each encoder returns (n,) fixed-size numpy void messages byte-equal to rosbags' serialize_cdr;
 ENCODERS has one per message type of interface.OUTPUTS, all called as
-encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes the wheel pose as /tf.
+encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes the wheel's transforms as
+/tf.
 """
 
 import math
@@ -91,50 +92,57 @@ def cdr_pose_stamped(sec, nanosec, frame_id, positions, orientations):
         (np.asarray(positions, dtype=float), np.asarray(orientations, dtype=float)), axis=1))
 
 
-def _tf_message_dtype(frame_id, child_frame_id):
+def _tf_message_dtype(frames):
     """
-    Return the packed numpy dtype of a CDR tf2_msgs/msg/TFMessage of one TransformStamped.
+    Return the packed numpy dtype of a CDR tf2_msgs/msg/TFMessage of len(frames) transforms.
 
-    Layout: encapsulation header, uint32 sequence length (1), Header (int32 sec, uint32
-    nanosec, string frame_id), string child_frame_id aligned to 4, padding to 8-byte alignment,
-    then Transform (translation x, y, z, rotation x, y, z, w, float64). A string is a uint32
-    length counting its NUL, its UTF-8 bytes, a NUL; alignment is counted after the
-    encapsulation header. frame_id, child_frame_id: str.
+    Layout: encapsulation header, uint32 sequence length, then per TransformStamped: Header
+    (int32 sec, uint32 nanosec, string frame_id), string child_frame_id aligned to 4, padding
+    to 8-byte alignment, Transform (translation x, y, z, rotation x, y, z, w, float64). A string
+    is a uint32 length counting its NUL, its UTF-8 bytes, a NUL; alignment is counted after the
+    encapsulation header. frames: (frame_id, child_frame_id) per transform, str.
     """
-    parent, child = (name.encode() + b'\x00' for name in (frame_id, child_frame_id))
-    fields = [('encapsulation', 'V4'), ('count', '<u4'), ('sec', '<i4'), ('nanosec', '<u4'),
-              ('frame_id_length', '<u4'), ('frame_id', f'S{len(parent)}')]
-    end_of_frame_id = 4 + 4 + 4 + 4 + len(parent)
-    padding = -end_of_frame_id % 4
-    if padding:
-        fields.append(('padding_child', f'V{padding}'))
-    fields += [('child_frame_id_length', '<u4'), ('child_frame_id', f'S{len(child)}')]
-    padding = -(end_of_frame_id + padding + 4 + len(child)) % 8
-    if padding:
-        fields.append(('padding_transform', f'V{padding}'))
-    fields.append(('values', '<f8', (7,)))
-    return np.dtype(fields), parent, child
+    fields, offset = [('encapsulation', 'V4'), ('count', '<u4')], 4
+    for index, names in enumerate(frames):
+        fields += [(f'sec{index}', '<i4'), (f'nanosec{index}', '<u4')]
+        offset += 8
+        for name, text in zip(('frame_id', 'child_frame_id'), names):
+            encoded = text.encode() + b'\x00'
+            padding = -offset % 4
+            if padding:
+                fields.append((f'padding_{name}{index}', f'V{padding}'))
+            fields += [(f'{name}_length{index}', '<u4'), (f'{name}{index}', f'S{len(encoded)}')]
+            offset += padding + 4 + len(encoded)
+        padding = -offset % 8
+        if padding:
+            fields.append((f'padding_transform{index}', f'V{padding}'))
+        fields.append((f'values{index}', '<f8', (7,)))
+        offset += padding + 7 * 8
+    return np.dtype(fields)
 
 
-def cdr_tf_message(sec, nanosec, frame_id, child_frame_id, positions, orientations):
+def cdr_tf_message(sec, nanosec, frames, transforms):
     """
-    Return (n,) CDR tf2_msgs/msg/TFMessage messages, each of one TransformStamped.
+    Return (n,) CDR tf2_msgs/msg/TFMessage messages, each of len(frames) TransformStamped.
 
-    Transform i is from frame_id to child_frame_id at stamp (sec[i], nanosec[i]): translation
-    positions[i] (n, 3), m, rotation orientations[i] (n, 4), x, y, z, w.
+    Transform j of message i is from frames[j][0] to frames[j][1] (tf_frames.wheel_frames) at
+    stamp (sec[i], nanosec[i]); transforms[j] = (positions (n, 3), m, orientations (n, 4), x,
+    y, z, w), as tf_frames.wheel_transforms gives them for an array state.
     """
-    dtype, parent, child = _tf_message_dtype(frame_id, child_frame_id)
-    messages = np.zeros(len(positions), dtype)
+    dtype = _tf_message_dtype(frames)
+    messages = np.zeros(len(sec), dtype)
     messages['encapsulation'] = np.void(CDR_LE_HEADER)
-    messages['count'] = 1
-    messages['sec'] = sec
-    messages['nanosec'] = nanosec
-    messages['frame_id_length'] = len(parent)
-    messages['frame_id'] = parent
-    messages['child_frame_id_length'] = len(child)
-    messages['child_frame_id'] = child
-    messages['values'][:, :3] = positions
-    messages['values'][:, 3:] = orientations
+    messages['count'] = len(frames)
+    for index, (names, (positions, orientations)) in enumerate(
+            zip(frames, transforms, strict=True)):
+        messages[f'sec{index}'] = sec
+        messages[f'nanosec{index}'] = nanosec
+        for name, text in zip(('frame_id', 'child_frame_id'), names):
+            encoded = text.encode() + b'\x00'
+            messages[f'{name}_length{index}'] = len(encoded)
+            messages[f'{name}{index}'] = encoded
+        messages[f'values{index}'][:, :3] = positions
+        messages[f'values{index}'][:, 3:] = orientations
     return messages.view(f'V{dtype.itemsize}')
 
 

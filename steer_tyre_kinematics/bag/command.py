@@ -17,10 +17,11 @@ The command line of steer_tyre_bag: arguments, path checks, one-line errors, exi
 
 ``steer_tyre_bag INPUT_BAG OUTPUT_BAG`` reads the steering angle (std_msgs/msg/Float64 on
 /steering_angle, or with ``--joint NAME`` that joint's position in sensor_msgs/msg/JointState on
-/joint_states) from a rosbag2 directory (sqlite3 or mcap, metadata version 8 or 9) and writes
-every output of interface.OUTPUTS, each message stamped and valued as the live node would
-publish it, at the input's bag time (with ``--tf CHILD_FRAME`` also the wheel pose on /tf). No
-ROS installation or graph is needed.
+/joint_states; an ackermann_msgs/msg/AckermannDriveStamped ``--topic`` gives the road-wheel
+angle) from a rosbag2 directory (sqlite3 or mcap, metadata version 8 or 9) and writes every
+output of interface.OUTPUTS, each message stamped and valued as the live node would publish it,
+at the input's bag time (with ``--tf CHILD_FRAME`` also the wheel pose and the tyre contact
+frame on /tf). No ROS installation or graph is needed.
 
 ``steer_tyre_bag INPUT_BAG... --output-dir DIR [--jobs N | --scheduler ADDRESS]`` converts many
 bags, each into DIR/<its name>, with the same options (bag.fleet).
@@ -37,6 +38,7 @@ from .conversion import BagError
 from .conversion import convert
 from .storage import STORAGES
 from ..cli import ArgumentParser
+from ..interface import ACKERMANN_TYPE
 from ..interface import JOINT_STATES_TOPIC
 from ..interface import OUTPUTS
 from ..interface import STEERING_ANGLE_TOPIC
@@ -71,7 +73,9 @@ def _argument_parser():
                         help='ROS 2 params YAML file with the wheel geometry (default: the '
                              "node's defaults)")
     parser.add_argument('--topic', help=f'steering topic (default /{STEERING_ANGLE_TOPIC}, or '
-                                        f'/{JOINT_STATES_TOPIC} with --joint)')
+                                        f'/{JOINT_STATES_TOPIC} with --joint); one of '
+                                        f'{ACKERMANN_TYPE} gives its drive.steering_angle as '
+                                        'the road-wheel angle psi')
     parser.add_argument('--joint', help='read the steering angle as the position of this joint '
                                         'in sensor_msgs/msg/JointState messages')
     parser.add_argument('--wrench-topic', default='/' + TYRE_WRENCH_TOPIC,
@@ -95,8 +99,9 @@ def _argument_parser():
                                            f"params file, else {DEFAULTS['frame_id']!r})")
     parser.add_argument('--tf', metavar='CHILD_FRAME',
                         help=f'also write {TF_TOPIC} ({TF_TYPE}): per input the wheel pose as '
-                             'the transform from frame_id to CHILD_FRAME, stamped as the '
-                             'outputs')
+                             'the transform from frame_id to CHILD_FRAME and the tyre contact '
+                             'frame as the one from CHILD_FRAME to CHILD_FRAME_contact, stamped '
+                             'as the outputs')
     parser.add_argument('--force', action='store_true',
                         help='replace OUTPUT_BAG if it exists (only once the new one is '
                              'complete); with --output-dir, convert again the bags whose output '

@@ -15,8 +15,9 @@
 """
 The conversion: steering messages of an input bag in, the node's outputs out, in bulk.
 
-convert() reads the steering angle (std_msgs/msg/Float64, or one joint's position in
-sensor_msgs/msg/JointState) and the tyre wrenches (geometry_msgs/msg/WrenchStamped) if the bag
+convert() reads the steering angle (std_msgs/msg/Float64, one joint's position in
+sensor_msgs/msg/JointState, or the road-wheel angle of ackermann_msgs/msg/AckermannDriveStamped)
+and the tyre wrenches (geometry_msgs/msg/WrenchStamped) if the bag
 has them, skips what the node would ignore and counts why, solves a chunk of
 angles at a time with the vectorised kinematics.solve, encodes every output of
 interface.OUTPUTS as whole arrays of CDR and writes them through storage.BulkWriter, at the
@@ -49,10 +50,10 @@ from .cdr import ENCODERS
 from .cdr import TYPESTORE
 from .storage import BulkWriter
 from .storage import STORAGES
+from ..interface import ACKERMANN_TYPE
 from ..interface import JOINT_STATES_TYPE
 from ..interface import OUTPUT_QOS_DEPTH
 from ..interface import OUTPUTS
-from ..interface import POSE_STAMPED
 from ..interface import quantity_indices
 from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TYPE
@@ -63,6 +64,10 @@ from ..interface import TYRE_WRENCH_TYPE
 from ..kinematics import solve
 from ..kinematics import steering_angle_from_road_wheel_angle
 from ..parameters import geometry_from_parameters
+from ..tf_frames import frames_problem
+from ..tf_frames import wheel_frames
+from ..tf_frames import wheel_transforms
+from ..wire import decode_ackermann_drive_stamped
 
 # Input messages solved and written together; bounds the memory used.
 CHUNK_MESSAGES = 10_000
@@ -140,13 +145,15 @@ def progress_bar(total, stream, **options):
 
 class _Steering:
     """
-    Decodes chunks of input messages into steering angles and header stamps.
+    Decodes chunks of input messages of type msgtype into steering angles and header stamps.
 
     With road_wheel_of (a KingpinGeometry) the input angles are road-wheel angles psi, turned
     into steering angles delta on that geometry's branch; those beyond its reach are skipped.
+    joint: the joint of JointState input.
     """
 
-    def __init__(self, joint, road_wheel_of=None):
+    def __init__(self, msgtype, joint, road_wheel_of=None):
+        self.msgtype = msgtype
         self.joint = joint
         self.road_wheel_of = road_wheel_of
         self.skipped = Counter()
@@ -156,18 +163,21 @@ class _Steering:
         Return (keep, delta, sec, nanosec) of a chunk of messages at bag times timestamps, ns.
 
         keep: which messages give outputs; delta: their angles, rad; sec, nanosec: their output
-        header stamps (the JointState stamp when non-zero, else the bag time).
+        header stamps (the JointState or AckermannDriveStamped stamp when non-zero, else the
+        bag time).
         """
         sec = timestamps // NANOSECONDS_PER_SECOND
         nanosec = timestamps % NANOSECONDS_PER_SECOND
-        if self.joint is None:
+        if self.msgtype == STEERING_ANGLE_TYPE:
             delta, decodable = decode_float64(raws)
             self.skipped[SKIP_UNDECODABLE] += int(np.count_nonzero(~decodable))
         else:
             delta = np.full(len(raws), math.nan)
             decodable = np.zeros(len(raws), dtype=bool)
+            decode = (self._decode_joint_state if self.msgtype == JOINT_STATES_TYPE
+                      else self._decode_ackermann)
             for index, raw in enumerate(raws):
-                stamp = self._decode_joint_state(raw, delta, index)
+                stamp = decode(raw, delta, index)
                 if stamp is not None:
                     decodable[index] = True
                     if stamp != (0, 0):
@@ -197,6 +207,15 @@ class _Steering:
             return None
         delta[index] = message.position[message.name.index(self.joint)]
         return (message.header.stamp.sec, message.header.stamp.nanosec)
+
+    def _decode_ackermann(self, raw, delta, index):
+        """Store drive.steering_angle in delta[index]; return the stamp or None if skipped."""
+        decoded = decode_ackermann_drive_stamped(raw)
+        if decoded is None:
+            self.skipped[SKIP_UNDECODABLE] += 1
+            return None
+        sec, nanosec, delta[index] = decoded
+        return (sec, nanosec)
 
 
 class _TyreWrenches:
@@ -253,8 +272,12 @@ class _TyreWrenches:
         return forces, torques
 
 
-def _open_input(path, topic, expected_type):
-    """Open the input bag; return (reader, connections of topic). Raises BagError."""
+def _open_input(path, topic, expected_types):
+    """
+    Open the input bag; return (reader, connections of topic, their type). Raises BagError.
+
+    The topic's connections must all have one of expected_types.
+    """
     if not path.exists():
         raise BagError(f'input bag {path} does not exist')
     try:
@@ -272,17 +295,23 @@ def _open_input(path, topic, expected_type):
                            f'{connection.msgcount!r}')
     connections = [connection for connection in reader.connections if connection.topic == topic]
     topics = ', '.join(sorted({connection.topic for connection in reader.connections})) or 'none'
-    wrong = sorted({c.msgtype for c in connections if c.msgtype != expected_type})
-    if not connections or wrong:
+    types = sorted({connection.msgtype for connection in connections})
+    wrong = [msgtype for msgtype in types if msgtype not in expected_types]
+    ackermann = sorted({c.topic for c in reader.connections if c.msgtype == ACKERMANN_TYPE})
+    if not connections or wrong or len(types) > 1:
         reader.close()
     if not connections:
-        raise BagError(f'input bag {path} has no topic {topic} (its topics: {topics})')
+        hint = (f'; --topic {ackermann[0]} reads its {ACKERMANN_TYPE}' if ackermann
+                and ACKERMANN_TYPE in expected_types else '')
+        raise BagError(f'input bag {path} has no topic {topic} (its topics: {topics}){hint}')
     if wrong:
         hint = (' (use --joint NAME for JointState input)' if JOINT_STATES_TYPE in wrong
                 else '')
         raise BagError(f'topic {topic} in {path} has type {", ".join(wrong)}, '
-                       f'expected {expected_type}{hint}')
-    return reader, connections
+                       f'expected {" or ".join(expected_types)}{hint}')
+    if len(types) > 1:
+        raise BagError(f'topic {topic} in {path} has several types: {", ".join(types)}')
+    return reader, connections, types[0]
 
 
 # Bag times a header stamp can carry: builtin_interfaces/msg/Time has int32 seconds.
@@ -313,19 +342,6 @@ def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
 
 
-def _check_tf_frames(frame_id, child_frame_id):
-    """Raise BagError unless tf2 takes transforms from frame_id to child_frame_id."""
-    for name, frame in ((f'--tf {child_frame_id!r}', child_frame_id),
-                        (f'frame_id {frame_id!r} (the parent frame of --tf)', frame_id)):
-        if not frame:
-            raise BagError(f'{name}: tf2 frame ids cannot be empty')
-        if frame.startswith('/'):
-            raise BagError(f"{name}: tf2 frame ids cannot start with '/'")
-    if child_frame_id == frame_id:
-        raise BagError(f'--tf {child_frame_id!r} is frame_id: tf2 ignores a transform from a '
-                       'frame to itself')
-
-
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
             wrench_topic=None, tf_child_frame=None, *, on_progress=None, counts=None):
     """
@@ -336,8 +352,13 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     temporary sibling directory and moved to output_path only once complete; an existing
     output_path is replaced then. Raises BagError.
 
-    tf_child_frame: if not None, also write TF_TOPIC, per input the wheel pose as the transform
-    from frame_id to this frame, stamped and timed as the outputs.
+    tf_child_frame: if not None, also write TF_TOPIC, per input the transforms of
+    tf_frames.wheel_frames(frame_id, tf_child_frame): the wheel pose and the tyre contact frame,
+    stamped and timed as the outputs.
+
+    topic: the steering topic, of std_msgs/msg/Float64 or AckermannDriveStamped
+    (drive.steering_angle, always a road-wheel angle psi, whatever values' input_angle), or of
+    sensor_msgs/msg/JointState when joint is given.
 
     progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
     on_progress(done, total): called after each chunk with the input messages read so far and
@@ -347,9 +368,12 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     geometry = geometry_from_parameters(values)
     frame_id = values['frame_id']
     if tf_child_frame is not None:
-        _check_tf_frames(frame_id, tf_child_frame)
-    expected_type = STEERING_ANGLE_TYPE if joint is None else JOINT_STATES_TYPE
-    reader, connections = _open_input(input_path, topic, expected_type)
+        problem = frames_problem(frame_id, tf_child_frame, '--tf')
+        if problem:
+            raise BagError(problem)
+    expected_types = (STEERING_ANGLE_TYPE, ACKERMANN_TYPE) if joint is None \
+        else (JOINT_STATES_TYPE,)
+    reader, connections, msgtype = _open_input(input_path, topic, expected_types)
     wrench_connections = [c for c in reader.connections if c.topic == wrench_topic]
     wrong = sorted({c.msgtype for c in wrench_connections if c.msgtype != TYRE_WRENCH_TYPE})
     if wrong:
@@ -357,7 +381,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         raise BagError(f'topic {wrench_topic} in {input_path} has type {", ".join(wrong)}, '
                        f'expected {TYRE_WRENCH_TYPE}')
     total = sum(connection.msgcount for connection in connections + wrench_connections)
-    steering = _Steering(joint, geometry if values['input_angle'] == 'road_wheel' else None)
+    road_wheel = values['input_angle'] == 'road_wheel' or msgtype == ACKERMANN_TYPE
+    steering = _Steering(msgtype, joint, geometry if road_wheel else None)
     wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
     output_indices = [quantity_indices(output) for output in OUTPUTS]
     read = written = done = 0
@@ -380,9 +405,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
             if tf_child_frame is not None:
                 tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
                                                       offered_qos_profiles=[TF_QOS])
-                # The content of the wheel pose output: wheel centre and orientation.
-                pose_indices = quantity_indices(
-                    next(output for output in OUTPUTS if output.msgtype == POSE_STAMPED))
+                tf_frames = wheel_frames(frame_id, tf_child_frame)
             messages = reader.messages(connections=connections + wrench_connections)
             while True:
                 try:
@@ -409,7 +432,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 first_time = times[0] if first_time is None else first_time
                 last_time = times[-1]
                 keep, delta, sec, nanosec = steering.decode(timestamps, raws)
-                quantities = quantity_values(geometry, solve(geometry, delta),
+                state = solve(geometry, delta)
+                quantities = quantity_values(geometry, state,
                                              *wrenches.in_force(timestamps[keep]))
                 columns = [
                     (connection, ENCODERS[output.msgtype](
@@ -418,8 +442,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                         connections_out, OUTPUTS, output_indices, strict=True)]
                 if tf_child_frame is not None:
                     columns.append((tf_connection, cdr_tf_message(
-                        sec, nanosec, frame_id, tf_child_frame,
-                        *(quantities[index] for index in pose_indices))))
+                        sec, nanosec, tf_frames, wheel_transforms(state))))
                 writer.write_rows(timestamps[keep], columns)
                 written += len(delta)
         if output_path.exists():
@@ -434,11 +457,16 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
             lock.close()
     summary = _summary(input_path, output_path, topic, read, written, steering.skipped,
                        storage, namespace, first_time, last_time)
+    if msgtype == ACKERMANN_TYPE:
+        summary += (f' {topic} is {ACKERMANN_TYPE}: its drive.steering_angle is the road-wheel '
+                    'angle psi, solved into delta.')
     if wrench_connections:
         summary += ' ' + _wrench_summary(wrench_topic, wrenches, values)
     if tf_child_frame is not None:
-        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), the wheel pose as the '
-                    f'transform from {frame_id!r} to {tf_child_frame!r}.')
+        (wheel, contact) = wheel_frames(frame_id, tf_child_frame)
+        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), each the transforms from '
+                    f'{wheel[0]!r} to {wheel[1]!r} (the wheel pose) and from {contact[0]!r} to '
+                    f'{contact[1]!r} (the tyre contact frame).')
     if counts is not None:
         counts.update(read=read, written=(len(OUTPUTS) + (tf_child_frame is not None)) * written,
                       skipped=sum(steering.skipped.values()))
