@@ -73,7 +73,8 @@ def _ignored_since(now, before, causes, what):
             + ', '.join(f'{count} {cause}' for cause, count in counts))
 
 
-def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, clock_running):
+def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, clock_running,
+                 clock_jump=None):
     """
     Return (level, message, [(key, value)]) of the steering input for one report.
 
@@ -82,10 +83,15 @@ def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, cl
     waiting_since_ns: node clock at start-up (or when the clock first ran), ns.
     input_timeout: s without a valid input after which the level is WARN.
     clock_running: False when the node clock stands at 0 (use_sim_time, no /clock yet).
+    clock_jump: None, or the node clock's last jump back since the report before, s (< 0).
     The level is WARN when no valid input came for input_timeout s, when inputs were ignored
-    since the report before, or when the clock does not run; the message names each cause.
+    since the report before, when the clock does not run or jumped back; the message names
+    each cause.
     """
     warnings = []
+    if clock_jump is not None:
+        warnings.append(f'the node clock jumped back {-clock_jump:.3f} s since the last report '
+                        '(a replayed bag starting over?): input ages restart from the jump')
     if not clock_running:
         warnings.append('use_sim_time is set and no /clock has arrived: the node clock stands '
                         'at 0, ages and rates are unknown')

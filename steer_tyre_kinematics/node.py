@@ -26,6 +26,11 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
   the kingpin moment of the following steering inputs, until it is older than
   ``tyre_wrench_timeout`` s on the node's clock; else the static load (0, 0, ``vertical_load``).
 
+When the node clock jumps back (``use_sim_time`` with ``ros2 bag play --loop``), a tyre wrench
+received after the new time is dropped, the ages of the inputs restart from the jump, one INFO
+line says so and the next /diagnostics report names the jump; a jump forward beyond
+``tyre_wrench_timeout`` expires the wrench as any passing of time does.
+
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
 (header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says; with ``tf_child_frame`` set,
 also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped as the outputs, of the
@@ -67,6 +72,8 @@ from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.clock import Clock
 from rclpy.clock import ClockType
+from rclpy.clock import JumpThreshold
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
@@ -187,6 +194,9 @@ class SteerTyreNode(Node):
         # The last valid input on time.monotonic_ns() (cheap), and as the reports place it on
         # the node clock.
         self._last_input_steady_ns = self._last_input_ns = None
+        # The node clock's last jump back: when it landed (ns, 0 before any) and, until the
+        # next report names it, by how much (ns, negative).
+        self._jumped_to_ns, self._unreported_jump_ns = 0, None
         # (geometry, state, stamp) of the latest valid input, and the one the markers last showed.
         self._latest = None
         self._markers_shown = None
@@ -215,6 +225,10 @@ class SteerTyreNode(Node):
         self._waiting_since_ns = self._last_report.time_ns
         self._restart_marker_timer()
         self._restart_diagnostics_timer()
+        # Every jump back, however small: a replayed bag starting over.
+        self._jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
+                          on_clock_change=False), post_callback=self._on_clock_jump_back)
         self._running = True
         self.get_logger().info(self._start_up_line())
 
@@ -439,15 +453,36 @@ class SteerTyreNode(Node):
         self._wrench = (components[:3], components[3:], self.get_clock().now().nanoseconds)
 
     def _wrench_in_force(self):
-        """Return (force, torque) for the kingpin moment: the tyre wrench, or the static load."""
+        """
+        Return (force, torque) for the kingpin moment: the tyre wrench, or the static load.
+
+        A wrench received "in the future", after the node clock jumped back, is dropped.
+        """
         if self._wrench is not None:
             force, torque, received_ns = self._wrench
             timeout = self._values['tyre_wrench_timeout']
-            if (timeout == 0.0 or
-                    self.get_clock().now().nanoseconds - received_ns <= timeout * 1e9):
+            age = self.get_clock().now().nanoseconds - received_ns
+            if age >= 0 and (timeout == 0.0 or age <= timeout * 1e9):
                 return force, torque
             self._wrench = None
         return self._static_force, None
+
+    def _on_clock_jump_back(self, jump):
+        """After the node clock jumped back: drop a later wrench, restart the input ages."""
+        now_ns = self.get_clock().now().nanoseconds
+        dropped = self._wrench is not None and self._wrench[2] > now_ns
+        if dropped:
+            self._wrench = None
+        self._jumped_to_ns = now_ns
+        self._unreported_jump_ns = jump.delta.nanoseconds
+        if self._last_input_ns is not None:
+            self._last_input_ns = now_ns
+        self._waiting_since_ns = now_ns
+        self.get_logger().info(
+            f'the node clock jumped back {-jump.delta.nanoseconds / 1e9:.9g} s, to '
+            f'{now_ns / 1e9:.9g} s: '
+            + ('dropped the tyre wrench received after it; ' if dropped else '')
+            + 'input ages restart from here')
 
     def _publish(self, angle, sec, nanosec):
         """Solve for the input angle and publish every read output with this header stamp."""
@@ -511,6 +546,10 @@ class SteerTyreNode(Node):
         now, steady_ns = self._tally(), time.monotonic_ns()
         before, before_steady_ns = self._last_report, self._last_report_steady_ns
         clock_running = now.time_ns > 0
+        jump_ns, self._unreported_jump_ns = self._unreported_jump_ns, None
+        if jump_ns is not None:
+            # The period spans a jump back: no rate over it.
+            before = before._replace(time_ns=0)
         if self._waiting_since_ns == 0:
             # use_sim_time: the wait for a first input starts with the clock.
             self._waiting_since_ns = now.time_ns
@@ -523,11 +562,14 @@ class SteerTyreNode(Node):
                 self._last_input_ns = before.time_ns + round(
                     min(max(share, 0.0), 1.0) * (now.time_ns - before.time_ns))
             else:
-                # The clock started or jumped back since: count the age in steady time.
-                self._last_input_ns = now.time_ns - (steady_ns - input_steady_ns)
+                # The clock started or jumped back since: count the age in steady time, from
+                # the jump at most.
+                self._last_input_ns = max(now.time_ns - (steady_ns - input_steady_ns),
+                                          self._jumped_to_ns)
         level, message, values = input_status(
             now, before, self._last_input_ns, self._waiting_since_ns,
-            self._values['input_timeout'], clock_running)
+            self._values['input_timeout'], clock_running,
+            None if jump_ns is None else jump_ns / 1e9)
         self._last_report, self._last_report_steady_ns = now, steady_ns
         force, torque = self._wrench_in_force()
         wrench = (f'yes: force {force} N, couple {torque} N m' if torque is not None

@@ -114,3 +114,14 @@ def test_a_clock_that_does_not_run(before_ns):
 def test_rate_is_unknown_over_the_period_in_which_the_clock_started():
     values = status(tally(1.0, 5), Tally(0, 0, NONE_IGNORED, (0, 0)), last_input_s=0.9)[2]
     assert values['input rate (Hz)'] == 'unknown'
+
+
+def test_a_jump_back_of_the_clock_warns_once():
+    now, before = tally(2.0, 150), tally(1.0, 50)
+    level, message, _ = input_status(now, before, START + int(1.9 * S), START, 1.0, True,
+                                     clock_jump=-9.5)
+    assert level == diagnostics.WARN
+    assert message == ('the node clock jumped back 9.500 s since the last report (a replayed '
+                       'bag starting over?): input ages restart from the jump')
+    level, message, _ = input_status(now, before, START + int(1.9 * S), START, 1.0, True)
+    assert (level, message) == (diagnostics.OK, 'valid steering inputs arriving')
