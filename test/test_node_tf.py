@@ -16,6 +16,8 @@
 """The node's /tf: the wheel pose and the tyre contact frame, one TFMessage per input."""
 
 import math
+from pathlib import Path
+import sys
 
 import numpy as np
 import pytest
@@ -177,3 +179,17 @@ def test_no_tf_by_default_and_none_once_tf_child_frame_is_emptied():
         client.spin_for(0.3)
         assert len(listener.received) == start
         assert process.stop() == 0
+
+
+def test_bench_tf_reports_every_figure():
+    """bench/bench_tf.py runs in this process (rclpy's default context) and reports each case."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'bench'))
+    try:
+        import bench_tf
+    finally:
+        sys.path.pop(0)
+    figures = bench_tf.measure(repeats=1, inputs=20)
+    assert set(figures) == {'node, tf_child_frame empty', 'node, tf_child_frame set',
+                            'wheel_transforms', 'tf_message_encoder',
+                            'TfPublisher.publish (encoding too), no reader'}
+    assert all(value > 0.0 for value in figures.values())
