@@ -53,6 +53,7 @@ from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import PARAMETERS
 from steer_tyre_kinematics.parameters import SPECS
+from steer_tyre_kinematics.tf_frames import frames_problem
 from test_node import assert_outputs_match
 import yaml
 
@@ -241,12 +242,22 @@ def parameter_message(name, value):
     return message
 
 
-def accepted(name, value):
-    """Return whether the node must accept name := value alone (the parameter table's rule)."""
+def accepted(name, value, values):
+    """
+    Return whether the node must accept name := value alone over the parameter values values.
+
+    The parameter table's rule, and tf2's for frame_id and a non-empty tf_child_frame.
+    """
     spec = SPECS.get(name)
     if spec is None or spec.read_only or value is None or isinstance(value, (bool, list, bytes)):
         return False
-    return spec.reason_to_reject(value) is None
+    return spec.reason_to_reject(value) is None and frames_accepted(dict(values, **{name: value}))
+
+
+def frames_accepted(values):
+    """Return whether tf2 takes the TF frames of these parameter values (none: tf2 has none)."""
+    child = values['tf_child_frame']
+    return not child or frames_problem(values['frame_id'], child, 'tf_child_frame') is None
 
 
 def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node):
@@ -264,8 +275,9 @@ def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node
                 result = client._call(client._set_parameters_atomically,
                                       SetParametersAtomically.Request(parameters=messages),
                                       5.0).result
-                assert result.successful == all(accepted(*item) for item in request.items()), (
-                    request, result.reason)
+                assert result.successful == (
+                    all(accepted(*item, model) for item in request.items())
+                    and frames_accepted(dict(model, **request))), (request, result.reason)
                 if result.successful:
                     model.update(request)
                 else:
@@ -274,8 +286,8 @@ def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node
                 results = client._call(client._set_parameters,
                                        SetParameters.Request(parameters=messages), 5.0).results
                 for (name, value), result in zip(request.items(), results, strict=True):
-                    assert result.successful == accepted(name, value), (name, value,
-                                                                        result.reason)
+                    assert result.successful == accepted(name, value, model), (
+                        name, value, result.reason)
                     if result.successful:
                         model[name] = value
             assert client.get_parameters(list(DEFAULTS)) == model
