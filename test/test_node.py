@@ -323,6 +323,8 @@ def test_steering_joint_change_resubscribes(tunable_node):
     ({'wheel_radius': 1}, 'wheel_radius'),
     ({'input_qos': 'fast'}, 'input_qos'),
     ({'executor': 'multi_threaded'}, 'executor'),
+    ({'tf_child_frame': '/front_left_wheel'}, 'tf_child_frame'),
+    ({'frame_id': 'hub', 'tf_child_frame': 'hub'}, 'tf_child_frame'),
 ])
 def test_invalid_start_up_parameter_exits_with_one_line(parameters, name):
     completed = run_node(parameters)
