@@ -45,10 +45,11 @@ the steady clock (so they run with use_sim_time before any /clock):
 
 Per input the node takes the steering input raw and decodes it itself (wire.py; bytes that are
 no message are ignored and counted), and publishes the serialised bytes of each output
-(messages.MESSAGE_TYPES' encoders) on the outputs that have a subscriber, skipping the others;
-it only counts and keeps the latest state, the timers do the rest. It logs one
-INFO line at start-up, one per accepted parameter change (old -> new) and one per
-re-subscription of the input, none per message.
+(messages.MESSAGE_TYPES' encoders) on the outputs that have a subscriber, skipping the others
+(/tf is published whenever tf_child_frame is set); it only counts and keeps the latest state,
+the timers do the rest. It logs one INFO line at start-up, one per accepted parameter change
+(old -> new), one per re-subscription of the input and one per jump back of the node clock,
+none per message.
 
 The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
 ``single_threaded``: on this rclpy it costs about 40 % less CPU per input (bench/run.py).
@@ -114,6 +115,7 @@ from .interface import quantity_indices
 from .interface import quantity_values
 from .interface import STEERING_ANGLE_TOPIC
 from .interface import STEERING_ANGLE_TYPE
+from .interface import TF_TOPIC
 from .interface import TYRE_WRENCH_TOPIC
 from .kinematics import road_wheel_angle_reach
 from .kinematics import solve_float
@@ -362,7 +364,7 @@ class SteerTyreNode(Node):
         diagnostics = (f'{DIAGNOSTICS_TOPIC} (every {period!r} s)' if period > 0.0
                        else 'no diagnostics (diagnostics_period 0)')
         if self._tf_publisher is not None:
-            outputs += ', /tf (' + ', '.join(
+            outputs += f', {TF_TOPIC} (' + ', '.join(
                 f'{parent} -> {child}' for parent, child in self._tf_publisher.frames) + ')'
         return (f'started: geometry {geometry}; static load '
                 f'{describe_value("vertical_load", self._values["vertical_load"])}; input '
