@@ -111,10 +111,11 @@ def test_build_without_its_tools_fails_in_one_line(tmp_path, tools, missing):
     assert sorted(os.listdir(venv)) == ['bin']
 
 
-def test_colcon_does_not_crawl_the_interface_packages():
+def test_colcon_does_not_crawl_the_interface_packages(tmp_path):
     """On a ROS installation they come from the distribution: a workspace build must not."""
     listed = subprocess.run(
-        [sys.executable, '-m', 'colcon', 'list', '--names-only', '--base-paths', str(ROOT),
-         str(ROOT / 'interfaces')], capture_output=True, text=True, timeout=120, cwd=ROOT)
+        [sys.executable, '-m', 'colcon', '--log-base', str(tmp_path / 'log'), 'list',
+         '--names-only', '--base-paths', str(ROOT), str(ROOT / 'interfaces')],
+        capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert listed.returncode == 0, listed.stderr
     assert listed.stdout.split() == ['steer_tyre_kinematics']
