@@ -26,8 +26,16 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
   the kingpin moment of the following steering inputs, until it is older than
   ``tyre_wrench_timeout`` s on the node's clock; else the static load (0, 0, ``vertical_load``).
 
+When the node clock jumps back (``use_sim_time`` with ``ros2 bag play --loop``), a tyre wrench
+received after the new time is dropped, the ages of the inputs restart from the jump, one INFO
+line says so and the next /diagnostics report names the jump; a jump forward beyond
+``tyre_wrench_timeout`` expires the wrench as any passing of time does.
+
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
-(header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says. Besides, on timers of
+(header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says; with ``tf_child_frame`` set,
+also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped as the outputs, of the
+transforms frame_id -> tf_child_frame (the wheel pose) and tf_child_frame ->
+<tf_child_frame>_contact (the tyre contact frame), as tf_frames.py says. Besides, on timers of
 the steady clock (so they run with use_sim_time before any /clock):
 
 * ``markers`` (visualization_msgs/msg/MarkerArray): the wheel, the kingpin, T, T0 and the drift
@@ -37,10 +45,11 @@ the steady clock (so they run with use_sim_time before any /clock):
 
 Per input the node takes the steering input raw and decodes it itself (wire.py; bytes that are
 no message are ignored and counted), and publishes the serialised bytes of each output
-(messages.MESSAGE_TYPES' encoders) on the outputs that have a subscriber, skipping the others;
-it only counts and keeps the latest state, the timers do the rest. It logs one
-INFO line at start-up, one per accepted parameter change (old -> new) and one per
-re-subscription of the input, none per message.
+(messages.MESSAGE_TYPES' encoders) on the outputs that have a subscriber, skipping the others
+(/tf is published whenever tf_child_frame is set); it only counts and keeps the latest state,
+the timers do the rest. It logs one INFO line at start-up, one per accepted parameter change
+(old -> new), one per re-subscription of the input and one per jump back of the node clock,
+none per message.
 
 The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
 ``single_threaded``: on this rclpy it costs about 40 % less CPU per input (bench/run.py).
@@ -64,6 +73,8 @@ from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.clock import Clock
 from rclpy.clock import ClockType
+from rclpy.clock import JumpThreshold
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterTypeException
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
@@ -104,6 +115,7 @@ from .interface import quantity_indices
 from .interface import quantity_values
 from .interface import STEERING_ANGLE_TOPIC
 from .interface import STEERING_ANGLE_TYPE
+from .interface import TF_TOPIC
 from .interface import TYRE_WRENCH_TOPIC
 from .kinematics import road_wheel_angle_reach
 from .kinematics import solve_float
@@ -119,6 +131,10 @@ from .parameters import GEOMETRY_PARAMETERS
 from .parameters import ParameterError
 from .parameters import PARAMETERS
 from .parameters import SPECS
+from .tf_frames import frames_problem
+from .tf_frames import wheel_frames
+from .tf_frames import wheel_transforms
+from .tf_publisher import TfPublisher
 from .wire import decode_float64
 from .wire import decode_joint_state
 
@@ -180,12 +196,17 @@ class SteerTyreNode(Node):
         # The last valid input on time.monotonic_ns() (cheap), and as the reports place it on
         # the node clock.
         self._last_input_steady_ns = self._last_input_ns = None
+        # The node clock's last jump back: when it landed (ns, 0 before any) and, until the
+        # next report names it, by how much (ns, negative).
+        self._jumped_to_ns, self._unreported_jump_ns = 0, None
         # (geometry, state, stamp) of the latest valid input, and the one the markers last showed.
         self._latest = None
         self._markers_shown = None
         self._marker_subscribers = 0
         self._markers_published = 0
         self._marker_timer = self._diagnostics_timer = None
+        # The /tf publisher while tf_child_frame is set, else None.
+        self._tf_publisher = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in PARAMETERS:
             self._declare(spec)
@@ -206,6 +227,10 @@ class SteerTyreNode(Node):
         self._waiting_since_ns = self._last_report.time_ns
         self._restart_marker_timer()
         self._restart_diagnostics_timer()
+        # Every jump back, however small: a replayed bag starting over.
+        self._jump_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
+                          on_clock_change=False), post_callback=self._on_clock_jump_back)
         self._running = True
         self.get_logger().info(self._start_up_line())
 
@@ -247,6 +272,11 @@ class SteerTyreNode(Node):
             geometry = geometry_from_parameters(values)
         except ParameterError as error:
             return SetParametersResult(successful=False, reason=str(error))
+        if values['tf_child_frame']:
+            reason = frames_problem(values['frame_id'], values['tf_child_frame'],
+                                    'tf_child_frame')
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
         # An empty steering_joint means the steering_angle topic, a name the joint_states topic.
         input_changed = (self._input_subscription is not None and
                          bool(values['steering_joint']) != bool(self._values['steering_joint']))
@@ -254,6 +284,7 @@ class SteerTyreNode(Node):
         self._values, self._geometry = values, geometry
         self._static_force = (0.0, 0.0, values['vertical_load'])
         self._road_wheel_input = values['input_angle'] == 'road_wheel'
+        self._update_tf_publisher()
         if input_changed:
             old_input = self._input_subscription.topic_name
             self._subscribe_input()
@@ -277,6 +308,20 @@ class SteerTyreNode(Node):
             self._restart_diagnostics_timer()
         # Draw the markers again with the new wheel_width, frame_id or geometry.
         self._markers_shown = None
+
+    def _update_tf_publisher(self):
+        """Create, re-frame or destroy the /tf publisher for tf_child_frame and frame_id."""
+        child = self._values['tf_child_frame']
+        if not child:
+            if self._tf_publisher is not None:
+                self._tf_publisher.destroy()
+                self._tf_publisher = None
+            return
+        frames = wheel_frames(self._values['frame_id'], child)
+        if self._tf_publisher is None:
+            self._tf_publisher = TfPublisher(self, frames)
+        elif frames != self._tf_publisher.frames:
+            self._tf_publisher.set_frames(frames)
 
     def _restart_marker_timer(self):
         """(Re-)create the markers timer at marker_rate Hz; none for 0."""
@@ -318,6 +363,9 @@ class SteerTyreNode(Node):
                    f'subscribed)' if marker_rate > 0.0 else 'no markers (marker_rate 0)')
         diagnostics = (f'{DIAGNOSTICS_TOPIC} (every {period!r} s)' if period > 0.0
                        else 'no diagnostics (diagnostics_period 0)')
+        if self._tf_publisher is not None:
+            outputs += f', {TF_TOPIC} (' + ', '.join(
+                f'{parent} -> {child}' for parent, child in self._tf_publisher.frames) + ')'
         return (f'started: geometry {geometry}; static load '
                 f'{describe_value("vertical_load", self._values["vertical_load"])}; input '
                 f'{self._input_description()}; outputs in frame {self._values["frame_id"]!r}: '
@@ -407,15 +455,36 @@ class SteerTyreNode(Node):
         self._wrench = (components[:3], components[3:], self.get_clock().now().nanoseconds)
 
     def _wrench_in_force(self):
-        """Return (force, torque) for the kingpin moment: the tyre wrench, or the static load."""
+        """
+        Return (force, torque) for the kingpin moment: the tyre wrench, or the static load.
+
+        A wrench received "in the future", after the node clock jumped back, is dropped.
+        """
         if self._wrench is not None:
             force, torque, received_ns = self._wrench
             timeout = self._values['tyre_wrench_timeout']
-            if (timeout == 0.0 or
-                    self.get_clock().now().nanoseconds - received_ns <= timeout * 1e9):
+            age = self.get_clock().now().nanoseconds - received_ns
+            if age >= 0 and (timeout == 0.0 or age <= timeout * 1e9):
                 return force, torque
             self._wrench = None
         return self._static_force, None
+
+    def _on_clock_jump_back(self, jump):
+        """After the node clock jumped back: drop a later wrench, restart the input ages."""
+        now_ns = self.get_clock().now().nanoseconds
+        dropped = self._wrench is not None and self._wrench[2] > now_ns
+        if dropped:
+            self._wrench = None
+        self._jumped_to_ns = now_ns
+        self._unreported_jump_ns = jump.delta.nanoseconds
+        if self._last_input_ns is not None:
+            self._last_input_ns = now_ns
+        self._waiting_since_ns = now_ns
+        self.get_logger().info(
+            f'the node clock jumped back {-jump.delta.nanoseconds / 1e9:.9g} s, to '
+            f'{now_ns / 1e9:.9g} s: '
+            + ('dropped the tyre wrench received after it; ' if dropped else '')
+            + 'input ages restart from here')
 
     def _publish(self, angle, sec, nanosec):
         """Solve for the input angle and publish every read output with this header stamp."""
@@ -444,6 +513,9 @@ class SteerTyreNode(Node):
             # Nobody to read it (a recorder is a subscriber too): skip its encoding and write.
             if publisher.get_subscription_count():
                 publisher.publish(encode(sec, nanosec, values, indices))
+        if self._tf_publisher is not None:
+            # With or without subscribers, as a TransformBroadcaster: TF listeners join late.
+            self._tf_publisher.publish(sec, nanosec, wheel_transforms(state))
         # For the timers: the markers' latest state, the count and time of valid inputs.
         self._latest = (geometry, state, (sec, nanosec))
         self._accepted += 1
@@ -476,6 +548,10 @@ class SteerTyreNode(Node):
         now, steady_ns = self._tally(), time.monotonic_ns()
         before, before_steady_ns = self._last_report, self._last_report_steady_ns
         clock_running = now.time_ns > 0
+        jump_ns, self._unreported_jump_ns = self._unreported_jump_ns, None
+        if jump_ns is not None:
+            # The period spans a jump back: no rate over it.
+            before = before._replace(time_ns=0)
         if self._waiting_since_ns == 0:
             # use_sim_time: the wait for a first input starts with the clock.
             self._waiting_since_ns = now.time_ns
@@ -488,11 +564,14 @@ class SteerTyreNode(Node):
                 self._last_input_ns = before.time_ns + round(
                     min(max(share, 0.0), 1.0) * (now.time_ns - before.time_ns))
             else:
-                # The clock started or jumped back since: count the age in steady time.
-                self._last_input_ns = now.time_ns - (steady_ns - input_steady_ns)
+                # The clock started or jumped back since: count the age in steady time, from
+                # the jump at most.
+                self._last_input_ns = max(now.time_ns - (steady_ns - input_steady_ns),
+                                          self._jumped_to_ns)
         level, message, values = input_status(
             now, before, self._last_input_ns, self._waiting_since_ns,
-            self._values['input_timeout'], clock_running)
+            self._values['input_timeout'], clock_running,
+            None if jump_ns is None else jump_ns / 1e9)
         self._last_report, self._last_report_steady_ns = now, steady_ns
         force, torque = self._wrench_in_force()
         wrench = (f'yes: force {force} N, couple {torque} N m' if torque is not None
