@@ -5,6 +5,7 @@
 #   make bench  builds .venv, runs the benchmark (about 20 min), writes docs/benchmark.json
 #   make soak   builds .venv, runs the node at 1 kHz for 10 minutes, writes docs/soak.json
 #   make stops  builds .venv, stops the node 40 times per executor under load (docs/stops.json)
+#   make docs   builds .venv, builds the documentation site (doc/) into build/docs with Sphinx
 # DDS stays on this machine, on a domain of its own (override ROS_DOMAIN_ID if it is taken).
 
 VENV ?= .venv
@@ -12,7 +13,7 @@ PYTHON ?= python3
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 export ROS_DOMAIN_ID ?= 61
 
-.PHONY: bench demo soak stops test venv
+.PHONY: bench demo docs soak stops test venv
 
 venv: $(VENV)/.installed
 
@@ -33,6 +34,9 @@ $(VENV)/.installed: requirements.txt setup.py interfaces/build.sh
 
 demo: venv
 	$(VENV)/bin/steer_tyre_demo
+
+docs: venv
+	$(VENV)/bin/python -m sphinx -W --keep-going -b html doc build/docs
 
 test: venv
 	$(VENV)/bin/python -m pytest test

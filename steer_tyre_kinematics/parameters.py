@@ -341,7 +341,7 @@ AXLE_TABLE = ParameterTable(AXLE_NODE_NAME, AXLE_PARAMETERS, axle_from_parameter
 
 
 def node_key_matches(key, fully_qualified_name):
-    """Return whether a params-file key such as '/**' or 'ns/name' selects the node."""
+    """Return whether a params-file key such as ``/**`` or ``ns/name`` selects the node."""
     key = key if key.startswith('/') else '/' + key
     pattern = ''.join(
         '(/[^/]+)*' if token == '**' else '/' + re.escape(token).replace(r'\*', '[^/]*')
@@ -363,7 +363,7 @@ def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
     """
     Return the parameter values a ROS 2 params YAML file gives the table's node, over defaults.
 
-    Keys select the node as ros2 does: its name, its namespaced name or wildcards ('/**').
+    Keys select the node as ros2 does: its name, its namespaced name or wildcards (``/**``).
     Entries apply in file order, later ones winning; nested mappings are dotted names
     (left: {caster_angle: ...} is left.caster_angle). Unknown parameters (use_sim_time, say)
     are ignored; known ones are checked against their specs, then the geometry they give is
@@ -403,7 +403,7 @@ def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
 
 def render_parameters_yaml(values, comment, table=WHEEL_TABLE):
     """
-    Return a params YAML document for every node ('/**') holding the given values.
+    Return a params YAML document for every node (``/**``) holding the given values.
 
     Dotted names are written nested (left.caster_angle under left:), as ROS 2 reads them.
     """

@@ -19,7 +19,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PYTHON_PATHS = [str(path) for path in (ROOT / 'steer_tyre_kinematics', ROOT / 'test',
-                                       ROOT / 'bench', ROOT / 'scripts', ROOT / 'setup.py')
+                                       ROOT / 'bench', ROOT / 'scripts', ROOT / 'setup.py',
+                                       ROOT / 'doc' / 'conf.py')
                 if path.exists()]
 
 
