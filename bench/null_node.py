@@ -30,12 +30,12 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
-from steer_tyre_kinematics.node import input_qos
-from steer_tyre_kinematics.node import main
-from steer_tyre_kinematics.node import parameter_descriptor
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import ParameterError
 from steer_tyre_kinematics.parameters import SPECS
+from steer_tyre_kinematics.publishing import input_qos
+from steer_tyre_kinematics.publishing import main
+from steer_tyre_kinematics.publishing import parameter_descriptor
 
 
 class NullNode(Node):
@@ -59,4 +59,4 @@ class NullNode(Node):
 
 
 if __name__ == '__main__':
-    sys.exit(main(node_class=NullNode, program='null_node'))
+    sys.exit(main(None, NullNode, 'null_node'))

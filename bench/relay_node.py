@@ -30,14 +30,15 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import QUANTITIES
 from steer_tyre_kinematics.messages import message_class
-from steer_tyre_kinematics.node import create_output_publishers
-from steer_tyre_kinematics.node import input_qos
-from steer_tyre_kinematics.node import main
-from steer_tyre_kinematics.node import parameter_descriptor
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import ParameterError
 from steer_tyre_kinematics.parameters import SPECS
+from steer_tyre_kinematics.publishing import input_qos
+from steer_tyre_kinematics.publishing import main
+from steer_tyre_kinematics.publishing import OutputPublishers
+from steer_tyre_kinematics.publishing import parameter_descriptor
 
 
 class RelayNode(Node):
@@ -50,8 +51,9 @@ class RelayNode(Node):
             self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec)).value)
         if reason:
             raise ParameterError(reason)
+        publishers = OutputPublishers(self, OUTPUTS, QUANTITIES).publishers
         self._outputs = [(publisher, message_class(output)()) for output, publisher in
-                         zip(OUTPUTS, create_output_publishers(self), strict=True)]
+                         zip(OUTPUTS, publishers, strict=True)]
         self._headers = [message.header for _, message in self._outputs
                          if hasattr(message, 'header')]
         for header in self._headers:
@@ -67,4 +69,4 @@ class RelayNode(Node):
 
 
 if __name__ == '__main__':
-    sys.exit(main(node_class=RelayNode, program='relay_node'))
+    sys.exit(main(None, RelayNode, 'relay_node'))

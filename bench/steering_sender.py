@@ -37,8 +37,8 @@ from rclpy.duration import Duration
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
-from steer_tyre_kinematics.node import input_qos
 from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.publishing import input_qos
 
 JOINT = 'steer'
 DISCOVERY_TIMEOUT_S = 20.0

@@ -32,10 +32,15 @@ LENGTH_MISMATCH = 'name/position length mismatch'
 JOINT_ABSENT = 'joint absent'
 NON_FINITE_POSITION = 'non-finite position'
 UNREACHABLE_ANGLE = 'road-wheel angle beyond reach'
+# The axle node's (axle_node.py) inputs beyond the linkage's reach.
+UNREACHABLE_STEERING_WHEEL_ANGLE = 'steering-wheel angle beyond reach'
+UNREACHABLE_BICYCLE_ANGLE = 'bicycle angle beyond reach'
 # Bytes on the input topic that do not decode as its message type (the node takes them raw).
 MALFORMED = 'malformed message'
 IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
                  UNREACHABLE_ANGLE, MALFORMED)
+AXLE_IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
+                      UNREACHABLE_STEERING_WHEEL_ANGLE, UNREACHABLE_BICYCLE_ANGLE, MALFORMED)
 # Why a tyre_wrench is ignored.
 WRONG_FRAME = 'wrong frame'
 NON_FINITE_COMPONENT = 'non-finite component'
@@ -52,7 +57,7 @@ class Tally(NamedTuple):
     accepted: int
     """Valid steering inputs."""
     ignored: tuple
-    """Ignored steering inputs, one count per IGNORE_CAUSES."""
+    """Ignored steering inputs, one count per cause (IGNORE_CAUSES, AXLE_IGNORE_CAUSES)."""
     wrenches_ignored: tuple
     """Ignored tyre wrenches, one count per WRENCH_IGNORE_CAUSES."""
 
@@ -73,7 +78,8 @@ def _ignored_since(now, before, causes, what):
             + ', '.join(f'{count} {cause}' for cause, count in counts))
 
 
-def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, clock_running):
+def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, clock_running,
+                 causes=IGNORE_CAUSES):
     """
     Return (level, message, [(key, value)]) of the steering input for one report.
 
@@ -82,6 +88,7 @@ def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, cl
     waiting_since_ns: node clock at start-up (or when the clock first ran), ns.
     input_timeout: s without a valid input after which the level is WARN.
     clock_running: False when the node clock stands at 0 (use_sim_time, no /clock yet).
+    causes: those of the ignored counts (IGNORE_CAUSES, or the axle's AXLE_IGNORE_CAUSES).
     The level is WARN when no valid input came for input_timeout s, when inputs were ignored
     since the report before, or when the clock does not run; the message names each cause.
     """
@@ -100,7 +107,7 @@ def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, cl
         if age > input_timeout:
             warnings.append(f'no valid steering input for {age:.1f} s '
                             f'(input_timeout {input_timeout!r} s)')
-    for ignored in (_ignored_since(now.ignored, before.ignored, IGNORE_CAUSES, 'steering inputs'),
+    for ignored in (_ignored_since(now.ignored, before.ignored, causes, 'steering inputs'),
                     _ignored_since(now.wrenches_ignored, before.wrenches_ignored,
                                    WRENCH_IGNORE_CAUSES, 'tyre wrenches')):
         if ignored:
@@ -119,7 +126,7 @@ def input_status(now, before, last_input_ns, waiting_since_ns, input_timeout, cl
     values = [('input rate (Hz)', rate),
               ('inputs accepted', str(now.accepted))]
     values += [(f'inputs ignored: {cause}', str(count))
-               for cause, count in zip(IGNORE_CAUSES, now.ignored, strict=True)]
+               for cause, count in zip(causes, now.ignored, strict=True)]
     values.append(('age of the last input (s)', 'no input yet' if last_input_ns is None
                    else 'unknown' if age is None else f'{age:.3f}'))
     values.append(('input_timeout (s)', repr(input_timeout)))

@@ -47,63 +47,13 @@ The node spins on rclpy's EventsExecutor unless its read-only parameter ``execut
 """
 
 import math
-import os
-import signal
 import sys
-import tempfile
-import time
 
-from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray
-from diagnostic_msgs.msg import DiagnosticStatus
-from diagnostic_msgs.msg import KeyValue
-from geometry_msgs.msg import WrenchStamped
-from rcl_interfaces.msg import FloatingPointRange
-from rcl_interfaces.msg import ParameterDescriptor
-from rcl_interfaces.msg import SetParametersResult
-import rclpy
-from rclpy.clock import Clock
-from rclpy.clock import ClockType
-from rclpy.exceptions import InvalidParameterTypeException
-from rclpy.exceptions import InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.experimental import EventsExecutor
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile
-from rclpy.qos import ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
-from visualization_msgs.msg import MarkerArray
-
-from .diagnostics import IGNORE_CAUSES
-from .diagnostics import input_status
-from .diagnostics import JOINT_ABSENT
-from .diagnostics import LENGTH_MISMATCH
-from .diagnostics import MALFORMED
-from .diagnostics import NON_FINITE_ANGLE
-from .diagnostics import NON_FINITE_COMPONENT
-from .diagnostics import NON_FINITE_POSITION
-from .diagnostics import Tally
 from .diagnostics import UNREACHABLE_ANGLE
-from .diagnostics import WRENCH_IGNORE_CAUSES
-from .diagnostics import WRONG_FRAME
-from .interface import DIAGNOSTICS_TASK
-from .interface import DIAGNOSTICS_TOPIC
-from .interface import INPUT_QOS_DEPTH
-from .interface import JOINT_STATES_TOPIC
-from .interface import JOINT_STATES_TYPE
-from .interface import LATEST_QOS_DEPTH
-from .interface import MARKERS_TOPIC
-from .interface import NODE_NAME
-from .interface import OUTPUT_QOS_DEPTH
 from .interface import OUTPUTS
-from .interface import quantity_indices
+from .interface import QUANTITIES
 from .interface import quantity_values
 from .interface import STEERING_ANGLE_TOPIC
-from .interface import STEERING_ANGLE_TYPE
 from .interface import TYRE_WRENCH_TOPIC
 from .kinematics import road_wheel_angle_reach
 from .kinematics import solve_float
@@ -111,311 +61,43 @@ from .kinematics import steering_angle_from_road_wheel_angle
 from .marker_messages import fill_marker_array
 from .marker_messages import new_marker_array
 from .markers import marker_geometry
-from .messages import message_class
-from .messages import MESSAGE_TYPES
-from .parameters import DEFAULTS
-from .parameters import geometry_from_parameters
 from .parameters import GEOMETRY_PARAMETERS
-from .parameters import ParameterError
-from .parameters import PARAMETERS
 from .parameters import SPECS
-from .wire import decode_float64
-from .wire import decode_joint_state
+from .parameters import WHEEL_TABLE
+from .publishing import describe_value
+from .publishing import describe_wrench
+from .publishing import main as run
+from .publishing import OutputPublishers
+from .publishing import SteeringNode
 
 PROGRAM = 'steer_tyre_node'
-# The executor loop wakes at least this often (s), so a signal ends it within this time.
-SPIN_TIMEOUT_S = 1.0
-# Bad input is reported at most once per cause in this many seconds (wall time).
-WARNING_THROTTLE_S = 2.0
-
-INPUT_RELIABILITY = {
-    'reliable': ReliabilityPolicy.RELIABLE,
-    'best_effort': ReliabilityPolicy.BEST_EFFORT,
-}
-OUTPUT_QOS = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
-LATEST_QOS = QoSProfile(depth=LATEST_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
-DIAGNOSTIC_LEVELS = (DiagnosticStatus.OK, DiagnosticStatus.WARN)
 
 
-def create_output_publishers(node):
-    """Return node's output publishers, one per entry of interface.OUTPUTS, in its order."""
-    return tuple(node.create_publisher(message_class(output), output.topic, OUTPUT_QOS)
-                 for output in OUTPUTS)
-
-
-def input_qos(reliability):
-    """Return the QoS of the input subscription for a value of parameter input_qos."""
-    return QoSProfile(depth=INPUT_QOS_DEPTH, reliability=INPUT_RELIABILITY[reliability])
-
-
-def parameter_descriptor(spec):
-    """Return the ParameterDescriptor of a parameters.ParameterSpec."""
-    descriptor = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
-                                     additional_constraints=spec.allowed())
-    if spec.minimum is not None:
-        descriptor.floating_point_range = [
-            FloatingPointRange(from_value=spec.minimum, to_value=spec.maximum, step=0.0)]
-    return descriptor
-
-
-class SteerTyreNode(Node):
+class SteerTyreNode(SteeringNode):
     """Solves the steering tyre kinematics for every steering angle it receives."""
 
-    def __init__(self):
-        super().__init__(NODE_NAME)
-        # Accepted parameter values; the callback checks new ones against them and the specs.
-        self._values = dict(DEFAULTS)
-        self._geometry = geometry_from_parameters(self._values)
+    TABLE = WHEEL_TABLE
+
+    def _configure(self, old_values):
         self._static_force = (0.0, 0.0, self._values['vertical_load'])
         self._road_wheel_input = self._values['input_angle'] == 'road_wheel'
-        self._input_subscription = None
-        # The last valid tyre_wrench: (force, torque, receipt time on the node clock, ns).
-        self._wrench = None
-        # False while the parameters are declared: changes after are logged and re-time timers.
-        self._running = False
-        # Counted per message for /diagnostics (totals), read by its timer.
-        self._accepted = 0
-        self._ignored = dict.fromkeys(IGNORE_CAUSES, 0)
-        self._wrenches_ignored = dict.fromkeys(WRENCH_IGNORE_CAUSES, 0)
-        # The last valid input on time.monotonic_ns() (cheap), and as the reports place it on
-        # the node clock.
-        self._last_input_steady_ns = self._last_input_ns = None
-        # (geometry, state, stamp) of the latest valid input, and the one the markers last showed.
-        self._latest = None
-        self._markers_shown = None
-        self._marker_subscribers = 0
-        self._markers_published = 0
-        self._marker_timer = self._diagnostics_timer = None
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        for spec in PARAMETERS:
-            self._declare(spec)
 
-        # Per output: its publisher, its encoder's encode for frame_id (built again when
-        # frame_id changes, in _publish) and the positions of its quantities.
-        self._output_publishers = create_output_publishers(self)
-        self._outputs_frame_id = self._outputs = None
-        self._subscribe_input()
-        self.create_subscription(WrenchStamped, TYRE_WRENCH_TOPIC, self._on_tyre_wrench,
-                                 input_qos(self._values['input_qos']))
-        self._steady_clock = Clock(clock_type=ClockType.STEADY_TIME)
-        self._marker_array = new_marker_array()
-        self._markers_publisher = self.create_publisher(MarkerArray, MARKERS_TOPIC, LATEST_QOS)
-        self._diagnostics_publisher = self.create_publisher(
-            DiagnosticArray, DIAGNOSTICS_TOPIC, LATEST_QOS)
-        self._last_report, self._last_report_steady_ns = self._tally(), time.monotonic_ns()
-        self._waiting_since_ns = self._last_report.time_ns
-        self._restart_marker_timer()
-        self._restart_diagnostics_timer()
-        self._running = True
-        self.get_logger().info(self._start_up_line())
+    def _create_interfaces(self):
+        self._outputs = OutputPublishers(self, OUTPUTS, QUANTITIES)
+        self._subscribe_wrench(TYRE_WRENCH_TOPIC)
 
-    def _declare(self, spec):
-        """Declare one parameter; raise ParameterError naming it if its value is refused."""
-        try:
-            self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
-        except (InvalidParameterTypeException, InvalidParameterValueException) as error:
-            raise ParameterError(f'invalid parameter {spec.name}, it must be {spec.allowed()}: '
-                                 f"{str(error).removesuffix(': ' + spec.name)}") from None
+    def _angle_topic(self, values):
+        return STEERING_ANGLE_TOPIC
 
-    def set_parameters_atomically(self, parameter_list):
-        """
-        Set parameters all or none; both parameter services come here.
+    def _angle_description(self):
+        return ('road-wheel angle psi, the heading of the wheel, rad' if self._road_wheel_input
+                else 'steering angle delta about the kingpin, rad')
 
-        A value of the wrong type is refused with a reason that names the parameter, which
-        rclpy's own reason ('Wrong parameter type, ...') does not.
-        """
-        for parameter in parameter_list:
-            spec = SPECS.get(parameter.name)
-            if spec is not None and (
-                    parameter.type_ != Parameter.Type.from_parameter_value(spec.default)):
-                return SetParametersResult(
-                    successful=False, reason=f'{spec.name} must be {spec.allowed()}, got '
-                                             f'{parameter.type_.name} {parameter.value!r}')
-        return super().set_parameters_atomically(parameter_list)
-
-    def _on_set_parameters(self, parameters):
-        """Accept the new values only if each one and the geometry they give are valid."""
-        values = dict(self._values)
-        for parameter in parameters:
-            if parameter.name not in SPECS:
-                continue
-            reason = SPECS[parameter.name].reason_to_reject(parameter.value)
-            if reason:
-                return SetParametersResult(successful=False, reason=reason)
-            values[parameter.name] = parameter.value
-        try:
-            geometry = geometry_from_parameters(values)
-        except ParameterError as error:
-            return SetParametersResult(successful=False, reason=str(error))
-        # An empty steering_joint means the steering_angle topic, a name the joint_states topic.
-        input_changed = (self._input_subscription is not None and
-                         bool(values['steering_joint']) != bool(self._values['steering_joint']))
-        old_values = self._values
-        self._values, self._geometry = values, geometry
-        self._static_force = (0.0, 0.0, values['vertical_load'])
-        self._road_wheel_input = values['input_angle'] == 'road_wheel'
-        if input_changed:
-            old_input = self._input_subscription.topic_name
-            self._subscribe_input()
-            self.get_logger().info(
-                f're-subscribed: input {self._input_description()}, was {old_input}')
-        if self._running:
-            self._apply_changes(old_values, values)
-        return SetParametersResult(successful=True)
-
-    def _apply_changes(self, old_values, values):
-        """Log the accepted changes of parameters in one line; re-time the changed timers."""
-        changed = [name for name in SPECS if values[name] != old_values[name]]
-        if not changed:
-            return
-        self.get_logger().info('parameters changed: ' + ', '.join(
-            f'{name} {describe_value(name, old_values[name])} -> '
-            f'{describe_value(name, values[name])}' for name in changed))
-        if 'marker_rate' in changed:
-            self._restart_marker_timer()
-        if 'diagnostics_period' in changed:
-            self._restart_diagnostics_timer()
-        # Draw the markers again with the new wheel_width, frame_id or geometry.
-        self._markers_shown = None
-
-    def _restart_marker_timer(self):
-        """(Re-)create the markers timer at marker_rate Hz; none for 0."""
-        rate = self._values['marker_rate']
-        self._marker_timer = self._restarted_timer(
-            self._marker_timer, 1.0 / rate if rate > 0.0 else 0.0, self._publish_markers)
-
-    def _restart_diagnostics_timer(self):
-        """(Re-)create the diagnostics timer every diagnostics_period s; none for 0."""
-        self._diagnostics_timer = self._restarted_timer(
-            self._diagnostics_timer, self._values['diagnostics_period'],
-            self._report_diagnostics)
-
-    def _restarted_timer(self, timer, period, callback):
-        """Destroy timer (or None); return a steady-clock timer of period s, None for 0."""
-        if timer is not None:
-            self.destroy_timer(timer)
-        if period > 0.0:
-            return self.create_timer(period, callback, clock=self._steady_clock)
-        return None
-
-    def _input_description(self):
-        """Return the input topic, its type and what it carries, for the logs."""
-        topic = self._input_subscription.topic_name
-        joint = self._values['steering_joint']
-        angle = ('road-wheel angle psi, the heading of the wheel, rad' if self._road_wheel_input
-                 else 'steering angle delta about the kingpin, rad')
-        if joint:
-            return f'{topic} ({JOINT_STATES_TYPE}, the position of joint {joint!r}: {angle})'
-        return f'{topic} ({STEERING_ANGLE_TYPE}: {angle})'
-
-    def _start_up_line(self):
-        """Return the start-up log line: geometry with units, input, outputs."""
-        geometry = ', '.join(f'{name} {describe_value(name, self._values[name])}'
+    def _model_description(self):
+        geometry = ', '.join(f'{name} {describe_value(SPECS[name], self._values[name])}'
                              for name in GEOMETRY_PARAMETERS)
-        outputs = ', '.join(publisher.topic_name for publisher in self._output_publishers)
-        marker_rate, period = self._values['marker_rate'], self._values['diagnostics_period']
-        markers = (f'{self._markers_publisher.topic_name} (at most {marker_rate!r} Hz, while '
-                   f'subscribed)' if marker_rate > 0.0 else 'no markers (marker_rate 0)')
-        diagnostics = (f'{DIAGNOSTICS_TOPIC} (every {period!r} s)' if period > 0.0
-                       else 'no diagnostics (diagnostics_period 0)')
-        return (f'started: geometry {geometry}; static load '
-                f'{describe_value("vertical_load", self._values["vertical_load"])}; input '
-                f'{self._input_description()}; outputs in frame {self._values["frame_id"]!r}: '
-                f'{outputs} per input, {markers}, {diagnostics}')
-
-    def _subscribe_input(self):
-        """(Re-)create the input subscription: steering_angle, or joint_states for a joint."""
-        if self._input_subscription is not None:
-            self.destroy_subscription(self._input_subscription)
-        qos = input_qos(self._values['input_qos'])
-        if self._values['steering_joint']:
-            self._input_subscription = self.create_subscription(
-                JointState, JOINT_STATES_TOPIC, self._on_joint_state, qos, raw=True)
-        else:
-            self._input_subscription = self.create_subscription(
-                Float64, STEERING_ANGLE_TOPIC, self._on_steering_angle, qos, raw=True)
-
-    def _ignore_malformed(self, topic, data):
-        """Count and report serialised bytes on an input topic that are no message."""
-        self.get_logger().warning(
-            f'ignoring {len(data)} bytes on {topic} that are no message of its type',
-            throttle_duration_sec=WARNING_THROTTLE_S)
-        self._ignored[MALFORMED] += 1
-
-    def _on_steering_angle(self, data):
-        angle = decode_float64(data)
-        if angle is None:
-            self._ignore_malformed(STEERING_ANGLE_TOPIC, data)
-            return
-        if not math.isfinite(angle):
-            self.get_logger().warning(
-                f'ignoring non-finite steering angle {angle} on {STEERING_ANGLE_TOPIC}',
-                throttle_duration_sec=WARNING_THROTTLE_S)
-            self._ignored[NON_FINITE_ANGLE] += 1
-            return
-        self._publish(angle, *divmod(self.get_clock().now().nanoseconds, 10**9))
-
-    def _on_joint_state(self, data):
-        decoded = decode_joint_state(data)
-        if decoded is None:
-            self._ignore_malformed(JOINT_STATES_TOPIC, data)
-            return
-        sec, nanosec, names, positions = decoded
-        joint = self._values['steering_joint']
-        if len(names) != len(positions):
-            self.get_logger().warning(
-                f'ignoring a {JOINT_STATES_TOPIC} message with {len(names)} names but '
-                f'{len(positions)} positions', throttle_duration_sec=WARNING_THROTTLE_S)
-            self._ignored[LENGTH_MISMATCH] += 1
-            return
-        encoded = joint.encode()
-        if encoded not in names:
-            self.get_logger().warning(
-                f'ignoring a {JOINT_STATES_TOPIC} message without joint {joint!r}',
-                throttle_duration_sec=WARNING_THROTTLE_S)
-            self._ignored[JOINT_ABSENT] += 1
-            return
-        delta = positions[names.index(encoded)]
-        if not math.isfinite(delta):
-            self.get_logger().warning(
-                f'ignoring non-finite position {delta} of joint {joint!r}',
-                throttle_duration_sec=WARNING_THROTTLE_S)
-            self._ignored[NON_FINITE_POSITION] += 1
-            return
-        if sec == 0 and nanosec == 0:
-            sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
-        self._publish(delta, sec, nanosec)
-
-    def _on_tyre_wrench(self, message):
-        frame_id = self._values['frame_id']
-        if message.header.frame_id not in ('', frame_id):
-            self.get_logger().warning(
-                f'ignoring a {TYRE_WRENCH_TOPIC} in frame {message.header.frame_id!r}: it must '
-                f'be in frame_id {frame_id!r} (or have an empty frame_id)',
-                throttle_duration_sec=WARNING_THROTTLE_S)
-            self._wrenches_ignored[WRONG_FRAME] += 1
-            return
-        force, torque = message.wrench.force, message.wrench.torque
-        components = (force.x, force.y, force.z, torque.x, torque.y, torque.z)
-        if not all(map(math.isfinite, components)):
-            self.get_logger().warning(
-                f'ignoring a {TYRE_WRENCH_TOPIC} with a non-finite component: force '
-                f'{components[:3]}, torque {components[3:]}',
-                throttle_duration_sec=WARNING_THROTTLE_S)
-            self._wrenches_ignored[NON_FINITE_COMPONENT] += 1
-            return
-        self._wrench = (components[:3], components[3:], self.get_clock().now().nanoseconds)
-
-    def _wrench_in_force(self):
-        """Return (force, torque) for the kingpin moment: the tyre wrench, or the static load."""
-        if self._wrench is not None:
-            force, torque, received_ns = self._wrench
-            timeout = self._values['tyre_wrench_timeout']
-            if (timeout == 0.0 or
-                    self.get_clock().now().nanoseconds - received_ns <= timeout * 1e9):
-                return force, torque
-            self._wrench = None
-        return self._static_force, None
+        return (f'geometry {geometry}; static load '
+                f'{describe_value(SPECS["vertical_load"], self._values["vertical_load"])}')
 
     def _publish(self, angle, sec, nanosec):
         """Solve for the input angle and publish every read output with this header stamp."""
@@ -424,206 +106,32 @@ class SteerTyreNode(Node):
         if self._road_wheel_input:
             delta = steering_angle_from_road_wheel_angle(geometry, angle)
             if math.isnan(delta):
-                self._ignored[UNREACHABLE_ANGLE] += 1
-                low, high = road_wheel_angle_reach(geometry)
-                self.get_logger().warning(
-                    f'ignoring road-wheel angle {angle} rad: beyond the reach [{low:.6g}, '
-                    f'{high:.6g}] rad of the kingpin in force',
-                    throttle_duration_sec=WARNING_THROTTLE_S)
+                self._ignore_unreachable(UNREACHABLE_ANGLE, f'road-wheel angle {angle}',
+                                         road_wheel_angle_reach(geometry), 'kingpin')
                 return
         state = solve_float(geometry, delta)
-        values = quantity_values(geometry, state, *self._wrench_in_force())
-        frame_id = self._values['frame_id']
-        if frame_id != self._outputs_frame_id:
-            self._outputs = tuple(
-                (publisher, MESSAGE_TYPES[output.msgtype].encoder(frame_id),
-                 quantity_indices(output))
-                for output, publisher in zip(OUTPUTS, self._output_publishers, strict=True))
-            self._outputs_frame_id = frame_id
-        for publisher, encode, indices in self._outputs:
-            # Nobody to read it (a recorder is a subscriber too): skip its encoding and write.
-            if publisher.get_subscription_count():
-                publisher.publish(encode(sec, nanosec, values, indices))
-        # For the timers: the markers' latest state, the count and time of valid inputs.
-        self._latest = (geometry, state, (sec, nanosec))
-        self._accepted += 1
-        self._last_input_steady_ns = time.monotonic_ns()
+        values = quantity_values(geometry, state,
+                                 *self._wrench_in_force(TYRE_WRENCH_TOPIC, self._static_force))
+        self._accept(geometry, state, sec, nanosec, values)
 
-    def _publish_markers(self):
-        """Publish the markers of the latest state if someone subscribes and it is not shown."""
-        subscribers = self._markers_publisher.get_subscription_count()
-        latest = self._latest
-        # A new subscriber gets the markers shown already; the others get them when they change.
-        if latest is None or subscribers == 0 or (
-                latest is self._markers_shown and subscribers <= self._marker_subscribers):
-            self._marker_subscribers = subscribers
-            return
-        geometry, state, (sec, nanosec) = latest
-        fill_marker_array(self._marker_array, Time(sec=sec, nanosec=nanosec),
-                          self._values['frame_id'],
+    def _new_marker_array(self):
+        return new_marker_array()
+
+    def _fill_markers(self, latest):
+        geometry, state, _ = latest
+        fill_marker_array(self._marker_array, *self._marker_stamp(latest),
                           marker_geometry(geometry, state, self._values['wheel_width']))
-        self._markers_publisher.publish(self._marker_array)
-        self._markers_shown, self._marker_subscribers = latest, subscribers
-        self._markers_published += 1
 
-    def _tally(self):
-        """Return the diagnostics.Tally of the input counters now."""
-        return Tally(self.get_clock().now().nanoseconds, self._accepted,
-                     tuple(self._ignored.values()), tuple(self._wrenches_ignored.values()))
-
-    def _report_diagnostics(self):
-        """Publish the status of the steering input on /diagnostics."""
-        now, steady_ns = self._tally(), time.monotonic_ns()
-        before, before_steady_ns = self._last_report, self._last_report_steady_ns
-        clock_running = now.time_ns > 0
-        if self._waiting_since_ns == 0:
-            # use_sim_time: the wait for a first input starts with the clock.
-            self._waiting_since_ns = now.time_ns
-        if now.accepted != before.accepted:
-            # The last input came since the report before: place it on the node clock between
-            # the two reports (exact for system time, and for sim time at a steady rate).
-            input_steady_ns = self._last_input_steady_ns
-            if 0 < before.time_ns <= now.time_ns and steady_ns > before_steady_ns:
-                share = (input_steady_ns - before_steady_ns) / (steady_ns - before_steady_ns)
-                self._last_input_ns = before.time_ns + round(
-                    min(max(share, 0.0), 1.0) * (now.time_ns - before.time_ns))
-            else:
-                # The clock started or jumped back since: count the age in steady time.
-                self._last_input_ns = now.time_ns - (steady_ns - input_steady_ns)
-        level, message, values = input_status(
-            now, before, self._last_input_ns, self._waiting_since_ns,
-            self._values['input_timeout'], clock_running)
-        self._last_report, self._last_report_steady_ns = now, steady_ns
-        force, torque = self._wrench_in_force()
-        wrench = (f'yes: force {force} N, couple {torque} N m' if torque is not None
-                  else f'no: vertical_load {force[2]!r} N')
-        joint = self._values['steering_joint']
-        values = ([('node', self.get_fully_qualified_name()),
-                   ('input topic', self._input_subscription.topic_name),
-                   ('input type', JOINT_STATES_TYPE if joint else STEERING_ANGLE_TYPE),
-                   ('steering joint', joint)]
-                  + values
-                  + [(f'{name} ({SPECS[name].unit})', repr(self._values[name]))
-                     for name in GEOMETRY_PARAMETERS]
-                  + [('tyre wrench in force', wrench),
-                     ('markers published', str(self._markers_published))])
-        status = DiagnosticStatus(
-            level=DIAGNOSTIC_LEVELS[level], name=f'{self.get_name()}: {DIAGNOSTICS_TASK}',
-            message=message, hardware_id=self._values['frame_id'],
-            values=[KeyValue(key=key, value=value) for key, value in values])
-        array = DiagnosticArray(status=[status])
-        array.header.stamp = Time(sec=now.time_ns // 10**9, nanosec=now.time_ns % 10**9)
-        self._diagnostics_publisher.publish(array)
+    def _status_values(self):
+        return ([(f'{name} ({SPECS[name].unit})', repr(self._values[name]))
+                 for name in GEOMETRY_PARAMETERS]
+                + [('tyre wrench in force', describe_wrench(
+                    *self._wrench_in_force(TYRE_WRENCH_TOPIC, self._static_force)))])
 
 
-def describe_value(name, value):
-    """Return a parameter value for the logs: with its unit, angles also in degrees."""
-    unit = SPECS[name].unit
-    if isinstance(value, str):
-        return repr(value)
-    if unit == 'rad':
-        return f'{value!r} rad ({math.degrees(value):g} deg)'
-    return f'{value!r} {unit}'
-
-
-class StopRequest:
-    """
-    Whether SIGINT or SIGTERM asked the node to stop: set by the signal handlers, read by spin().
-
-    The handlers only set the flag. A Python signal handler runs between two bytecodes of
-    whatever the main thread runs, under a callback too; rclpy.try_shutdown() there waits for
-    the Context's lock, which never comes if the handler interrupted the Context's own ok()
-    (the node hung on 1 to 3 stops in 20 under load, on either executor: bench/stops.py).
-    spin() returns at its next wake-up, and main() shuts rclpy down outside any callback.
-    """
-
-    def __init__(self):
-        self.requested = False
-
-    def install(self):
-        """
-        Handle SIGINT and SIGTERM by setting the flag, without raising KeyboardInterrupt.
-
-        A KeyboardInterrupt from rclpy's own handler can land in Python code that the
-        EventsExecutor calls from C++ (an event handler's __exit__), where it cannot propagate:
-        the process then aborts (SIGABRT) instead of exiting 0.
-        """
-        for signal_number in (signal.SIGINT, signal.SIGTERM):
-            signal.signal(signal_number, self._on_signal)
-
-    def _on_signal(self, signal_number, frame):
-        self.requested = True
-
-
-def spin(node, executor_name, stop):
-    """
-    Run node's callbacks on the named executor (parameter executor) until stop is requested.
-
-    'events' is rclpy.experimental.EventsExecutor, 'single_threaded' rclpy's
-    SingleThreadedExecutor, both driven by spin_once(timeout): the EventsExecutor's spin()
-    busy-loops without running callbacks in this rclpy. spin_once returns after each callback,
-    or after SPIN_TIMEOUT_S on an idle node, so a stop ends the spin within that time.
-    """
-    executor_class = SingleThreadedExecutor if executor_name == 'single_threaded' \
-        else EventsExecutor
-    executor = executor_class(context=node.context)
-    executor.add_node(node)
-    try:
-        while not stop.requested:
-            executor.spin_once(timeout_sec=SPIN_TIMEOUT_S)
-    finally:
-        executor.shutdown()
-
-
-def init_quietly(args):
-    """
-    Call rclpy.init(args=args), holding back what rcl logs to stderr meanwhile.
-
-    On success what was held back is written out; on failure (rclpy's RCLError, a RuntimeError:
-    unparsable ROS arguments or params file) it is dropped, since rcl's '[ERROR] ... Failed to
-    parse global arguments' only precedes the error that the exception carries.
-    """
-    sys.stderr.flush()
-    with tempfile.TemporaryFile() as held:
-        stderr = os.dup(2)
-        os.dup2(held.fileno(), 2)
-        try:
-            rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-        finally:
-            os.dup2(stderr, 2)
-            os.close(stderr)
-        held.seek(0)
-        os.write(2, held.read())
-
-
-def main(args=None, node_class=SteerTyreNode, program=PROGRAM):
-    """
-    Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1.
-
-    node_class is any Node with the read-only parameter executor (the benchmark's relay is one);
-    program names it in error messages, which are one line each.
-    """
-    stop = StopRequest()
-    stop.install()
-    try:
-        init_quietly(args)
-    except RuntimeError as error:
-        print(f'{program}: cannot start: {" ".join(str(error).split())}', file=sys.stderr)
-        return 1
-    node = None
-    try:
-        node = node_class()
-        spin(node, node.get_parameter('executor').value, stop)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ParameterError as error:
-        print(f'{program}: {error}', file=sys.stderr)
-        return 1
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+def main(args=None):
+    """Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1."""
+    return run(args, SteerTyreNode, PROGRAM)
 
 
 if __name__ == '__main__':

@@ -46,13 +46,13 @@ from ros_harness import run_node
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
-from steer_tyre_kinematics.node import spin
-from steer_tyre_kinematics.node import StopRequest
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import PARAMETERS
 from steer_tyre_kinematics.parameters import SPECS
+from steer_tyre_kinematics.publishing import spin
+from steer_tyre_kinematics.publishing import StopRequest
 from test_node import assert_outputs_match
 import yaml
 
