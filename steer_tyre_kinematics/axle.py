@@ -739,10 +739,17 @@ def steering_wheel_angle_from_bicycle_angle(axle, psi_b):
     ackermann: theta = steering_ratio psi_b, exact. rack: psi_b(theta) increases over the reach,
     so the root is bracketed by the reach and found by Newton's method with the closed-form
     derivative d(psi_b)/d(theta) (from d(delta_i)/d(theta) and d(psi_i)/d(delta_i)), each step
-    safeguarded by bisection, to round-off. psi_b: a float (gives a float) or an array.
+    safeguarded by bisection, to round-off. psi_b: a float (gives a float, computed with floats
+    only, about 100 times faster than through an array of one) or an array.
     """
-    target = np.asarray(psi_b, dtype=float)
     low, high = axle.bicycle_angle_reach
+    if isinstance(psi_b, (int, float)):
+        if not low <= psi_b <= high:
+            return math.nan
+        if axle.linkage == 'ackermann':
+            return axle.steering_ratio * float(psi_b)
+        return _rack_inverse_float(axle, float(psi_b))
+    target = np.asarray(psi_b, dtype=float)
     valid = (target >= low) & (target <= high)
     if axle.linkage == 'ackermann':
         theta = np.where(valid, axle.steering_ratio * target, np.nan)
@@ -770,6 +777,58 @@ def _rack_inverse(axle, target, valid):
         if done.all():
             break
     return np.where(valid, theta, np.nan)
+
+
+def _rack_inverse_float(axle, target):
+    """Return theta of a float bicycle angle target within the reach, rack linkage."""
+    lower, upper = axle.reach
+    theta = min(max(target / _rack_bicycle_angle_and_rate(axle, 0.0)[1], lower), upper)
+    for _ in range(_INVERSE_ITERATIONS):
+        psi_b, rate = _rack_bicycle_angle_and_rate(axle, theta)
+        residual = psi_b - target
+        if residual == 0.0:
+            return theta
+        if residual < 0.0:
+            lower = theta
+        else:
+            upper = theta
+        newton = theta - residual / rate if rate != 0.0 else math.nan
+        step = newton if lower < newton < upper else 0.5 * (lower + upper)
+        done = abs(step - theta) <= 4e-16 * abs(theta)
+        theta = step
+        if done:
+            break
+    return theta
+
+
+def _rack_bicycle_angle_and_rate(axle, theta):
+    """
+    Return (psi_b, d(psi_b)/d(theta)) of the rack linkage at a float theta within the reach.
+
+    The floats-only form of solve_axle's bicycle angle and _bicycle_rate: each delta_i and
+    d(delta_i)/dr in closed form (_rack_solution), the heading (r21, r11) of each wheel (eq. 5)
+    and d(psi_i)/d(delta_i) (road_wheel_rate), without the rest of the wheel states.
+    """
+    rack = axle.rack_rate * theta
+    headings, sines, rates = [], [], []
+    for side in axle.sides:
+        delta, delta_rate = _rack_solution(side, rack)
+        terms = side.kingpin._road_wheel_terms
+        cos_d, sin_d = math.cos(delta), math.sin(delta)
+        r11 = terms.u1_sq + terms.w * cos_d
+        r21 = terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d
+        norm = r11 * r11 + r21 * r21
+        headings += [r21, r11]
+        sines.append((r21 / math.sqrt(norm), r11 / math.sqrt(norm)))
+        rates.append(axle.rack_rate * delta_rate * (
+            r11 * (terms.u1u2 * sin_d + terms.u3 * cos_d) + r21 * terms.w * sin_d) / norm)
+    (sin_left, cos_left), (sin_right, cos_right) = sines
+    rate_left, rate_right = rates
+    sin_sum = sin_left * cos_right + cos_left * sin_right
+    denominator = (2.0 * sin_left * sin_right) ** 2 + sin_sum * sin_sum
+    rate = ((2.0 * sin_right * sin_right * rate_left + 2.0 * sin_left * sin_left * rate_right)
+            / denominator if denominator > 0.0 else 0.5 * (rate_left + rate_right))
+    return _bicycle_angle(*headings), rate
 
 
 def _bicycle_rate(axle, state):
