@@ -16,6 +16,26 @@
     steering_ratio: 15.0
     # Ackermann map of the ackermann linkage: 100 ideal Ackermann, 0 parallel steer, negative anti-Ackermann [%]
     ackermann_percentage: 100.0
+    # What the steering input is: steering_wheel (theta [rad], the steering-wheel angle, positive left, on steering_wheel_angle) or bicycle (psi_b [rad], the bicycle angle, on bicycle_angle_cmd; the node solves theta from it)
+    input: 'steering_wheel'
+    # JointState joint whose position is the steering input (see input) [rad]; empty: subscribe to steering_wheel_angle or bicycle_angle_cmd (std_msgs/msg/Float64) instead
+    steering_joint: ''
+    # Header frame_id of the outputs: frame A, fixed to the car midway between the two unsteered wheel centres
+    frame_id: 'front_axle'
+    # Age on the node clock after which the last tyre_wrench no longer applies and the static vertical_load does again; 0: it never expires [s]
+    tyre_wrench_timeout: 0.5
+    # Highest rate of the RViz markers (visualization_msgs/msg/MarkerArray on markers), published with the latest state only while subscribed; 0: no markers [Hz]
+    marker_rate: 10.0
+    # Width of the wheel cylinder in the markers [m]
+    wheel_width: 0.2
+    # Period of the status of the steering input on /diagnostics; 0: no diagnostics [s]
+    diagnostics_period: 1.0
+    # Age on the node clock of the last valid steering input after which /diagnostics warns [s]
+    input_timeout: 1.0
+    # Reliability of the input subscription, reliable or best_effort; read-only
+    input_qos: 'reliable'
+    # Executor the node spins on: events (rclpy.experimental.EventsExecutor) or single_threaded (rclpy's SingleThreadedExecutor); read-only
+    executor: 'events'
     left:
       # Left wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647

@@ -216,6 +216,26 @@ AXLE_PARAMETERS_OWN = (
         'negative anti-Ackermann', '%', '', -200.0, 200.0),
 )
 
+# What the axle node's steering input is; the first is the default.
+AXLE_INPUT_CHOICES = ('steering_wheel', 'bicycle')
+# The axle node's own parameters: its input, then the wheel node's where they mean the same.
+AXLE_NODE_PARAMETERS = (
+    ParameterSpec(
+        'input', AXLE_INPUT_CHOICES[0],
+        'What the steering input is: steering_wheel (theta [rad], the steering-wheel angle, '
+        'positive left, on steering_wheel_angle) or bicycle (psi_b [rad], the bicycle angle, '
+        'on bicycle_angle_cmd; the node solves theta from it)', choices=AXLE_INPUT_CHOICES),
+    replace(SPECS['steering_joint'], meaning=(
+        'JointState joint whose position is the steering input (see input) [rad]; empty: '
+        'subscribe to steering_wheel_angle or bicycle_angle_cmd (std_msgs/msg/Float64) '
+        'instead')),
+    replace(SPECS['frame_id'], default='front_axle', meaning=(
+        'Header frame_id of the outputs: frame A, fixed to the car midway between the two '
+        'unsteered wheel centres')),
+) + tuple(SPECS[name] for name in (
+    'tyre_wrench_timeout', 'marker_rate', 'wheel_width', 'diagnostics_period', 'input_timeout',
+    'input_qos', 'executor'))
+
 # Per wheel: the wheel's own kingpin and load parameters, then its tie rod in frame A.
 SIDE_WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
                          'vertical_load')
@@ -327,7 +347,7 @@ class ParameterTable:
         return {spec.name: spec.default for spec in self.parameters}
 
 
-AXLE_PARAMETERS = AXLE_PARAMETERS_OWN + tuple(
+AXLE_PARAMETERS = AXLE_PARAMETERS_OWN + AXLE_NODE_PARAMETERS + tuple(
     spec for side in SIDES for spec in _side_parameters(side))
 AXLE_SPECS = {spec.name: spec for spec in AXLE_PARAMETERS}
 AXLE_DEFAULTS = {spec.name: spec.default for spec in AXLE_PARAMETERS}

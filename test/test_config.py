@@ -38,6 +38,12 @@ def test_front_right_is_the_mirror_image():
     assert right['caster_angle'] == DEFAULTS['caster_angle']
 
 
+def test_axle_holds_exactly_the_axle_tables_defaults():
+    values = load_parameters_file(CONFIG / 'axle.yaml', table=parameters.AXLE_TABLE)
+    assert values == parameters.AXLE_DEFAULTS
+    assert values['frame_id'] == 'front_axle' and values['input'] == 'steering_wheel'
+
+
 @pytest.mark.parametrize('file_name', sorted(parameters.CONFIG_FILES))
 def test_config_files_are_as_written_by_the_parameter_table(file_name):
     comment, values, table = parameters.CONFIG_FILES[file_name]
