@@ -44,6 +44,7 @@ setup(
     entry_points={
         'console_scripts': [
             'steer_tyre_node = steer_tyre_kinematics.node:main',
+            'steer_axle_node = steer_tyre_kinematics.axle_node:main',
             'steer_tyre_demo = steer_tyre_kinematics.demo:main',
             'steer_tyre_bag = steer_tyre_kinematics.bag.command:main',
             'steer_tyre_sweep = steer_tyre_kinematics.sweep:main',

@@ -17,7 +17,8 @@ The ``markers`` message: a visualization_msgs/msg/MarkerArray of markers.MarkerG
 
 new_marker_array() preallocates the five markers with what never changes (namespace, ids,
 types, action ADD, colours, identity orientations); fill_marker_array() writes a stamp, a
-frame_id and a MarkerGeometry into it in place.
+frame_id and a MarkerGeometry into it in place. new_linkage_marker() and fill_linkage_marker()
+do the same for the steered axle's rack and tie rods (markers.linkage_lines).
 """
 
 from geometry_msgs.msg import Point
@@ -30,6 +31,8 @@ from .markers import CONTACT_POINT_COLOR
 from .markers import CONTACT_POINT_ID
 from .markers import KINGPIN_COLOR
 from .markers import KINGPIN_ID
+from .markers import LINKAGE_COLOR
+from .markers import LINKAGE_LINE_WIDTH
 from .markers import NAMESPACE
 from .markers import ORIGINAL_CONTACT_POINT_COLOR
 from .markers import ORIGINAL_CONTACT_POINT_ID
@@ -47,11 +50,11 @@ MARKERS = {
 }
 
 
-def new_marker_array():
-    """Return the MarkerArray of the five markers, ready for fill_marker_array."""
+def new_marker_array(namespace=NAMESPACE):
+    """Return the MarkerArray of the five markers in namespace, ready for fill_marker_array."""
     array = MarkerArray()
     for marker_id, (marker_type, color) in sorted(MARKERS.items()):
-        marker = Marker(ns=NAMESPACE, id=marker_id, type=marker_type, action=Marker.ADD)
+        marker = Marker(ns=namespace, id=marker_id, type=marker_type, action=Marker.ADD)
         marker.pose.orientation.w = 1.0
         marker.color.r, marker.color.g, marker.color.b, marker.color.a = color
         if marker_type == Marker.ARROW:
@@ -92,3 +95,23 @@ def fill_marker_array(array, stamp, frame_id, geometry):
     # A LINE_STRIP uses only scale.x, its line width.
     _set_scale(drift, (geometry.arc_width, 0.0, 0.0))
     return array
+
+
+def new_linkage_marker(namespace):
+    """Return the LINE_LIST marker of the axle's rack and tie rods, for fill_linkage_marker."""
+    marker = Marker(ns=namespace, id=0, type=Marker.LINE_LIST, action=Marker.ADD)
+    marker.pose.orientation.w = 1.0
+    marker.color.r, marker.color.g, marker.color.b, marker.color.a = LINKAGE_COLOR
+    return marker
+
+
+def fill_linkage_marker(marker, stamp, frame_id, points, wheel_radius):
+    """Write stamp, frame_id and markers.linkage_lines' points into new_linkage_marker()'s."""
+    marker.header.stamp, marker.header.frame_id = stamp, frame_id
+    if len(marker.points) != len(points):
+        marker.points = [Point() for _ in points]
+    for point, xyz in zip(marker.points, points, strict=True):
+        _set_point(point, xyz)
+    # A LINE_LIST uses only scale.x, its line width.
+    _set_scale(marker, (LINKAGE_LINE_WIDTH * wheel_radius, 0.0, 0.0))
+    return marker

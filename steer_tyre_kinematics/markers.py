@@ -18,7 +18,9 @@ The geometry of the node's RViz markers, as numbers: no rclpy, no numpy.
 marker_geometry(geometry, state, wheel_width) gives what the five markers of the ``markers``
 topic show, in frame C (m): the wheel as a cylinder, the kingpin axis as an arrow, T and T0 as
 spheres and the contact drift as the arc of the rim from T0 to T. marker_messages fills a
-visualization_msgs/msg/MarkerArray from it. Sizes are fractions of R_w, so the markers keep their
+visualization_msgs/msg/MarkerArray from it. For the steered axle, marker_geometry takes an
+axle.AxleSide and its wheel's state (in frame A), and linkage_lines(axle, state) gives the rack
+and the tie rods. Sizes are fractions of R_w, so the markers keep their
 proportions for any wheel; colours are RGBA in [0, 1].
 """
 
@@ -50,6 +52,10 @@ CONTACT_DRIFT_COLOR = (0.1, 0.7, 0.2, 1.0)
 
 # RViz draws a cylinder along its local z axis; this turn about x (-90 deg) takes z onto y, the
 # wheel's spin axis y_w: (x, y, z, w) of the rotation.
+# The steered axle's linkage (axle_node.py): the rack and the two tie rods, one LINE_LIST.
+LINKAGE_COLOR = (0.55, 0.55, 0.6, 1.0)
+LINKAGE_LINE_WIDTH = 0.04
+
 _Z_ONTO_Y = (-math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5))
 
 
@@ -138,3 +144,18 @@ def marker_geometry(geometry, state, wheel_width):
         point_scale=(point_diameter, point_diameter, point_diameter),
         arc_points=rim_arc(state, radius),
         arc_width=ARC_LINE_WIDTH * radius)
+
+
+def linkage_lines(axle, state):
+    """
+    Return the rack and the tie rods of a float axle.AxleState, as LINE_LIST points in A, m.
+
+    Pairs of points: the rack from J_L(r) to J_R(r), then each tie rod from J_i(r) to
+    K_i(delta_i). Empty for the ackermann linkage, which has no rack.
+    """
+    if axle.linkage != 'rack':
+        return ()
+    inner = [side.rack_point(state.rack_travel) for side in axle.sides]
+    outer = [side.steering_arm_point(delta)
+             for side, delta in zip(axle.sides, state.steering_angles)]
+    return (inner[0], inner[1], inner[0], outer[0], inner[1], outer[1])

@@ -1,0 +1,193 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+ROS 2 node of the steered axle: one steering input in, both wheels and the axle's numbers out.
+
+Input (relative names), by parameter ``input``:
+
+* steering_wheel (default): the steering-wheel angle theta (rad, positive left) on
+  ``steering_wheel_angle`` (std_msgs/msg/Float64) when ``steering_joint`` is empty;
+* bicycle: the bicycle angle psi_b (rad, the stack's single road-wheel angle) on
+  ``bicycle_angle_cmd`` (Float64), solved to theta (axle.steering_wheel_angle_from_bicycle_angle);
+* with ``steering_joint`` set, that joint's position in ``joint_states`` (JointState) is the
+  input instead, stamped as in the wheel node;
+* ``left/tyre_wrench``, ``right/tyre_wrench`` (geometry_msgs/msg/WrenchStamped, optional): the
+  ground's force and couple on each tyre at its contact point, in frame A (header frame_id empty
+  or ``frame_id``), until older than ``tyre_wrench_timeout``; else (0, 0, that wheel's
+  ``left.vertical_load`` or ``right.vertical_load``).
+
+Outputs: one message on each published topic of interface.AXLE_OUTPUTS for every valid input,
+in frame A (header frame_id = ``frame_id``): the axle's (steering_wheel_angle, bicycle_angle,
+steering_wheel_torque, rack_force, body_lift, body_roll, ackermann_error) and every wheel output
+under ``left/`` and ``right/``. ``steering_wheel_angle`` is not advertised while it is the input
+topic itself, ``rack_force`` not for the ackermann linkage; a change of ``input``,
+``steering_joint`` or ``linkage`` advertises them again. ``markers``: both wheels as the wheel
+node draws them and the rack and tie rods (LINE_LIST); ``/diagnostics``: the status of the
+steering input with the linkage and its reach. A steering-wheel or bicycle angle beyond the
+linkage's reach is ignored, counted, with a throttled warning giving the reach.
+
+Everything but solving an input and the pieces of the logs, markers and diagnostics that are the
+axle's is publishing.SteeringNode's, shared with the wheel node (node.py).
+"""
+
+import math
+import sys
+
+from visualization_msgs.msg import MarkerArray
+
+from .axle import SIDES
+from .axle import solve_axle
+from .axle import steering_wheel_angle_from_bicycle_angle
+from .diagnostics import AXLE_IGNORE_CAUSES
+from .diagnostics import UNREACHABLE_BICYCLE_ANGLE
+from .diagnostics import UNREACHABLE_STEERING_WHEEL_ANGLE
+from .interface import AXLE_NODE_NAME
+from .interface import AXLE_OUTPUTS
+from .interface import AXLE_QUANTITIES
+from .interface import axle_quantity_values
+from .interface import AXLE_TYRE_WRENCH_TOPICS
+from .interface import BICYCLE_ANGLE_CMD_TOPIC
+from .interface import STEERING_WHEEL_ANGLE_TOPIC
+from .marker_messages import fill_linkage_marker
+from .marker_messages import fill_marker_array
+from .marker_messages import new_linkage_marker
+from .marker_messages import new_marker_array
+from .markers import linkage_lines
+from .markers import marker_geometry
+from .parameters import AXLE_PARAMETERS_OWN
+from .parameters import AXLE_TABLE
+from .publishing import describe_value
+from .publishing import describe_wrench
+from .publishing import main as run
+from .publishing import OutputPublishers
+from .publishing import SteeringNode
+
+PROGRAM = 'steer_axle_node'
+
+
+def advertised_outputs(values, linkage):
+    """
+    Return the rows of interface.AXLE_OUTPUTS the node publishes with these parameter values.
+
+    The published ones, but steering_wheel_angle while it is the input topic (input
+    steering_wheel, no steering_joint) and rack_force for the ackermann linkage.
+    """
+    dropped = set()
+    if values['input'] == 'steering_wheel' and not values['steering_joint']:
+        dropped.add(STEERING_WHEEL_ANGLE_TOPIC)
+    if linkage != 'rack':
+        dropped.add('rack_force')
+    return tuple(output for output in AXLE_OUTPUTS
+                 if output.published and output.topic not in dropped)
+
+
+class SteerAxleNode(SteeringNode):
+    """Solves the steered axle for every steering input it receives."""
+
+    TABLE = AXLE_TABLE
+    IGNORED = AXLE_IGNORE_CAUSES
+
+    def _configure(self, old_values):
+        values = self._values
+        self._static_forces = tuple((0.0, 0.0, values[f'{side}.vertical_load'])
+                                    for side in SIDES)
+        self._bicycle_input = values['input'] == 'bicycle'
+        if self._outputs is not None:
+            outputs = advertised_outputs(values, self._geometry.linkage)
+            if outputs != self._outputs.outputs:
+                self._outputs.advertise(outputs)
+
+    def _create_interfaces(self):
+        self._outputs = OutputPublishers(
+            self, advertised_outputs(self._values, self._geometry.linkage), AXLE_QUANTITIES)
+        for topic in AXLE_TYRE_WRENCH_TOPICS:
+            self._subscribe_wrench(topic)
+
+    def _angle_topic(self, values):
+        return BICYCLE_ANGLE_CMD_TOPIC if values['input'] == 'bicycle' \
+            else STEERING_WHEEL_ANGLE_TOPIC
+
+    def _angle_description(self):
+        return ('bicycle angle psi_b, rad, solved to the steering-wheel angle theta'
+                if self._bicycle_input else 'steering-wheel angle theta, rad')
+
+    def _model_description(self):
+        axle = self._geometry
+        geometry = ', '.join(f'{spec.name} {describe_value(spec, self._values[spec.name])}'
+                             for spec in AXLE_PARAMETERS_OWN)
+        loads = ', '.join(f'{side} {force[2]!r} N'
+                          for side, force in zip(SIDES, self._static_forces))
+        low, high = axle.reach
+        return (f'axle {geometry}; reach of theta [{low:.6g}, {high:.6g}] rad; static loads '
+                f'{loads}')
+
+    def _publish(self, angle, sec, nanosec):
+        """Solve for the input angle and publish every read output with this header stamp."""
+        axle = self._geometry
+        theta = angle
+        owner = f'{axle.linkage} linkage'
+        if self._bicycle_input:
+            theta = steering_wheel_angle_from_bicycle_angle(axle, angle)
+            if math.isnan(theta):
+                self._ignore_unreachable(UNREACHABLE_BICYCLE_ANGLE, f'bicycle angle {angle}',
+                                         axle.bicycle_angle_reach, owner)
+                return
+        elif not axle.reach[0] <= theta <= axle.reach[1]:
+            self._ignore_unreachable(UNREACHABLE_STEERING_WHEEL_ANGLE,
+                                     f'steering-wheel angle {angle}', axle.reach, owner)
+            return
+        state = solve_axle(axle, theta)
+        values = axle_quantity_values(axle, state, tuple(
+            self._wrench_in_force(topic, force)
+            for topic, force in zip(AXLE_TYRE_WRENCH_TOPICS, self._static_forces)))
+        self._accept(axle, state, sec, nanosec, values)
+
+    def _new_marker_array(self):
+        self._wheel_marker_arrays = tuple(new_marker_array(f'{AXLE_NODE_NAME}/{side}')
+                                          for side in SIDES)
+        self._linkage_marker = new_linkage_marker(f'{AXLE_NODE_NAME}/linkage')
+        return MarkerArray(markers=[marker for wheel in self._wheel_marker_arrays
+                                    for marker in wheel.markers] + [self._linkage_marker])
+
+    def _fill_markers(self, latest):
+        axle, state, _ = latest
+        stamp, frame_id = self._marker_stamp(latest)
+        for side, wheel, array in zip(axle.sides, state.wheels, self._wheel_marker_arrays):
+            fill_marker_array(array, stamp, frame_id,
+                              marker_geometry(side, wheel, self._values['wheel_width']))
+        fill_linkage_marker(self._linkage_marker, stamp, frame_id,
+                            linkage_lines(axle, state), axle.wheel_radius)
+
+    def _status_values(self):
+        axle = self._geometry
+        return ([('input', self._values['input']),
+                 ('linkage', axle.linkage),
+                 ('reach of the steering-wheel angle (rad)', repr(list(axle.reach))),
+                 ('reach of the bicycle angle (rad)', repr(list(axle.bicycle_angle_reach)))]
+                + [(f'{spec.name} ({spec.unit})' if spec.unit else spec.name,
+                    repr(self._values[spec.name])) for spec in AXLE_PARAMETERS_OWN
+                   if spec.name != 'linkage']
+                + [(f'{side} tyre wrench in force', describe_wrench(
+                    *self._wrench_in_force(topic, force))) for side, topic, force in
+                   zip(SIDES, AXLE_TYRE_WRENCH_TOPICS, self._static_forces)])
+
+
+def main(args=None):
+    """Run the node until SIGINT or SIGTERM (exit 0); unusable arguments or parameters exit 1."""
+    return run(args, SteerAxleNode, PROGRAM)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
