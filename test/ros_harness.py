@@ -13,7 +13,9 @@
 # limitations under the License.
 
 """
-Test helpers: steer_tyre_node in its own process, and a client node in the test process.
+Test helpers: a node in its own process, and a client node in the test process.
+
+The node is steer_tyre_node (WHEEL) unless a test passes subject=AXLE (steer_axle_node).
 
 Typical use::
 
@@ -47,13 +49,18 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
+from steer_tyre_kinematics.axle_node import advertised_outputs
 from steer_tyre_kinematics.files import find_executable
+from steer_tyre_kinematics.interface import AXLE_TYRE_WRENCH_TOPICS
+from steer_tyre_kinematics.interface import BICYCLE_ANGLE_CMD_TOPIC
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
-from steer_tyre_kinematics.interface import NODE_NAME
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC
+from steer_tyre_kinematics.interface import STEERING_WHEEL_ANGLE_TOPIC
 from steer_tyre_kinematics.interface import TYRE_WRENCH_TOPIC
 from steer_tyre_kinematics.messages import message_class
+from steer_tyre_kinematics.parameters import AXLE_TABLE
+from steer_tyre_kinematics.parameters import WHEEL_TABLE
 
 # Generous, for 2 shared cores: a node process takes about 1 s to start when the machine is idle.
 START_TIMEOUT_S = 20.0
@@ -66,9 +73,38 @@ PROBE_INTERVAL_S = 0.25
 PROBE_SETTLE_S = 0.2
 
 
-def node_command(parameters=None, namespace=None, ros_args=(), executable=None):
+class Subject(NamedTuple):
+    """A node under test: its executable, parameter table, inputs and outputs."""
+
+    program: str
+    table: object
+    """parameters.ParameterTable: node name, specs, defaults, build."""
+    angle_topics: tuple
+    """Float64 input topics, the one of the default input first."""
+    wrench_topics: tuple
+    outputs: object
+    """{parameter name: value} -> the rows of the outputs table it publishes."""
+
+    @property
+    def node_name(self):
+        """Return the node's name."""
+        return self.table.node_name
+
+    def angle_topic(self, values):
+        """Return the Float64 input topic the node reads with parameter values."""
+        return self.angle_topics[values.get('input') == 'bicycle']
+
+
+WHEEL = Subject('steer_tyre_node', WHEEL_TABLE, (STEERING_ANGLE_TOPIC,), (TYRE_WRENCH_TOPIC,),
+                lambda values: OUTPUTS)
+AXLE = Subject('steer_axle_node', AXLE_TABLE,
+               (STEERING_WHEEL_ANGLE_TOPIC, BICYCLE_ANGLE_CMD_TOPIC), AXLE_TYRE_WRENCH_TOPICS,
+               lambda values: advertised_outputs(values, values['linkage']))
+
+
+def node_command(parameters=None, namespace=None, ros_args=(), executable=None, subject=WHEEL):
     """
-    Return the argv of steer_tyre_node (the one at path executable, if given).
+    Return the argv of the subject's node (the one at path executable, if given).
 
     parameters: {name: value} given as ``-p name:=value`` (values as YAML: repr of floats,
     strings as they are). namespace: e.g. '/front_left', given as ``-r __ns:=...``.
@@ -81,28 +117,30 @@ def node_command(parameters=None, namespace=None, ros_args=(), executable=None):
         arguments += ['-p', f'{name}:={value!r}' if not isinstance(value, str)
                       else f'{name}:={value}']
     arguments += list(ros_args)
-    command = [executable or find_executable('steer_tyre_node')]
+    command = [executable or find_executable(subject.program)]
     return command + ['--ros-args'] + arguments if arguments else command
 
 
-def run_node(parameters=None, namespace=None, ros_args=(), timeout=START_TIMEOUT_S):
-    """Run steer_tyre_node to its end (for start-up failures); return the CompletedProcess."""
-    return subprocess.run(node_command(parameters, namespace, ros_args), capture_output=True,
-                          text=True, timeout=timeout)
+def run_node(parameters=None, namespace=None, ros_args=(), timeout=START_TIMEOUT_S,
+             subject=WHEEL):
+    """Run the subject's node to its end (for start-up failures); return the CompletedProcess."""
+    return subprocess.run(node_command(parameters, namespace, ros_args, subject=subject),
+                          capture_output=True, text=True, timeout=timeout)
 
 
 class NodeProcess:
     """
-    steer_tyre_node running in its own process, started on construction.
+    The subject's node (steer_tyre_node) running in its own process, started on construction.
 
     Its stdout and stderr go to temporary files, read with stdout() and stderr(). stop() ends
     it with a signal and returns the exit code; leaving a ``with`` block kills it if it still
     runs.
     """
 
-    def __init__(self, parameters=None, namespace=None, ros_args=(), executable=None, env=None):
-        self.namespace = namespace or '/'
-        self.command = node_command(parameters, namespace, ros_args, executable)
+    def __init__(self, parameters=None, namespace=None, ros_args=(), executable=None, env=None,
+                 subject=WHEEL):
+        self.namespace, self.subject = namespace or '/', subject
+        self.command = node_command(parameters, namespace, ros_args, executable, subject)
         self._stdout = tempfile.TemporaryFile(mode='w+', encoding='utf-8')
         self._stderr = tempfile.TemporaryFile(mode='w+', encoding='utf-8')
         self.process = subprocess.Popen(self.command, stdout=self._stdout, stderr=self._stderr,
@@ -162,28 +200,34 @@ class RosClient:
     """
     A client node in the test process, in the node's namespace, on its own rclpy Context.
 
-    It publishes steering_angle and joint_states, buffers the outputs in arrival order
-    and calls the node's parameter services. Every wait spins a SingleThreadedExecutor.
-    ``node`` is the rclpy Node, for anything else (graph queries, more publishers).
+    It publishes the subject's inputs (steering_angle, or steering_wheel_angle and
+    bicycle_angle_cmd; joint_states; the tyre wrenches), buffers the outputs that the node
+    publishes with parameters (over the table's defaults; subscribe_outputs() changes them) in
+    arrival order and calls the node's parameter services. Every wait spins a
+    SingleThreadedExecutor. ``node`` is the rclpy Node, for anything else (graph queries, more
+    publishers).
     """
 
-    def __init__(self, namespace='/', node_name='steer_tyre_test_client'):
+    def __init__(self, namespace='/', node_name='steer_tyre_test_client', subject=WHEEL,
+                 parameters=None):
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node(node_name, namespace=namespace, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self.subject = subject
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-        self.angle_publisher = self.node.create_publisher(Float64, STEERING_ANGLE_TOPIC, qos)
+        self.angle_publishers = {topic: self.node.create_publisher(Float64, topic, qos)
+                                 for topic in subject.angle_topics}
+        self.angle_publisher = self.angle_publishers[subject.angle_topics[0]]
         self.joint_state_publisher = self.node.create_publisher(
             JointState, JOINT_STATES_TOPIC, qos)
-        self.wrench_publisher = self.node.create_publisher(WrenchStamped, TYRE_WRENCH_TOPIC, qos)
-        self._received = {output.topic: [] for output in OUTPUTS}
-        self._subscriptions = [
-            self.node.create_subscription(message_class(output), output.topic,
-                                          self._received[output.topic].append, qos)
-            for output in OUTPUTS]
-        node_path = '/'.join((namespace.rstrip('/'), NODE_NAME))
+        self.wrench_publishers = {topic: self.node.create_publisher(WrenchStamped, topic, qos)
+                                  for topic in subject.wrench_topics}
+        self.wrench_publisher = self.wrench_publishers[subject.wrench_topics[0]]
+        self._received, self._subscriptions = {}, []
+        self.subscribe_outputs(dict(subject.table.defaults, **(parameters or {})))
+        node_path = '/'.join((namespace.rstrip('/'), subject.node_name))
         self.node_path = node_path if node_path.startswith('/') else '/' + node_path
         self._set_parameters = self.node.create_client(
             SetParameters, f'{self.node_path}/set_parameters')
@@ -199,6 +243,21 @@ class RosClient:
 
     def __exit__(self, *exc_info):
         self.close()
+
+    def subscribe_outputs(self, values):
+        """(Re-)subscribe to the outputs the node publishes with parameter values, if others."""
+        outputs = tuple(self.subject.outputs(values))
+        if self._subscriptions and outputs == self.outputs:
+            return
+        for subscription in self._subscriptions:
+            self.node.destroy_subscription(subscription)
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        self.outputs = outputs
+        self._received = {output.topic: [] for output in self.outputs}
+        self._subscriptions = [
+            self.node.create_subscription(message_class(output), output.topic,
+                                          self._received[output.topic].append, qos)
+            for output in self.outputs]
 
     def close(self):
         """Destroy the client node and shut its context down."""
@@ -235,11 +294,12 @@ class RosClient:
 
         def check(found, what):
             if process is not None and process.returncode is not None:
-                raise RuntimeError(f'{NODE_NAME} exited with {process.returncode}: '
-                                   f'{process.stderr().strip()}')
+                raise RuntimeError(f'{self.subject.node_name} exited with '
+                                   f'{process.returncode}: {process.stderr().strip()}')
             if not found:
                 details = f': {process.stderr().strip()}' if process is not None else ''
-                raise RuntimeError(f'{NODE_NAME} {what} within {timeout} s{details}')
+                raise RuntimeError(f'{self.subject.node_name} {what} within {timeout} s'
+                                   f'{details}')
 
         def until(condition):
             return self.spin_until(
@@ -251,8 +311,11 @@ class RosClient:
         check(until(lambda: all(c.service_is_ready() for c in services)
                     and all(s.get_publisher_count() > 0 for s in self._subscriptions)),
               'not discovered')
-        joint = self.get_parameters(['steering_joint'])['steering_joint']
-        publisher = self.joint_state_publisher if joint else self.angle_publisher
+        names = ['steering_joint'] + (['input'] if len(self.subject.angle_topics) > 1 else [])
+        selected = self.get_parameters(names)
+        joint = selected['steering_joint']
+        angle_topic = self.subject.angle_topic(selected)
+        publisher = self.joint_state_publisher if joint else self.angle_publishers[angle_topic]
         check(until(lambda: publisher.get_subscription_count() > 0), 'not discovered')
         if not probe:
             return
@@ -261,7 +324,7 @@ class RosClient:
             if joint:
                 self.publish_joint_state([joint], [0.0])
             else:
-                self.publish_angle(0.0)
+                self.publish_angle(0.0, angle_topic)
             answered = self.spin_until(lambda: min(self.pending().values()) > 0,
                                        min(PROBE_INTERVAL_S, deadline - time.monotonic()))
         check(answered, 'did not answer')
@@ -269,18 +332,19 @@ class RosClient:
         for messages in self._received.values():
             messages.clear()
 
-    def publish_angle(self, delta):
-        """Publish a steering angle delta, rad, on steering_angle."""
-        self.angle_publisher.publish(Float64(data=float(delta)))
+    def publish_angle(self, delta, topic=None):
+        """Publish a steering angle delta, rad, on steering_angle (or another angle topic)."""
+        publisher = self.angle_publishers[topic] if topic else self.angle_publisher
+        publisher.publish(Float64(data=float(delta)))
 
-    def publish_wrench(self, force, torque=(0.0, 0.0, 0.0), frame_id=''):
+    def publish_wrench(self, force, torque=(0.0, 0.0, 0.0), frame_id='', topic=None):
         """Publish a tyre_wrench: force (N) and couple (N m) as 3-sequences, in frame_id."""
         message = WrenchStamped()
         message.header.frame_id = frame_id
         wrench = message.wrench
         wrench.force.x, wrench.force.y, wrench.force.z = map(float, force)
         wrench.torque.x, wrench.torque.y, wrench.torque.z = map(float, torque)
-        self.wrench_publisher.publish(message)
+        (self.wrench_publishers[topic] if topic else self.wrench_publisher).publish(message)
 
     def publish_joint_state(self, names, positions, stamp=None):
         """Publish a JointState; stamp: builtin_interfaces Time, or None for a zero stamp."""
@@ -297,6 +361,8 @@ class RosClient:
         """
         Wait for, remove and return the next count WheelOutputs, oldest first.
 
+        Of the axle node, each is a {topic: message} of the outputs subscribed.
+
         The node publishes each output topic once per valid input, reliably and in
         order, so the i-th message of every topic belongs to the i-th answered input.
         Raises TimeoutError saying how many messages each topic got.
@@ -304,10 +370,13 @@ class RosClient:
         if not self.spin_until(lambda: min(self.pending().values()) >= count, timeout):
             raise TimeoutError(f'expected {count} messages on each output within {timeout} s, '
                                f'got {self.pending()}')
-        groups = zip(*(self._received[topic][:count] for topic in WheelOutputs._fields))
+        topics = [output.topic for output in self.outputs]
+        groups = zip(*(self._received[topic][:count] for topic in topics))
         for messages in self._received.values():
             del messages[:count]
-        return [WheelOutputs(*group) for group in groups]
+        if self.subject is WHEEL:
+            return [WheelOutputs(*group) for group in groups]
+        return [dict(zip(topics, group, strict=True)) for group in groups]
 
     def _call(self, client, request, timeout):
         """

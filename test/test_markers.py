@@ -62,7 +62,8 @@ def rotate(quaternion, v):
     return v + 2.0 * np.cross(q, np.cross(q, v) + w * v)
 
 
-def assert_markers_match(array, geometry, state, wheel_width, frame_id, stamp=None):
+def assert_markers_match(array, geometry, state, wheel_width, frame_id, stamp=None,
+                         namespace=markers.NAMESPACE):
     """
     Check a MarkerArray against a float WheelState of geometry, independently of markers.py.
 
@@ -76,7 +77,7 @@ def assert_markers_match(array, geometry, state, wheel_width, frame_id, stamp=No
     assert [marker.id for marker in array.markers] == sorted(MARKER_TYPES)
     for marker in array.markers:
         assert marker.type == MARKER_TYPES[marker.id]
-        assert marker.ns == markers.NAMESPACE
+        assert marker.ns == namespace
         assert marker.action == Marker.ADD
         assert marker.header.frame_id == frame_id
         if stamp is not None:
