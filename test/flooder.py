@@ -13,9 +13,10 @@
 # limitations under the License.
 
 """
-Publish steering angles on NAMESPACE/steering_angle as fast as one process can, for SECONDS.
+Publish steering angles on NAMESPACE/TOPIC as fast as one process can, for SECONDS.
 
-Usage: python flooder.py NAMESPACE SECONDS. Waits until the topic has a subscriber, prints
+Usage: python flooder.py NAMESPACE SECONDS [TOPIC], TOPIC steering_angle by default (the axle
+node's steering_wheel_angle, say). Waits until the topic has a subscriber, prints
 'flooding' when it starts and the number of messages published when it ends (or on SIGINT).
 The angles sweep -0.5 to 0.5 rad; publishing is best-effort as fast as rclpy allows (reliable
 QoS of depth 100, the node's input QoS, so the publisher blocks only as DDS flow control does).
@@ -34,10 +35,11 @@ from std_msgs.msg import Float64
 def main():
     """Flood, then print the count."""
     namespace, seconds = sys.argv[1], float(sys.argv[2])
+    topic = sys.argv[3] if len(sys.argv) > 3 else 'steering_angle'
     rclpy.init()
     node = rclpy.create_node('flooder', namespace=namespace)
     publisher = node.create_publisher(
-        Float64, 'steering_angle', QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        Float64, topic, QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
     count = 0
     try:
         while publisher.get_subscription_count() == 0:

@@ -13,10 +13,10 @@
 # limitations under the License.
 
 """
-The node under attack, through real processes and DDS.
+The nodes under attack, through real processes and DDS: the wheel node and the axle node.
 
 Malformed wire data on every input, generated parameter requests, generated params files, a
-flood, and signals under load.
+flood, and signals under load; each against both nodes (ros_harness.WHEEL, AXLE).
 
 Every generator is seeded, so the counts below are those of every run; the README's Reliability
 section quotes them (test_readme checks it).
@@ -40,23 +40,28 @@ from rcl_interfaces.srv import SetParameters
 from rcl_interfaces.srv import SetParametersAtomically
 import rclpy
 from rclpy.signals import SignalHandlerOptions
+from ros_harness import AXLE
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 from ros_harness import run_node
+from ros_harness import WHEEL
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
-from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
-from steer_tyre_kinematics.parameters import PARAMETERS
+from steer_tyre_kinematics.parameters import ParameterError
 from steer_tyre_kinematics.parameters import SPECS
 from steer_tyre_kinematics.publishing import spin
 from steer_tyre_kinematics.publishing import StopRequest
+from test_axle_node import ask
+from test_axle_node import assert_axle_outputs_match
+from test_axle_node import input_theta
 from test_node import assert_outputs_match
 import yaml
 
 NAMESPACE = '/attack'
+SUBJECTS = (WHEEL, AXLE)
 JOINT = 'front_left_steer'
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -66,6 +71,11 @@ WIRE_CASES_PER_TOPIC = 120
 PARAMETER_REQUESTS = 150
 PARAMS_FILE_CASES = 24
 FLOOD_S = 10.0
+# The axle node shares the wheel node's input, parameter and signal handling (publishing.py):
+# it gets every kind of case, fewer of the slow ones, and floods and signals on the default
+# executor only.
+AXLE_PARAMS_FILE_CASES = 10
+AXLE_FLOOD_S = 5.0
 # MB: how far the node's resident memory may stay above its level before the floods, after each.
 # On the EventsExecutor it rises by the high-water mark of its queue of events, which outgrows
 # the DDS queues of depth 100 while the node lags (about 30 to 50 MB after a flood here: some
@@ -85,21 +95,30 @@ def header(frame_id=''):
         stamp=types['builtin_interfaces/msg/Time'](sec=0, nanosec=0), frame_id=frame_id)
 
 
-def valid_messages():
-    """Return {topic: (its publisher's attribute in RosClient, a valid CDR message)}."""
+def valid_messages(subject):
+    """Return {input topic of subject: (its publisher in a RosClient, a valid CDR message)}."""
     types = TYPESTORE.types
     vector = types['geometry_msgs/msg/Vector3']
+    wrench = rosbags_cdr('geometry_msgs/msg/WrenchStamped', header=header(),
+                         wrench=types['geometry_msgs/msg/Wrench'](
+                             force=vector(1.0, 2.0, 3000.0), torque=vector(0.0, 0.0, 5.0)))
     return {
-        'steering_angle': ('angle_publisher', rosbags_cdr('std_msgs/msg/Float64', data=0.3)),
-        'joint_states': ('joint_state_publisher', rosbags_cdr(
+        **{topic: (lambda client, topic=topic: client.angle_publishers[topic],
+                   rosbags_cdr('std_msgs/msg/Float64', data=0.3))
+           for topic in subject.angle_topics},
+        'joint_states': (lambda client: client.joint_state_publisher, rosbags_cdr(
             'sensor_msgs/msg/JointState', header=header(), name=['rear', JOINT],
             position=np.array([1.0, 0.3]), velocity=np.array([0.0, 0.0]),
             effort=np.array([0.0, 0.0]))),
-        'tyre_wrench': ('wrench_publisher', rosbags_cdr(
-            'geometry_msgs/msg/WrenchStamped', header=header(),
-            wrench=types['geometry_msgs/msg/Wrench'](force=vector(1.0, 2.0, 3000.0),
-                                                     torque=vector(0.0, 0.0, 5.0)))),
+        **{topic: (lambda client, topic=topic: client.wrench_publishers[topic], wrench)
+           for topic in subject.wrench_topics},
     }
+
+
+# The parameters that make each node read an input topic, beside its defaults.
+INPUT_PARAMETERS = {'joint_states': {'steering_joint': JOINT}, 'bicycle_angle_cmd': {
+    'input': 'bicycle'}}
+WIRE_INPUTS = [(subject, topic) for subject in SUBJECTS for topic in valid_messages(subject)]
 
 
 def wire_cases(valid, rng):
@@ -147,7 +166,16 @@ def drain(client, quiet_s=0.3, timeout=10.0):
 
 
 def assert_answers(process, client, values):
-    """Ask the node (on the input its values select) and check the answer against solve."""
+    """Ask the node (on the input its values select) and check the answer against the core."""
+    if client.subject is AXLE:
+        client.subscribe_outputs(values)
+        client.wait_for_node(process)
+        axle = AXLE.table.build(values)
+        reach = axle.bicycle_angle_reach if values['input'] == 'bicycle' else axle.reach
+        angle = min(0.21, 0.5 * reach[1])
+        assert_axle_outputs_match(ask(client, values, angle), values, input_theta(values, angle))
+        assert process.returncode is None
+        return
     geometry = geometry_from_parameters(values)
     angle = 0.21
     if values['steering_joint']:
@@ -162,23 +190,50 @@ def assert_answers(process, client, values):
     assert process.returncode is None
 
 
-@pytest.fixture(scope='module')
-def attacked_node():
-    """Yield the node in /attack and a client there."""
-    with NodeProcess(namespace=NAMESPACE) as process, RosClient(NAMESPACE) as client:
+def attack(subject):
+    """Yield the subject's node and a client in its namespace, /attack or /attack_axle."""
+    namespace = NAMESPACE if subject is WHEEL else f'{NAMESPACE}_axle'
+    with NodeProcess(namespace=namespace, subject=subject) as process, \
+            RosClient(namespace, subject=subject) as client:
         client.wait_for_node(process)
-        assert client.spin_until(
-            lambda: client.wrench_publisher.get_subscription_count() > 0, 10.0)
+        assert client.spin_until(lambda: all(
+            publisher.get_subscription_count() > 0
+            for publisher in client.wrench_publishers.values()), 10.0)
         yield process, client
 
 
-@pytest.mark.parametrize('topic', ['steering_angle', 'joint_states', 'tyre_wrench'])
+@pytest.fixture(scope='module')
+def attacked_wheel():
+    yield from attack(WHEEL)
+
+
+@pytest.fixture(scope='module')
+def attacked_axle():
+    yield from attack(AXLE)
+
+
+@pytest.fixture
+def attacked_node(request, subject):
+    """Return (process, client) of the subject's node, one per module and subject."""
+    return request.getfixturevalue('attacked_wheel' if subject is WHEEL else 'attacked_axle')
+
+
+def subject_id(value):
+    """Return a test id: a subject's program name, other values as pytest gives them."""
+    return getattr(value, 'program', None)
+
+
+@pytest.mark.parametrize(('subject', 'topic'), WIRE_INPUTS, ids=subject_id)
 def test_malformed_wire_data_on_every_input(attacked_node, topic, capsys):
     process, client = attacked_node
-    publisher_name, valid = valid_messages()[topic]
-    publisher = getattr(client, publisher_name)
-    if topic == 'joint_states':
-        assert client.set_parameters({'steering_joint': JOINT})[0].successful
+    subject = client.subject
+    publisher_of, valid = valid_messages(subject)[topic]
+    publisher = publisher_of(client)
+    selecting = INPUT_PARAMETERS.get(topic, {})
+    values = dict(subject.table.defaults, **selecting)
+    if selecting:
+        assert client.set_parameters_atomically(selecting).successful
+        client.subscribe_outputs(values)
         client.wait_for_node(process)
     try:
         rng = random.Random(f'wire {topic}')
@@ -192,20 +247,24 @@ def test_malformed_wire_data_on_every_input(attacked_node, topic, capsys):
             client.spin_for(0.002)
         assert sent + refused == WIRE_CASES_PER_TOPIC and sent >= WIRE_CASES_PER_TOPIC // 2
         with capsys.disabled():
-            print(f'\nwire ({topic}): {sent} malformed messages sent, {refused} refused by rmw')
+            print(f'\nwire ({subject.program}, {topic}): {sent} malformed messages sent, '
+                  f'{refused} refused by rmw')
         client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.3)  # fuzzed wrenches expire
         drain(client)
         assert process.returncode is None
-        assert_answers(process, client, dict(
-            DEFAULTS, steering_joint=JOINT if topic == 'joint_states' else ''))
+        assert_answers(process, client, values)
     finally:
-        client.set_parameters({'steering_joint': ''})
+        client.set_parameters_atomically({name: subject.table.defaults[name]
+                                          for name in selecting})
+        client.subscribe_outputs(subject.table.defaults)
         client.wait_for_node(process)
     assert 'Traceback' not in process.stderr()
 
 
 def random_value(rng, spec):
     """Return a parameter value of a random type, often of the right one and in range."""
+    if spec is not None and spec.length:
+        return random_array(rng, spec)
     choice = rng.randrange(10)
     if choice < 3 and spec is not None:
         if spec.minimum is not None:
@@ -215,6 +274,18 @@ def random_value(rng, spec):
         return rng.choice([spec.minimum - 1e-9, spec.maximum + 1.0, -1e300, 1e300])
     return rng.choice([math.nan, math.inf, -math.inf, True, False, 0, -7, 3, 'forward', '',
                        'kingpin', [1.0, 2.0], [1, 2], ['a'], [True], b'\x00', None])
+
+
+def random_array(rng, spec):
+    """Return a value for a double-array parameter: often of its length and in range."""
+    choice = rng.randrange(10)
+    if choice < 5:
+        return [rng.uniform(spec.minimum, spec.maximum) if rng.random() < 0.3
+                else spec.default[index] + rng.gauss(0.0, 0.05) for index in range(spec.length)]
+    if choice == 5:
+        return [spec.maximum + 1.0] + list(spec.default[1:])
+    return rng.choice([[1.0, 2.0], [1, 2, 3], [0.1] * (spec.length + 1), ['a'], [True],
+                       math.nan, 0.5, 'forward', None])
 
 
 def parameter_message(name, value):
@@ -241,30 +312,47 @@ def parameter_message(name, value):
     return message
 
 
-def accepted(name, value):
-    """Return whether the node must accept name := value alone (the parameter table's rule)."""
-    spec = SPECS.get(name)
-    if spec is None or spec.read_only or value is None or isinstance(value, (bool, list, bytes)):
+def accepted(table, model, request):
+    """
+    Return whether the node must accept request (name: value) at once, over model's values.
+
+    The parameter table's rule: every name is the table's and not read-only, every value of the
+    type of its default and allowed by its spec, and the geometry of them all builds.
+    """
+    for name, value in request.items():
+        spec = table.specs.get(name)
+        if spec is None or spec.read_only or value is None or isinstance(value, (bool, bytes)):
+            return False
+        if isinstance(value, list) != bool(spec.length) or spec.reason_to_reject(value):
+            return False
+    try:
+        table.build(dict(model, **request))
+    except ParameterError:
         return False
-    return spec.reason_to_reject(value) is None
+    return True
 
 
+@pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)
 def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node):
     process, client = attacked_node
+    table = client.subject.table
     rng = random.Random('parameters')
-    names = [spec.name for spec in PARAMETERS] + ['use_sim_time_', 'unknown', 'wheel.radius']
-    model = dict(DEFAULTS)
+    names = [spec.name for spec in table.parameters] + ['use_sim_time_', 'unknown',
+                                                        'wheel.radius']
+    if client.subject is AXLE:
+        names += ['left', 'left.wheel_radius', 'right.tie_rod_inner.x']
+    model = dict(table.defaults)
     try:
         for index in range(PARAMETER_REQUESTS):
             request = {}
             for name in rng.sample(names, rng.randrange(1, 5)):
-                request[name] = random_value(rng, SPECS.get(name))
+                request[name] = random_value(rng, table.specs.get(name))
             messages = [parameter_message(name, value) for name, value in request.items()]
             if index % 2:
                 result = client._call(client._set_parameters_atomically,
                                       SetParametersAtomically.Request(parameters=messages),
                                       5.0).result
-                assert result.successful == all(accepted(*item) for item in request.items()), (
+                assert result.successful == accepted(table, model, request), (
                     request, result.reason)
                 if result.successful:
                     model.update(request)
@@ -274,35 +362,47 @@ def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node
                 results = client._call(client._set_parameters,
                                        SetParameters.Request(parameters=messages), 5.0).results
                 for (name, value), result in zip(request.items(), results, strict=True):
-                    assert result.successful == accepted(name, value), (name, value,
-                                                                        result.reason)
+                    assert result.successful == accepted(table, model, {name: value}), (
+                        name, value, result.reason)
                     if result.successful:
                         model[name] = value
-            assert client.get_parameters(list(DEFAULTS)) == model
+            assert client.get_parameters(list(table.defaults)) == model
             if index % 10 == 9:
+                client.subscribe_outputs(model)
                 client.wait_for_node(process)
                 assert_answers(process, client, model)
     finally:
-        client.set_parameters_atomically({name: DEFAULTS[name] for name in DEFAULTS
-                                          if not SPECS[name].read_only})
+        client.set_parameters_atomically({name: value for name, value in table.defaults.items()
+                                          if not table.specs[name].read_only})
+        client.subscribe_outputs(table.defaults)
         client.wait_for_node(process)
     assert process.returncode is None
     assert 'Traceback' not in process.stderr()
 
 
-def params_file_cases(rng):
+def nested(name, value):
+    """Return {name: value} as a params file writes it: left.caster_angle under left:."""
+    *groups, last = name.split('.')
+    entry = {last: value}
+    for group in reversed(groups):
+        entry = {group: entry}
+    return entry
+
+
+def params_file_cases(rng, table, cases=PARAMS_FILE_CASES):
     """Yield (kind, file text or None for a missing file, whether the node must start)."""
-    doubles = [spec for spec in PARAMETERS if spec.minimum is not None]
-    strings = [spec for spec in PARAMETERS if spec.minimum is None]
+    doubles = [spec for spec in table.parameters if spec.minimum is not None]
+    strings = [spec for spec in table.parameters if spec.minimum is None]
     # (A mapping is no wrong value: ROS reads name: {a: 1.0} as another parameter, name.a.)
     wrong_values = ['abc', 1, True, [1.0, 2.0], [], '']
-    for index in range(PARAMS_FILE_CASES):
+    for index in range(cases):
         kind = ('wrong type', 'invalid YAML', 'missing', 'unknown node', 'out of range')[
             index % 5]
         if kind == 'wrong type':
             spec = rng.choice(doubles + strings)
             value = rng.choice(wrong_values if spec.minimum is not None else [1.5, 2, True])
-            yield kind, yaml.safe_dump({'/**': {'ros__parameters': {spec.name: value}}}), False
+            yield kind, yaml.safe_dump({'/**': {'ros__parameters': nested(spec.name, value)}}), \
+                False
         elif kind == 'invalid YAML':
             yield kind, rng.choice(['a: [b\n', '/**:\n  ros__parameters: 5\n', '- 1\n- 2\n',
                                     '/**:\n\tros__parameters:\n', ': :\n', '{{{\n',
@@ -314,33 +414,37 @@ def params_file_cases(rng):
                 'wheel_radius': 'not even a number'}}}), True
         else:
             spec = rng.choice(doubles)
-            yield kind, yaml.safe_dump({'/**': {'ros__parameters': {
-                spec.name: spec.maximum + rng.uniform(0.1, 10.0)}}}), False
+            yield kind, yaml.safe_dump({'/**': {'ros__parameters': nested(
+                spec.name, spec.maximum + rng.uniform(0.1, 10.0))}}), False
 
 
-def test_generated_params_files_exit_with_one_line_or_start(tmp_path):
+@pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)
+def test_generated_params_files_exit_with_one_line_or_start(tmp_path, subject):
     rng = random.Random('params files')
     started = failed = 0
-    for index, (kind, text, starts) in enumerate(params_file_cases(rng)):
+    cases = PARAMS_FILE_CASES if subject is WHEEL else AXLE_PARAMS_FILE_CASES
+    for index, (kind, text, starts) in enumerate(params_file_cases(rng, subject.table, cases)):
         path = tmp_path / f'params_{index}.yaml'
         if text is not None:
             path.write_text(text, encoding='utf-8')
         if starts:
-            with NodeProcess(namespace=f'/params_{index}',
-                             ros_args=('--params-file', str(path))) as process, \
-                    RosClient(f'/params_{index}') as client:
+            with NodeProcess(namespace=f'/params_{index}', ros_args=('--params-file', str(path)),
+                             subject=subject) as process, \
+                    RosClient(f'/params_{index}', subject=subject) as client:
                 client.wait_for_node(process)
-                assert_answers(process, client, DEFAULTS)  # the file applies to no parameter
+                # The file applies to no parameter.
+                assert_answers(process, client, subject.table.defaults)
                 assert process.stop() == 0
                 started += 1
             continue
-        completed = run_node(ros_args=('--params-file', str(path)))
+        completed = run_node(ros_args=('--params-file', str(path)), subject=subject)
         lines = completed.stderr.strip().splitlines()
         assert completed.returncode == 1, (kind, text, completed.stderr)
-        assert len(lines) == 1 and lines[0].startswith('steer_tyre_node: '), (kind, text, lines)
+        assert len(lines) == 1 and lines[0].startswith(f'{subject.program}: '), (
+            kind, text, lines)
         assert 'Traceback' not in completed.stderr + completed.stdout
         failed += 1
-    assert started + failed == PARAMS_FILE_CASES and started > 0 and failed > 0
+    assert started + failed == cases and started > 0 and failed > 0
 
 
 def resident_mb(pid):
@@ -352,14 +456,15 @@ def resident_mb(pid):
     raise RuntimeError(f'no VmRSS for {pid}')
 
 
-def flooder(namespace, seconds):
+def flooder(namespace, seconds, subject):
     return subprocess.Popen([sys.executable, os.path.join(HERE, 'flooder.py'), namespace,
-                             str(seconds)], stdout=subprocess.PIPE, text=True)
+                             str(seconds), subject.angle_topics[0]], stdout=subprocess.PIPE,
+                            text=True)
 
 
-def flood_once(process, client, namespace):
-    """Flood the node for FLOOD_S; return (inputs published, peak RSS MB, next answer s)."""
-    flood = flooder(namespace, FLOOD_S)
+def flood_once(process, client, namespace, seconds):
+    """Flood the node for seconds; return (inputs published, peak RSS MB, next answer s)."""
+    flood = flooder(namespace, seconds, client.subject)
     assert flood.stdout.readline().strip() == 'flooding'
     peak = 0.0
     while flood.poll() is None:
@@ -368,27 +473,32 @@ def flood_once(process, client, namespace):
     published = int(flood.stdout.read().split()[-1])
     drain(client)
     start = time.monotonic()
-    assert_answers(process, client, DEFAULTS)
+    assert_answers(process, client, client.subject.table.defaults)
     return published, peak, time.monotonic() - start
 
 
-@pytest.mark.parametrize(('executor', 'floods'), [('events', 2), ('single_threaded', 1)])
-def test_flood_then_answers_at_once_with_memory_bounded(capsys, executor, floods):
-    namespace = f'/flood_{executor}'
-    with NodeProcess(namespace=namespace, parameters={'executor': executor}) as process, \
-            RosClient(namespace) as client:
+@pytest.mark.parametrize(('subject', 'executor', 'floods', 'seconds'), [
+    (WHEEL, 'events', 2, FLOOD_S), (WHEEL, 'single_threaded', 1, FLOOD_S),
+    (AXLE, 'events', 1, AXLE_FLOOD_S)], ids=subject_id)
+def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executor, floods,
+                                                        seconds):
+    namespace = f'/flood_{executor}' + ('' if subject is WHEEL else '_axle')
+    with NodeProcess(namespace=namespace, parameters={'executor': executor},
+                     subject=subject) as process, \
+            RosClient(namespace, subject=subject) as client:
         client.wait_for_node(process)
         for _ in range(200):  # warm up: caches, allocator pools
-            client.publish_angle(0.1)
+            client.publish_angle(0.1, subject.angle_topics[0])
         drain(client)
         levels = [resident_mb(process.process.pid)]
         for _ in range(floods):
-            published, peak, answer_s = flood_once(process, client, namespace)
+            published, peak, answer_s = flood_once(process, client, namespace, seconds)
             levels.append(resident_mb(process.process.pid))
             with capsys.disabled():
-                print(f'\nflood ({executor}): {published} inputs in {FLOOD_S:g} s '
-                      f'({published / FLOOD_S:.0f}/s); node RSS {levels[-2]:.1f} MB before, '
-                      f'{peak:.1f} MB peak, {levels[-1]:.1f} MB after; next answer in '
+                print(f'\nflood ({subject.program}, {executor}): {published} inputs in '
+                      f'{seconds:g} s ({published / seconds:.0f}/s); node RSS '
+                      f'{levels[-2]:.1f} MB before, {peak:.1f} MB peak, {levels[-1]:.1f} MB '
+                      f'after; next answer in '
                       f'{1e3 * answer_s:.1f} ms')
             assert published > 1000
         assert max(levels) - levels[0] <= FLOOD_MEMORY_BOUND_MB[executor], levels
@@ -397,13 +507,15 @@ def test_flood_then_answers_at_once_with_memory_bounded(capsys, executor, floods
 
 
 @pytest.mark.parametrize('signal_number', [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize('executor', ['events', 'single_threaded'])
-def test_signal_under_load_exits_zero_without_traceback(signal_number, executor):
-    namespace = f'/loaded_{executor}_{signal_number}'
-    with NodeProcess(namespace=namespace, parameters={'executor': executor}) as process, \
-            RosClient(namespace) as client:
+@pytest.mark.parametrize(('subject', 'executor'), [
+    (WHEEL, 'events'), (WHEEL, 'single_threaded'), (AXLE, 'events')], ids=subject_id)
+def test_signal_under_load_exits_zero_without_traceback(signal_number, executor, subject):
+    namespace = f'/loaded_{executor}_{signal_number}' + ('' if subject is WHEEL else '_axle')
+    with NodeProcess(namespace=namespace, parameters={'executor': executor},
+                     subject=subject) as process, \
+            RosClient(namespace, subject=subject) as client:
         client.wait_for_node(process)
-        flood = flooder(namespace, 20.0)
+        flood = flooder(namespace, 20.0, subject)
         try:
             assert flood.stdout.readline().strip() == 'flooding'
             time.sleep(1.0)
