@@ -164,7 +164,8 @@ def side_output(side, output):
     return output._replace(
         topic=f'{side}/{output.topic}',
         quantities=tuple(f'{side}.{name}' for name in output.quantities),
-        meaning=f'{side} wheel: {output.meaning}',
+        # Positions of the axle's wheels are in A, not in each wheel's C.
+        meaning=f"{side} wheel: {output.meaning.replace(' in C', ' in A')}",
         columns=tuple(column._replace(csv=f'{side}_{column.csv}',
                                       title=f'{side[0].upper()}_{column.title}' if shown else '')
                       for column in output.columns))
