@@ -35,7 +35,10 @@ and in fresh processes the import time of the kinematics and the node modules an
 solve_float. measure_outputs() gives the cost per subscribed output at one rate: the node and
 the relay with every output, only camber and none subscribed, against a subscription that does
 nothing (bench/null_node.py), with the main (Python) thread's share of the CPU; the rest is
-Fast DDS' threads.
+Fast DDS' threads. measure_axle() runs steer_axle_node (JointState input, rack linkage) beside
+the wheel node at one rate: the wheel node and the axle node with every output subscribed and
+the axle node with only steering_wheel_torque, interleaved, with the ratios of their CPU per
+input in each repetition.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -105,17 +108,17 @@ class SubjectProcess:
     """
     A subject in its own process and namespace, on one executor.
 
-    'node', the relay floor 'relay', or the subscription that does nothing, 'null' (deserialised)
-    and 'null_raw' (raw bytes) of bench/null_node.py; in namespace /bench_<subject> unless told
-    another, its stderr where told (a file), else this process's.
+    'node', the relay floor 'relay', the subscription that does nothing, 'null' (deserialised)
+    and 'null_raw' (raw bytes) of bench/null_node.py, or steer_axle_node, 'axle'; in namespace
+    /bench_<subject> unless told another, its stderr where told (a file), else this process's.
     """
 
     def __init__(self, subject, executor, namespace=None, stderr=None):
         self.namespace = namespace or f'/bench_{subject}'
         ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}']
-        if subject == 'node':
-            command = [find_executable('steer_tyre_node'), *ros_args,
-                       '-p', f'steering_joint:={JOINT}']
+        if subject in ('node', 'axle'):
+            program = 'steer_tyre_node' if subject == 'node' else 'steer_axle_node'
+            command = [find_executable(program), *ros_args, '-p', f'steering_joint:={JOINT}']
         elif subject == 'relay':
             command = [sys.executable, str(BENCH / 'relay_node.py'), *ros_args]
         else:
@@ -147,19 +150,21 @@ class SubjectProcess:
         self.process.wait(timeout=20)
 
 
-def run_trial(subject, rate, duration, subscribed='all'):
+def run_trial(subject, rate, duration, subscribed='all', table='wheel'):
     """
     Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz.
 
     subscribed: the outputs the receiver subscribes to, as output_receiver.py takes them ('all',
-    'none', 'camber,...'). Outputs without a header (Float64) are timed by their order, as
-    reliable outputs arrive in the order of the inputs, when every input got one. With none
-    subscribed there is no latency, and lost is None: sender_acked and the CPU remain.
+    'none', 'camber,...'), of its table ('wheel', 'axle'). Outputs without a header (Float64)
+    are timed by their order, as reliable outputs arrive in the order of the inputs, when every
+    input got one. With none subscribed there is no latency, and lost is None: sender_acked and
+    the CPU remain.
     """
     with tempfile.TemporaryDirectory(prefix='bench_node_') as directory:
         record_path = Path(directory) / 'record.json'
         stamps_path = Path(directory) / 'stamps.json'
-        receiver = start_python('output_receiver.py', subject.namespace, record_path, subscribed)
+        receiver = start_python('output_receiver.py', subject.namespace, record_path, subscribed,
+                                table)
         try:
             if read_line(receiver, START_TIMEOUT_S) != 'ready':
                 raise RuntimeError('output_receiver did not get ready')
@@ -373,6 +378,47 @@ def measure_outputs(subscribed_sets=OUTPUT_SETS, rate=1000, duration=5.0, repeat
                                **paired_ratios(trials['node', subscribed],
                                                trials['relay', subscribed])}
                               for subscribed in subscribed_sets]}
+
+
+# measure_axle(): (name, subject, subscribed outputs, receiver table) of each cell.
+AXLE_CELLS = (('wheel_all', 'node', 'all', 'wheel'), ('axle_all', 'axle', 'all', 'axle'),
+              ('axle_torque', 'axle', 'steering_wheel_torque', 'axle'))
+
+
+def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events'):
+    """
+    Return the axle node's figures beside the wheel node's at rate, Hz, on one executor.
+
+    Per repetition, the cells of AXLE_CELLS in an order that turns from one repetition to the
+    next: the wheel node with all its outputs subscribed, the axle node with all of its and
+    with only steering_wheel_torque. Ratios: the axle's CPU per input over the wheel's with all
+    subscribed, the median over repetitions of the two in the same repetition.
+    """
+    trials = {name: [] for name, *_ in AXLE_CELLS}
+    ratios = {'all': [], 'torque': []}
+    for repetition in range(repeats):
+        processes = {subject: SubjectProcess(subject, executor) for subject in ('node', 'axle')}
+        try:
+            shift = repetition % len(AXLE_CELLS)
+            for name, subject, subscribed, table in AXLE_CELLS[shift:] + AXLE_CELLS[:shift]:
+                trial = run_trial(processes[subject], rate, duration, subscribed, table)
+                trials[name].append(trial)
+                print(f'  axle {executor} {name:11s} {rate:.0f} Hz: lost {trial["lost"]}, p99 '
+                      f'{trial["p99_us"]} us, cpu {trial["cpu_us_per_input"]:.0f} us/input',
+                      file=sys.stderr)
+        finally:
+            for process in processes.values():
+                process.stop()
+        wheel_cpu = trials['wheel_all'][-1]['cpu_us_per_input']
+        ratios['all'].append(trials['axle_all'][-1]['cpu_us_per_input'] / wheel_cpu)
+        ratios['torque'].append(trials['axle_torque'][-1]['cpu_us_per_input'] / wheel_cpu)
+    return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
+            'cells': {name: {'subject': subject, 'subscribed': subscribed,
+                             'outputs_subscribed': trials[name][0]['subscribed'],
+                             **summarise(trials[name])}
+                      for name, subject, subscribed, _ in AXLE_CELLS},
+            'cpu_ratio_to_wheel_all': {key: statistics.median(values)
+                                       for key, values in ratios.items()}}
 
 
 def main():

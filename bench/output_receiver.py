@@ -15,14 +15,16 @@
 """
 Benchmark receiver: the arrival time of every output of the node (or of its relay floor).
 
-Subscribes raw (no deserialisation) to output topics of interface.OUTPUTS under NAMESPACE
-with a deep reliable queue, so that it is not the bottleneck, on rclpy's EventsExecutor: to all
-of them, to none, or to those named (comma-separated) by SUBSCRIBED (default all). Prints
+Subscribes raw (no deserialisation) to output topics of interface.OUTPUTS (or, with TABLE
+axle, of the axle node's AXLE_OUTPUTS as it publishes them with a steering_joint and the rack
+linkage) under NAMESPACE with a deep reliable queue, so that it is not the bottleneck, on
+rclpy's EventsExecutor: to all of them, to none, or to those named (comma-separated) by
+SUBSCRIBED (default all). Prints
 'ready' once every subscribed topic has a publisher; on SIGINT writes a JSON file: for the
 stamped outputs the header stamps and wall-clock arrival times (ns), for the others (Float64)
 the counts and the arrival times in order.
 
-Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON [all|none|TOPIC,...]
+Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON [all|none|TOPIC,...] [wheel|axle]
 """
 
 import json
@@ -36,10 +38,16 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from steer_tyre_kinematics.axle_node import advertised_outputs
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.messages import message_class
 
 QUEUE_DEPTH = 10000
+# The outputs of each node the benchmark runs: the axle node reads a joint (steering_wheel_angle
+# is then an output too) on the rack linkage.
+TABLES = {'wheel': OUTPUTS,
+          'axle': advertised_outputs({'input': 'steering_wheel', 'steering_joint': 'steer'},
+                                     'rack')}
 # CDR: a 4-byte encapsulation header, then header.stamp as int32 sec, uint32 nanosec.
 STAMP = struct.Struct('<iI')
 
@@ -47,10 +55,10 @@ STAMP = struct.Struct('<iI')
 class OutputReceiver(Node):
     """Records stamps and arrival times of the stamped outputs and counts the others."""
 
-    def __init__(self, namespace, topics):
+    def __init__(self, namespace, topics, table=OUTPUTS):
         super().__init__('output_receiver', namespace=namespace)
         qos = QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
-        outputs = [output for output in OUTPUTS if output.topic in topics]
+        outputs = [output for output in table if output.topic in topics]
         stamped = {output.topic: hasattr(message_class(output), 'header') for output in outputs}
         self.arrivals = {topic: [] for topic, has_header in stamped.items() if has_header}
         self.counts = {topic: 0 for topic, has_header in stamped.items() if not has_header}
@@ -85,14 +93,14 @@ class OutputReceiver(Node):
                    for subscription in self.subscriptions_by_topic.values())
 
 
-def subscribed_topics(argument='all'):
+def subscribed_topics(argument='all', table=OUTPUTS):
     """Return the output topics a SUBSCRIBED argument names: 'all', 'none' or 'a,b'."""
     if argument == 'all':
-        return [output.topic for output in OUTPUTS]
+        return [output.topic for output in table]
     if argument == 'none':
         return []
     topics = argument.split(',')
-    unknown = set(topics) - {output.topic for output in OUTPUTS}
+    unknown = set(topics) - {output.topic for output in table}
     if unknown:
         raise SystemExit(f'output_receiver: no such outputs: {sorted(unknown)}')
     return topics
@@ -101,9 +109,10 @@ def subscribed_topics(argument='all'):
 def main():
     """Receive until SIGINT, then write the record."""
     namespace, output_path = sys.argv[1], sys.argv[2]
-    topics = subscribed_topics(*sys.argv[3:4])
+    table = TABLES[sys.argv[4] if len(sys.argv) > 4 else 'wheel']
+    topics = subscribed_topics(*sys.argv[3:4], table=table)
     rclpy.init()
-    node = OutputReceiver(namespace, topics)
+    node = OutputReceiver(namespace, topics, table)
     executor = EventsExecutor()
     executor.add_node(node)
     try:

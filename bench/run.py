@@ -26,13 +26,17 @@ repetitions; the floors are measured in the same run, interleaved with what they
   subscribed, only camber and none, and with none also the subscription that does nothing
   (deserialised and raw, bench/null_node.py): the cost per subscribed output
   (bench_node.measure_outputs);
+* axle: at 1 kHz on the events executor, steer_axle_node with every output subscribed and with
+  only steering_wheel_torque, beside steer_tyre_node with every output subscribed
+  (bench_node.measure_axle);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics (bench_bag.py);
 * fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, a Dask
   LocalCluster of 2 single-threaded workers and 16 single-bag runs in sequence (bench_fleet.py).
 
-Usage: python bench/run.py [--output REPORT.json] [--quick]
-(--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures.)
+Usage: python bench/run.py [--output REPORT.json] [--quick] [--only SECTION]
+(--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures;
+--only axle: that section alone, e.g. into docs/axle_benchmark.json.)
 """
 
 import argparse
@@ -55,6 +59,7 @@ FULL = {
     'core': {'repeats': 7},
     'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 5, 'search_duration': 5.0},
     'outputs': {'rate': 1000, 'duration': 10.0, 'repeats': 3},
+    'axle': {'rate': 1000, 'duration': 60.0, 'repeats': 1},
     'bag': {'messages': 1_000_000, 'repeats': 3},
     'fleet': {'bags': 16, 'messages': 100_000, 'repeats': 3},
 }
@@ -62,13 +67,15 @@ QUICK = {
     'core': {'repeats': 3, 'angles': 100_000, 'scalar_calls': 2000},
     'node': {'rates': (1000,), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
     'outputs': {'rate': 1000, 'duration': 1.0, 'repeats': 1},
+    'axle': {'rate': 1000, 'duration': 1.0, 'repeats': 1},
     'bag': {'messages': 10_000, 'repeats': 1},
     'fleet': {'bags': 4, 'messages': 2_000, 'repeats': 1},
     # The full soak is make soak (bench/soak.py, 10 minutes); --quick shows that it runs.
     'soak': {'rate': 1000.0, 'duration': 3.0},
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
-           'node_cpu_ratio': 1.05, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
+           'node_cpu_ratio': 1.05, 'axle_p99_us': 5000.0, 'axle_cpu_ratio_all': 1.8,
+           'axle_cpu_ratio_torque': 0.8, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
            'fleet_jobs2_speedup': bench_fleet.TARGETS['jobs2_speedup'],
            'fleet_dask_speedup': bench_fleet.TARGETS['dask_speedup']}
 
@@ -137,6 +144,46 @@ def outputs_rows(outputs):
     return rows
 
 
+AXLE_CELL_WORDS = {'wheel_all': 'steer_tyre_node, all {count} outputs subscribed',
+                   'axle_all': 'steer_axle_node, all {count} outputs subscribed',
+                   'axle_torque': 'steer_axle_node, only steering_wheel_torque subscribed'}
+
+
+def axle_rows(axle):
+    """Return the printed table's rows of the axle section."""
+    ratios = axle['cpu_ratio_to_wheel_all']
+    rows = [f"axle {name:11s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
+            f"us/input  p50 {figure(cell['p50_us']):>5s} us  p99 {figure(cell['p99_us']):>6s} "
+            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}"
+            for name, cell in axle['cells'].items()]
+    rows.append(f"axle CPU per input / the wheel node's, all subscribed: all {ratios['all']:.2f}x "
+                f"(target <= {TARGETS['axle_cpu_ratio_all']}x), steering_wheel_torque only "
+                f"{ratios['torque']:.2f}x (target <= {TARGETS['axle_cpu_ratio_torque']}x)")
+    return rows
+
+
+def axle_markdown_rows(axle):
+    """Return the README table's rows of the axle section: each cell, then the two ratios."""
+    rows = []
+    for name, cell in axle['cells'].items():
+        what = AXLE_CELL_WORDS[name].format(count=cell['outputs_subscribed'])
+        latency = ('' if cell['p50_us'] is None else
+                   f", p50 {cell['p50_us']:.0f} µs, p99 {cell['p99_us']:.0f} µs")
+        rows.append(f"| {what}, `{axle['executor']}`, {cell['rate_hz']:.0f} Hz for "
+                    f"{axle['duration_s']:g} s: CPU per input | {cell['cpu_us_per_input']:.0f} µs"
+                    f"{latency}, lost {cell['lost']} of {cell['sent']:,} | — | — | "
+                    f"{'p99 ≤ 5 ms, none lost' if name == 'axle_all' else ''} |".replace(
+                        '|  |', '| |'))
+    ratios = axle['cpu_ratio_to_wheel_all']
+    rows += [f"| steer_axle_node, all subscribed: CPU per input against steer_tyre_node's | — | "
+             f"steer_tyre_node, all subscribed | {ratios['all']:.2f}× | "
+             f"≤ {TARGETS['axle_cpu_ratio_all']}× |",
+             f'| steer_axle_node, steering_wheel_torque only: CPU per input against '
+             f"steer_tyre_node's | — | steer_tyre_node, all subscribed | {ratios['torque']:.2f}× "
+             f"| ≤ {TARGETS['axle_cpu_ratio_torque']}× |"]
+    return rows
+
+
 def lossless(subject):
     """Return the highest lossless rate of a subject in words."""
     rate = subject['highest_lossless_hz']
@@ -146,6 +193,8 @@ def lossless(subject):
 
 def table(report):
     """Return the printed table of a report."""
+    if 'core' not in report:  # --only axle
+        return '\n'.join(axle_rows(report['axle']))
     array, scalar = report['core']['array'], report['core']['scalar']
     startup = report['node']['startup']
     rows = [f"core, arrays   solve {array['angles']} angles {array['solve_ms']:.1f} ms / floor "
@@ -161,6 +210,8 @@ def table(report):
             f"{startup['first_solve_float_us']:.0f} us"]
     rows += node_rows(report['node'])
     rows += outputs_rows(report['outputs'])
+    if 'axle' in report:
+        rows += axle_rows(report['axle'])
     for storage, figures in report['bag'].items():
         rows.append(f"bag, {storage:8s}  {figures['tool_msgs_per_s']:9,.0f} msg/s / floor "
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
@@ -204,8 +255,11 @@ def outputs_markdown_rows(outputs):
 
 def markdown_table(report):
     """Return the README's Performance table of a report: figure, floor, ratio and target."""
+    rows = ['| what | figure | floor, same run | ratio | target |', '|---|---|---|---|---|']
+    if 'core' not in report:  # --only axle
+        return '\n'.join(rows + axle_markdown_rows(report['axle']))
     array, scalar = report['core']['array'], report['core']['scalar']
-    rows = ['| what | figure | floor, same run | ratio | target |', '|---|---|---|---|---|',
+    rows += [
             f"| core: `solve`, 10⁶ angles | {array['solve_ms']:.1f} ms | np.sin + np.cos: "
             f"{array['floor_ms']:.1f} ms | {array['ratio']:.2f}× | ≤ 4× |",
             f"| core: `solve`, 10⁶ angles, `out=` reused | {array['solve_reused_ms']:.1f} ms | "
@@ -236,6 +290,8 @@ def markdown_table(report):
             rows.append(f'| node, `{executor}`: highest lossless rate | {lossless(node)} | '
                         f'relay: {lossless(relay)} | — | |')
     rows += outputs_markdown_rows(report['outputs'])
+    if 'axle' in report:
+        rows += axle_markdown_rows(report['axle'])
     for storage, figures in report['bag'].items():
         rows.append(f'| `steer_tyre_bag`, 10⁶ Float64, {storage} | '
                     f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
@@ -274,6 +330,8 @@ def main():
     parser.add_argument('--output', default='benchmark.json', help='JSON report to write')
     parser.add_argument('--quick', action='store_true',
                         help='a short run that checks the benchmark works; figures are noise')
+    parser.add_argument('--only', choices=('axle',),
+                        help='measure this section alone (with the machine and settings)')
     parser.add_argument('--markdown-from', metavar='REPORT',
                         help="print the README's table of an earlier report; measure nothing")
     arguments = parser.parse_args()
@@ -281,10 +339,18 @@ def main():
         print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))
         return 0
     settings = QUICK if arguments.quick else FULL
+    if arguments.only:
+        settings = {arguments.only: settings[arguments.only]}
+        report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
+                  'axle': bench_node.measure_axle(**settings['axle'])}
+        write_atomically(arguments.output, json.dumps(report, indent=2) + '\n')
+        print(table(report))
+        return 0
     report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
               'core': bench_core.measure(**settings['core']),
               'node': bench_node.measure(**settings['node']),
               'outputs': bench_node.measure_outputs(**settings['outputs']),
+              'axle': bench_node.measure_axle(**settings['axle']),
               'bag': bench_bag.measure(**settings['bag']),
               'fleet': bench_fleet.measure(**settings['fleet'])}
     if 'soak' in settings:

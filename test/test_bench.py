@@ -25,6 +25,7 @@ sys.path.insert(0, str(BENCH))
 
 import bench_fleet  # noqa: E402
 import bench_node  # noqa: E402
+import output_receiver  # noqa: E402
 import pytest  # noqa: E402
 import run  # noqa: E402
 from steer_tyre_kinematics.interface import OUTPUTS  # noqa: E402
@@ -45,8 +46,8 @@ def quick_run(tmp_path_factory):
 
 def test_report_has_every_section_and_the_machine(quick_run):
     report, _, directory = quick_run
-    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'outputs', 'bag',
-                           'fleet'}
+    assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'outputs', 'axle',
+                           'bag', 'fleet'}
     assert report['machine']['cores'] >= 1 and report['machine']['ros-jazzy-rclpy']
     assert [path.name for path in directory.iterdir()] == ['report.json']
 
@@ -110,6 +111,25 @@ def test_outputs_cover_every_subject_and_subscribed_set(quick_run):
         bench_node.OUTPUT_SETS)
 
 
+def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
+    report, _, _ = quick_run
+    axle, settings = report['axle'], run.QUICK['axle']
+    assert list(axle['cells']) == [name for name, *_ in bench_node.AXLE_CELLS]
+    subscribed_counts = {'wheel_all': len(OUTPUTS),
+                         'axle_all': len(output_receiver.TABLES['axle']), 'axle_torque': 1}
+    for name, cell in axle['cells'].items():
+        assert cell['rate_hz'] == settings['rate'] and cell['repetitions'] == settings['repeats']
+        assert cell['sent'] == round(settings['rate'] * settings['duration'])
+        assert cell['outputs_subscribed'] == subscribed_counts[name]
+        assert 0 <= cell['lost'] <= cell['sent'] and cell['cpu_us_per_input'] > 0
+    # One repetition: the ratios are those of its cells.
+    wheel = axle['cells']['wheel_all']['cpu_us_per_input']
+    assert axle['cpu_ratio_to_wheel_all'] == pytest.approx({
+        'all': axle['cells']['axle_all']['cpu_us_per_input'] / wheel,
+        'torque': axle['cells']['axle_torque']['cpu_us_per_input'] / wheel})
+    assert len(run.axle_markdown_rows(axle)) == len(axle['cells']) + 2
+
+
 def test_bag_figures_are_against_the_floor(quick_run):
     report, _, _ = quick_run
     for figures in report['bag'].values():
@@ -151,7 +171,7 @@ def test_table_has_a_row_per_figure(quick_run):
     assert table.strip() == run.table(report)
     assert len(table.strip().splitlines()) == (
         4 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag'])
-        + len(bench_fleet.table_rows(report['fleet'])))
+        + len(run.axle_rows(report['axle'])) + len(bench_fleet.table_rows(report['fleet'])))
 
 
 RATE_2 = round(1000 * bench_node.SEARCH_FACTOR)
