@@ -44,6 +44,9 @@ re-subscription of the input, none per message.
 
 The node spins on rclpy's EventsExecutor unless its read-only parameter ``executor`` says
 ``single_threaded``: on this rclpy it costs about 40 % less CPU per input (bench/run.py).
+
+All of this but solving an input and the wheel's pieces of the logs, markers and diagnostics is
+publishing.SteeringNode's, which the axle node (axle_node.py) shares.
 """
 
 import math

@@ -23,17 +23,33 @@ import sys
 import pytest
 
 from steer_tyre_kinematics import kinematics
+from steer_tyre_kinematics.interface import AXLE_OUTPUTS
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.parameters import AXLE_NODE_PARAMETERS
 from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
 
 README = (Path(__file__).resolve().parents[1] / 'README.md').read_text(encoding='utf-8')
+AXLE_NODE_HEADING = '## The steered axle node'
 
 
-def table_row(first_cell):
-    rows = [line for line in README.splitlines() if line.startswith(f'| {first_cell} |')]
+def split_section(text, heading):
+    """Return (the section of text under heading, up to the next '## ', and the rest)."""
+    start = text.index(heading)
+    end = text.find('\n## ', start)
+    end = len(text) if end < 0 else end + 1
+    return text[start:end], text[:start] + text[end:]
+
+
+AXLE_NODE_README, WHEEL_README = split_section(README, AXLE_NODE_HEADING)
+
+
+def table_row(first_cell, text=WHEEL_README):
+    rows = [line for line in text.splitlines() if line.startswith(f'| {first_cell} |')]
     assert len(rows) == 1, f'expected one README table row for {first_cell}'
-    return [cell.strip() for cell in rows[0].strip('|').split('|')]
+    # Cells split at each | that is not escaped (\|, a | in a cell); given back unescaped.
+    return [cell.strip().replace('\\|', '|')
+            for cell in re.split(r'(?<!\\)\|', rows[0].strip().strip('|'))]
 
 
 @pytest.mark.parametrize('spec', PARAMETERS, ids=lambda spec: spec.name)
@@ -57,9 +73,44 @@ def test_topic_table(output):
 
 
 def test_topic_table_lists_the_outputs_in_table_order():
-    rows = [line.split('|')[1].strip() for line in README.splitlines()
-            if line.endswith(f'| reliable, volatile, depth {OUTPUT_QOS_DEPTH} |')]
-    assert rows == [f'`{output.topic}`' for output in OUTPUTS]
+    for text, outputs in ((WHEEL_README, OUTPUTS),
+                          (AXLE_NODE_README, [row for row in AXLE_OUTPUTS if row.published])):
+        rows = [line.split('|')[1].strip() for line in text.splitlines()
+                if line.endswith(f'| reliable, volatile, depth {OUTPUT_QOS_DEPTH} |')]
+        assert rows == [f'`{output.topic}`' for output in outputs]
+
+
+def axle_topic_row(output):
+    """Return the axle node section's topic table row of an AXLE_OUTPUTS row, as cells."""
+    direction = {'steering_wheel_angle': 'out, unless it is the input',
+                 'rack_force': 'out, rack linkage only'}.get(output.topic, 'out')
+    return [f'`{output.topic}`', output.msgtype, direction, output.unit, output.meaning,
+            f'reliable, volatile, depth {OUTPUT_QOS_DEPTH}']
+
+
+def axle_parameter_row(spec):
+    """Return the axle node section's parameter table row of a spec, as cells."""
+    default = (f'`{spec.default}`' if spec.default else 'empty') if isinstance(
+        spec.default, str) else repr(spec.default)
+    allowed = f'[{spec.minimum}, {spec.maximum}]' if spec.minimum is not None else (
+        ', '.join(f'`{choice}`' for choice in spec.choices) or 'a string')
+    return [f'`{spec.name}`', spec.unit or '—', default, allowed, spec.meaning]
+
+
+def markdown_row(cells):
+    """Return a markdown table row of cells, a | in a cell escaped."""
+    return '| ' + ' | '.join(cell.replace('|', '\\|') for cell in cells) + ' |'
+
+
+@pytest.mark.parametrize('output', [row for row in AXLE_OUTPUTS if row.published],
+                         ids=lambda output: output.topic)
+def test_axle_node_topic_table(output):
+    assert table_row(f'`{output.topic}`', AXLE_NODE_README) == axle_topic_row(output)
+
+
+@pytest.mark.parametrize('spec', AXLE_NODE_PARAMETERS, ids=lambda spec: spec.name)
+def test_axle_node_parameter_table(spec):
+    assert table_row(f'`{spec.name}`', AXLE_NODE_README) == axle_parameter_row(spec)
 
 
 def test_eq21_table():
@@ -80,6 +131,7 @@ def test_eq21_table():
     ('run.py', 'benchmark.json'),  # the Performance table
     ('soak.py', 'soak.json'),
     ('stops.py', 'stops.json'),
+    ('run.py', 'axle_benchmark.json'),  # the steered axle node's paragraph
 ])
 def test_measured_table_is_the_committed_report(script, report):
     root = Path(__file__).resolve().parents[1]
