@@ -245,10 +245,14 @@ class RosClient:
         self.close()
 
     def subscribe_outputs(self, values):
-        """(Re-)subscribe to the outputs the node publishes with parameter values, if others."""
+        """
+        (Re-)subscribe to the outputs the node publishes with parameter values, if others.
+
+        Return whether it did (then wait_for_node() before asking).
+        """
         outputs = tuple(self.subject.outputs(values))
         if self._subscriptions and outputs == self.outputs:
-            return
+            return False
         for subscription in self._subscriptions:
             self.node.destroy_subscription(subscription)
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
@@ -258,6 +262,7 @@ class RosClient:
             self.node.create_subscription(message_class(output), output.topic,
                                           self._received[output.topic].append, qos)
             for output in self.outputs]
+        return True
 
     def close(self):
         """Destroy the client node and shut its context down."""

@@ -168,8 +168,8 @@ def drain(client, quiet_s=0.3, timeout=10.0):
 def assert_answers(process, client, values):
     """Ask the node (on the input its values select) and check the answer against the core."""
     if client.subject is AXLE:
-        client.subscribe_outputs(values)
-        client.wait_for_node(process)
+        if client.subscribe_outputs(values):
+            client.wait_for_node(process)
         axle = AXLE.table.build(values)
         reach = axle.bicycle_angle_reach if values['input'] == 'bicycle' else axle.reach
         angle = min(0.21, 0.5 * reach[1])
