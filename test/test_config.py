@@ -14,6 +14,7 @@
 
 """config/*.yaml come from the parameter table; the params-file loader reads them as ros2 does."""
 
+import array
 import math
 from pathlib import Path
 
@@ -42,6 +43,17 @@ def test_axle_holds_exactly_the_axle_tables_defaults():
     values = load_parameters_file(CONFIG / 'axle.yaml', table=parameters.AXLE_TABLE)
     assert values == parameters.AXLE_DEFAULTS
     assert values['frame_id'] == 'front_axle' and values['input'] == 'steering_wheel'
+
+
+def test_double_arrays_as_rclpy_passes_them():
+    # rclpy 7.1.6 passes a double array as a list when the node sets it, as an
+    # array.array('d') when it comes from a parameter service or message.
+    spec = parameters.AXLE_SPECS['left.tie_rod_inner']
+    for value in ([-0.1, 0.4, -0.05], array.array('d', [-0.1, 0.4, -0.05])):
+        assert spec.reason_to_reject(value) is None
+    for value in (array.array('d', [0.1, 0.2]), array.array('d', [0.0, 9.0, 0.0]),
+                  array.array('l', [0, 1, 0]), (0.1, 'a', 0.2), '0.1 0.2 0.3'):
+        assert spec.name in spec.reason_to_reject(value)
 
 
 @pytest.mark.parametrize('file_name', sorted(parameters.CONFIG_FILES))
