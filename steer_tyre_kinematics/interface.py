@@ -153,6 +153,11 @@ STEERING_ANGLE_OUTPUT = Output(
     'steering_angle', FLOAT64, ('steering_angle',), 'rad',
     "kingpin angle δ of this wheel, the linkage's answer to the steering-wheel angle",
     (Column('steering_angle_rad', 'delta[deg]', DEGREES),))
+# The axle node's inputs (axle_node.py): the steering-wheel angle (the output's topic, which the
+# node then does not publish), the bicycle angle, or joint_states; a tyre wrench per wheel.
+STEERING_WHEEL_ANGLE_TOPIC = 'steering_wheel_angle'
+BICYCLE_ANGLE_CMD_TOPIC = 'bicycle_angle_cmd'
+AXLE_TYRE_WRENCH_TOPICS = tuple(f'{side}/{TYRE_WRENCH_TOPIC}' for side in SIDES)
 # Of a wheel's outputs, these keep their title in the axle's readable tables.
 AXLE_TABLE_QUANTITIES = ('steering_angle', 'road_wheel_angle', 'camber')
 
@@ -163,7 +168,8 @@ def side_output(side, output):
     return output._replace(
         topic=f'{side}/{output.topic}',
         quantities=tuple(f'{side}.{name}' for name in output.quantities),
-        meaning=f'{side} wheel: {output.meaning}',
+        # Positions of the axle's wheels are in A, not in each wheel's C.
+        meaning=f"{side} wheel: {output.meaning.replace(' in C', ' in A')}",
         columns=tuple(column._replace(csv=f'{side}_{column.csv}',
                                       title=f'{side[0].upper()}_{column.title}' if shown else '')
                       for column in output.columns))

@@ -136,8 +136,8 @@ def test_a_looping_clock_drops_the_future_wrench_restarts_ages_and_reports_once(
         assert status.level == DiagnosticStatus.WARN
         assert process.wait_for_output('jumped back')
         assert [line.split(': ', 1)[1] for line in jump_lines(process)] == [
-            'the node clock jumped back 1 s, to 100 s: dropped the tyre wrench received after '
-            'it; input ages restart from here']
+            'the node clock jumped back 1 s, to 100 s: dropped the tyre wrench on tyre_wrench '
+            'received after it; input ages restart from here']
 
         # No input since the jump: its age counts from the jump (the last input, at 101.0 s on
         # the clock before, is not "in the future"), and the jump is not reported again.
