@@ -35,9 +35,11 @@ setup(
     description='Exact kinematics of a road wheel steered about a tilted kingpin axis.',
     license='Apache-2.0',
     extras_require={
-        'test': ['pytest', 'hypothesis'],
+        'test': ['pytest', 'hypothesis',
+                 'mcap>=1.6,<2'],  # an independent reader that checks the bags' CRCs
         'bag': ['rosbags>=0.11.9,<0.12',  # bag.py extends rosbags 0.11's storage writers
-                'tqdm>=4.70,<5'],  # steer_tyre_bag's progress bars
+                'tqdm>=4.70,<5',  # steer_tyre_bag's progress bars
+                'zstandard>=0.26,<1', 'lz4>=4.4,<5'],  # --compression of mcap chunks
         'cluster': ['dask>=2026.8,<2027', 'distributed>=2026.8,<2027'],  # --scheduler
         'validation': ['mujoco', 'matplotlib'],
     },

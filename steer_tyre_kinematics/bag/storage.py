@@ -13,17 +13,25 @@
 # limitations under the License.
 
 """
-rosbags' storage writers extended with a bulk write of fixed-size messages.
+rosbags' storage writers extended with a bulk write of fixed-size messages, and mcap CRCs.
 
 The only code on rosbags internals (0.11.9's McapWriter and Sqlite3Writer, pinned in
 requirements.txt and in the bag extra): BulkWriter.write_rows() writes many rows of messages per
 call, a row holding one message of each of several connections at one bag time.
+
+The mcap files carry what rosbags 0.11.9 leaves at 0, "not available": every chunk's CRC-32 of
+its uncompressed records, the data section's CRC-32 (from the file's first byte to the DataEnd
+record) and the summary's (from the summary's start through the footer's summary_offset_start),
+as the mcap specification defines them. Their chunks are compressed as COMPRESSIONS names.
 """
 
 from collections import defaultdict
 from io import BytesIO
 import json
+import struct
+import zlib
 
+import lz4.frame
 import numpy as np
 from rosbags.rosbag2 import StoragePlugin
 from rosbags.rosbag2 import Writer
@@ -35,18 +43,76 @@ from rosbags.rosbag2.storage_mcap import write_uint16
 from rosbags.rosbag2.storage_mcap import write_uint32
 from rosbags.rosbag2.storage_mcap import write_uint64
 from rosbags.rosbag2.storage_sqlite3 import Sqlite3Writer
+import zstandard
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
+# --compression: of the mcap chunks; sqlite3 bags are not compressed. zstd at level 1, its
+# fastest standard level: on the chunks of the tool's outputs level 3 compressed 2 % more at
+# two thirds of the speed.
+COMPRESSIONS = ('none', 'zstd', 'lz4')
+DEFAULT_COMPRESSION = 'zstd'
+ZSTD_LEVEL = 1
 
 # rosbags' McapWriter closes a chunk once it holds this many bytes.
 MCAP_CHUNK_BYTES = 2 ** 20
 MCAP_MESSAGE_OPCODE = 0x05
 MCAP_MESSAGE_INDEX_OPCODE = 0x07
 MCAP_CHUNK_OPCODE = 0x06
+MCAP_DATA_END_OPCODE = 0x0F
+MCAP_FOOTER_OPCODE = 0x02
+MCAP_MAGIC = b'\x89MCAP0\r\n'
+# Opcode and length of a record, the fields of the DataEnd record and of the Footer record.
+MCAP_RECORD_PREFIX = struct.Struct('<BQ')
+MCAP_DATA_END = struct.Struct('<BQI')
+MCAP_FOOTER = struct.Struct('<BQQQI')
+
+
+def _chunk_compressor(compression):
+    """Return (the chunk record's compression field, a compressor of bytes) of a COMPRESSIONS."""
+    if compression == 'zstd':
+        return 'zstd', zstandard.ZstdCompressor(level=ZSTD_LEVEL).compress
+    if compression == 'lz4':
+        return 'lz4', lz4.frame.compress
+    if compression == 'none':
+        return '', bytes
+    raise ValueError(f'unknown chunk compression {compression!r}: expected one of '
+                     f'{", ".join(COMPRESSIONS)}')
+
+
+class _Crc32File:
+    """A binary file being written that keeps the CRC-32 of every byte written to it."""
+
+    def __init__(self, file, crc):
+        self.file = file
+        self.crc = crc
+
+    def write(self, data):
+        """Write data (bytes or a buffer); return the count written."""
+        self.crc = zlib.crc32(data, self.crc)
+        return self.file.write(data)
+
+    def tell(self):
+        """Return the position, bytes from the start of the file."""
+        return self.file.tell()
+
+    def close(self):
+        """Close the file."""
+        self.file.close()
 
 
 class _McapBulkStorage(McapWriter):
-    """McapWriter whose chunks and message indexes are built as numpy arrays."""
+    """McapWriter whose chunks and message indexes are built as numpy arrays, with CRCs."""
+
+    def __init__(self, path, compression):
+        super().__init__(path, compression)
+        # rosbags has written the magic and the header record: their CRC starts the data
+        # section's, which the file then keeps as it is written.
+        self.bio.flush()
+        self.bio = _Crc32File(self.bio, zlib.crc32(self.path.read_bytes()))
+
+    def compress_chunks(self, compression):
+        """Compress the chunks closed from now on as compression, one of COMPRESSIONS."""
+        self.compression, self.compressor = _chunk_compressor(compression)
 
     def write_rows(self, timestamps, columns):
         """
@@ -101,7 +167,7 @@ class _McapBulkStorage(McapWriter):
         write_uint64(rec, self.chunk.message_start_time)
         write_uint64(rec, self.chunk.message_end_time)
         write_uint64(rec, len(chunk_data))
-        write_uint32(rec, 0)
+        write_uint32(rec, zlib.crc32(chunk_data))
         compressed = self.compressor(chunk_data)
         write_string(rec, self.compression)
         write_uint64(rec, len(compressed))
@@ -138,6 +204,42 @@ class _McapBulkStorage(McapWriter):
 
         self.chunk = PendingChunk(2**63 - 1, 0, BytesIO(), defaultdict(list))
 
+    def close(self, version, metadata):
+        """Close as rosbags does, then write the data section's and the summary's CRCs."""
+        if self.chunk.bio.tell():
+            self.close_chunk()
+        # What rosbags writes from here to its DataEnd record (the rosbag2 metadata record) is
+        # read back to complete the data section's CRC.
+        known_end, known_crc = self.bio.tell(), self.bio.crc
+        super().close(version, metadata)
+        with open(self.path, 'r+b') as file:
+            _write_data_end_and_summary_crcs(file, known_end, known_crc)
+
+
+def _write_data_end_and_summary_crcs(file, known_end, known_crc):
+    """
+    Write the CRCs of the data section and of the summary into a closed mcap file.
+
+    known_crc: the CRC-32 of the file's bytes before known_end, in the data section.
+    """
+    file.seek(-MCAP_FOOTER.size - len(MCAP_MAGIC), 2)
+    footer_start = file.tell()
+    opcode, length, summary_start, _, _ = MCAP_FOOTER.unpack(file.read(MCAP_FOOTER.size))
+    data_end_start = summary_start - MCAP_DATA_END.size
+    file.seek(data_end_start)
+    if ((opcode, length) != (MCAP_FOOTER_OPCODE, MCAP_FOOTER.size - MCAP_RECORD_PREFIX.size)
+            or MCAP_DATA_END.unpack(file.read(MCAP_DATA_END.size))[:2] != (
+                MCAP_DATA_END_OPCODE, MCAP_DATA_END.size - MCAP_RECORD_PREFIX.size)):
+        raise RuntimeError(f'{file.name}: not the mcap layout rosbags 0.11.9 writes')
+    file.seek(known_end)
+    data_crc = zlib.crc32(file.read(data_end_start - known_end), known_crc)
+    file.seek(data_end_start + MCAP_RECORD_PREFIX.size)
+    file.write(struct.pack('<I', data_crc))
+    file.seek(summary_start)
+    # Through the footer's summary_offset_start: all of it but its CRC and the magic after it.
+    summary = file.read(footer_start + MCAP_FOOTER.size - 4 - summary_start)
+    file.write(struct.pack('<I', zlib.crc32(summary)))
+
 
 class _Sqlite3BulkStorage(Sqlite3Writer):
     """Sqlite3Writer with one INSERT per column and batch; the timestamp index is built last."""
@@ -171,10 +273,25 @@ class _Sqlite3BulkStorage(Sqlite3Writer):
 
 
 class BulkWriter(Writer):
-    """rosbags Writer with write_rows(): many fixed-size messages per call."""
+    """
+    rosbags Writer with write_rows(): many fixed-size messages per call; mcap with CRCs.
+
+    compression: of the mcap chunks, one of COMPRESSIONS (ignored by sqlite3).
+    """
 
     STORAGE_PLUGINS = {StoragePlugin.SQLITE3: _Sqlite3BulkStorage,
                        StoragePlugin.MCAP: _McapBulkStorage}
+
+    def __init__(self, path, *, version, storage_plugin, compression=DEFAULT_COMPRESSION):
+        super().__init__(path, version=version, storage_plugin=storage_plugin)
+        _chunk_compressor(compression)  # raises ValueError before anything is written
+        self.chunk_compression = compression
+
+    def open(self):  # noqa: A003 the name of rosbags' Writer.open
+        """Open as rosbags does; mcap chunks are compressed with the writer's compression."""
+        super().open()
+        if self.storage_plugin == StoragePlugin.MCAP:
+            self.storage.compress_chunks(self.chunk_compression)
 
     def write(self, connection, timestamp, data):
         """Write one message at timestamp, ns, as a batch of one row: the storages take rows."""
