@@ -35,6 +35,8 @@ import sys
 from . import fleet
 from .conversion import BagError
 from .conversion import convert
+from .storage import COMPRESSIONS
+from .storage import DEFAULT_COMPRESSION
 from .storage import STORAGES
 from ..cli import ArgumentParser
 from ..interface import JOINT_STATES_TOPIC
@@ -88,6 +90,9 @@ def _argument_parser():
                              f"file, else {DEFAULTS['input_angle']})")
     parser.add_argument('--storage', choices=sorted(STORAGES), default='mcap',
                         help='output storage (default mcap)')
+    parser.add_argument('--compression', choices=COMPRESSIONS, default=DEFAULT_COMPRESSION,
+                        help='compression of the chunks of an mcap output (default '
+                             f'{DEFAULT_COMPRESSION}; sqlite3 outputs are not compressed)')
     parser.add_argument('--namespace', default='/',
                         help='namespace of the output topics and of the node in the params '
                              'file (default /)')
@@ -189,7 +194,8 @@ def main(argv=None):
         _check_paths(arguments)
         summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
                           arguments.joint, arguments.storage, arguments.namespace, sys.stderr,
-                          arguments.wrench_topic, tf_child_frame=arguments.tf)
+                          arguments.wrench_topic, tf_child_frame=arguments.tf,
+                          compression=arguments.compression)
     except (BagError, ParameterError) as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)
         return 1

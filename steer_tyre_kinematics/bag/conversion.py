@@ -48,6 +48,7 @@ from .cdr import decode_float64
 from .cdr import ENCODERS
 from .cdr import TYPESTORE
 from .storage import BulkWriter
+from .storage import DEFAULT_COMPRESSION
 from .storage import STORAGES
 from ..interface import JOINT_STATES_TYPE
 from ..interface import OUTPUT_QOS_DEPTH
@@ -327,7 +328,8 @@ def _check_tf_frames(frame_id, child_frame_id):
 
 
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None, tf_child_frame=None, *, on_progress=None, counts=None):
+            wrench_topic=None, tf_child_frame=None, *, compression=DEFAULT_COMPRESSION,
+            on_progress=None, counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
@@ -338,6 +340,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
 
     tf_child_frame: if not None, also write TF_TOPIC, per input the wheel pose as the transform
     from frame_id to this frame, stamped and timed as the outputs.
+
+    compression: of the chunks of an mcap output, one of storage.COMPRESSIONS.
 
     progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
     on_progress(done, total): called after each chunk with the input messages read so far and
@@ -373,7 +377,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         scratch.mkdir(mode=0o700)
         lock = _lock_scratch(scratch, output_path.name)
         with progress_bar(total, progress_stream) as progress, \
-                BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
+                BulkWriter(staged, version=9, storage_plugin=STORAGES[storage],
+                           compression=compression) as writer:
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, msgtype in output_topics(namespace).items()]

@@ -46,6 +46,7 @@ import yaml
 from .conversion import BagError
 from .conversion import convert
 from .conversion import progress_bar
+from .storage import DEFAULT_COMPRESSION
 from ..interface import JOINT_STATES_TOPIC
 from ..interface import STEERING_ANGLE_TOPIC
 from ..interface import TYRE_WRENCH_TOPIC
@@ -69,8 +70,9 @@ class BagOptions:
     values: the parameter values (geometry, frame_id, input_angle, vertical_load,
     tyre_wrench_timeout), e.g. parameters.load_parameters_file(path, namespace=...); default the
     node's defaults. topic: the steering topic (default /steering_angle, or /joint_states with
-    joint). tf_child_frame: also write /tf with the wheel pose to this frame (--tf). force:
-    replace complete outputs too.
+    joint). tf_child_frame: also write /tf with the wheel pose to this frame (--tf).
+    compression: of the chunks of mcap outputs, one of storage.COMPRESSIONS. force: replace
+    complete outputs too.
     """
 
     values: dict = field(default_factory=lambda: dict(DEFAULTS))
@@ -80,6 +82,7 @@ class BagOptions:
     namespace: str = '/'
     wrench_topic: str = '/' + TYRE_WRENCH_TOPIC
     tf_child_frame: str | None = None
+    compression: str = DEFAULT_COMPRESSION
     force: bool = False
 
     @property
@@ -172,7 +175,8 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
         summary = convert(input_path, output, options.values, options.steering_topic,
                           options.joint, options.storage, options.namespace, progress_stream,
                           options.wrench_topic, options.tf_child_frame,
-                          on_progress=on_progress, counts=counts)
+                          compression=options.compression, on_progress=on_progress,
+                          counts=counts)
         return result(WRITTEN, summary=summary, **counts)
     except (BagError, ParameterError) as error:
         return result(FAILED, error=str(error))
@@ -560,7 +564,7 @@ def main(arguments, values, topic):
     options = BagOptions(values=values, topic=topic, joint=arguments.joint,
                          storage=arguments.storage, namespace=arguments.namespace,
                          wrench_topic=arguments.wrench_topic, tf_child_frame=arguments.tf,
-                         force=arguments.force)
+                         compression=arguments.compression, force=arguments.force)
     written = []
     start = time.perf_counter()
     try:
