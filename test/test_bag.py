@@ -473,6 +473,8 @@ def bad_input_cases():
         '--namespace', 'front left'], 'invalid namespace'
     yield 'bad storage', lambda tmp_path: float64_input(tmp_path) + [
         '--storage', 'rosbag1'], "invalid choice: 'rosbag1'"
+    yield 'bad compression', lambda tmp_path: float64_input(tmp_path) + [
+        '--compression', 'gzip'], "argument --compression: invalid choice: 'gzip'"
     yield 'no output directory', lambda tmp_path: float64_input(tmp_path)[:1] + [
         tmp_path / 'missing' / 'out'], 'does not exist'
 

@@ -1,0 +1,288 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The CRCs and the chunk compression of steer_tyre_bag's mcap outputs, checked by an independent
+reader: the mcap library's, with CRC validation.
+
+Each output kind (a single bag, a single bag with /tf, a fleet converted in worker processes)
+is written with each --compression. The mcap reader checks the chunk CRCs (seeking reader) and
+the data section's CRC (streaming reader); the summary's CRC, which it does not check, is
+computed here from the spec. A byte flipped in each kind of record of the data section must fail
+the reader; rosbags, the project's reader, must read every compression as the same messages.
+"""
+
+from io import BytesIO
+from pathlib import Path
+import struct
+import zlib
+
+from mcap.exceptions import InvalidMagic
+from mcap.reader import NonSeekingReader
+from mcap.data_stream import ReadDataStream
+from mcap.reader import SeekingReader
+from mcap.records import Chunk
+from mcap.stream_reader import CRCValidationError
+from mcap.stream_reader import get_chunk_data_stream
+from mcap.stream_reader import StreamReader
+import numpy as np
+import pytest
+from rosbags.rosbag2 import Reader
+from steer_tyre_kinematics.bag import command
+from steer_tyre_kinematics.bag.storage import BulkWriter
+from steer_tyre_kinematics.bag.storage import COMPRESSIONS
+from steer_tyre_kinematics.bag.storage import DEFAULT_COMPRESSION
+from test_bag import assert_outputs
+from test_bag import FLOAT64
+from test_bag import float64_bag
+from test_bag import float64_cdr
+from test_bag import run_main
+from test_bag import stamp_of
+from test_bag import STORAGE_PLUGINS
+from test_bag import TYPESTORE
+import yaml
+import zstandard
+
+# Enough inputs for several 1 MiB chunks.
+ANGLES = np.linspace(-0.6, 0.6, 8000)
+FLEET = ('drive_a', 'drive_b')
+KINDS = ('single', 'tf', 'fleet')
+CHUNK_FIELD = {'none': '', 'zstd': 'zstd', 'lz4': 'lz4'}
+CHUNK_OPCODE, MESSAGE_INDEX_OPCODE, METADATA_OPCODE, DATA_END_OPCODE = 0x06, 0x07, 0x0C, 0x0F
+# What a reader raises on damaged chunks besides the mcap library's errors: zstandard's, and
+# lz4.frame's RuntimeError.
+DECOMPRESSION_ERRORS = (zstandard.ZstdError, RuntimeError)
+
+
+@pytest.fixture(scope='module')
+def inputs(tmp_path_factory):
+    """Return (the directory of the input bags, their bag times, ns)."""
+    directory = tmp_path_factory.mktemp('inputs')
+    times = float64_bag(directory / 'drive', ANGLES)
+    for name in FLEET:
+        float64_bag(directory / name, ANGLES)
+    return directory, times
+
+
+@pytest.fixture(scope='module')
+def outputs(inputs, tmp_path_factory):
+    """Return {(kind, compression): the mcap files of that output}, each written by the tool."""
+    directory, _ = inputs
+    files = {}
+    for compression in COMPRESSIONS:
+        work = tmp_path_factory.mktemp(compression)
+        argvs = {
+            'single': [directory / 'drive', work / 'single'],
+            'tf': [directory / 'drive', work / 'tf', '--tf', 'wheel'],
+            'fleet': [*(directory / name for name in FLEET), '--output-dir', work / 'fleet',
+                      '--jobs', '2'],
+        }
+        for kind, argv in argvs.items():
+            assert command_status(argv + ['--compression', compression]) == 0
+            files[kind, compression] = sorted((work / kind).glob('**/*.mcap'))
+    return files
+
+
+def command_status(argv):
+    """Run steer_tyre_bag in-process; return its exit status."""
+    return command.main([str(argument) for argument in argv])
+
+
+def records(data):
+    """Return [(opcode, start, end)] of the records of the data section of an mcap file."""
+    found, position = [], 8
+    while True:
+        opcode, length = struct.unpack_from('<BQ', data, position)
+        found.append((opcode, position, position + 9 + length))
+        if opcode == DATA_END_OPCODE:
+            return found
+        position += 9 + length
+
+
+def read_all(data, reader):
+    """Read mcap bytes with CRC validation; return [(topic, log time, data)] of its messages."""
+    return [(channel.topic, message.log_time, message.data)
+            for _, channel, message in reader(BytesIO(data), validate_crcs=True).iter_messages()]
+
+
+def validated_chunks(data):
+    """
+    Check the CRCs of mcap bytes as the mcap readers do; return the uncompressed chunks.
+
+    Its streaming reader checks the data section's CRC as it reads the records; the chunks'
+    CRCs are checked as its readers check them when they open a chunk.
+    """
+    chunks = [record for record in StreamReader(BytesIO(data), validate_crcs=True,
+                                                emit_chunks=True).records
+              if isinstance(record, Chunk)]
+    return [get_chunk_data_stream(chunk, validate_crc=True)[0].read(chunk.uncompressed_size)
+            for chunk in chunks]
+
+
+def read_chunk(data, chunk_index):
+    """Return the uncompressed records of the chunk of a chunk index, its CRC checked."""
+    stream = BytesIO(data)
+    stream.seek(chunk_index.chunk_start_offset + 9)
+    chunk = Chunk.read(ReadDataStream(stream))
+    return get_chunk_data_stream(chunk, validate_crc=True)[0].read(chunk.uncompressed_size)
+
+
+def read_rosbags(path):
+    """Return [(topic, bag time, CDR bytes)] of a bag as rosbags reads it."""
+    with Reader(path) as reader:
+        return [(connection.topic, timestamp, bytes(data))
+                for connection, timestamp, data in reader.messages()]
+
+
+def flipped(data, position):
+    """Return data with the lowest bit of the byte at position flipped."""
+    damaged = bytearray(data)
+    damaged[position] ^= 0x01
+    return bytes(damaged)
+
+
+@pytest.mark.parametrize('compression', COMPRESSIONS)
+@pytest.mark.parametrize('kind', KINDS)
+def test_every_crc_is_written_and_valid(outputs, kind, compression):
+    paths = outputs[kind, compression]
+    assert len(paths) == (len(FLEET) if kind == 'fleet' else 1)
+    for path in paths:
+        data = path.read_bytes()
+        with open(path, 'rb') as stream:
+            stream_records = list(StreamReader(stream, emit_chunks=True).records)
+        chunks = [record for record in stream_records if isinstance(record, Chunk)]
+        assert len(chunks) >= 3
+        for chunk in chunks:
+            assert chunk.compression == CHUNK_FIELD[compression]
+            assert chunk.uncompressed_crc != 0
+        (data_end_opcode, data_end_start, _), = [
+            record for record in records(data) if record[0] == DATA_END_OPCODE]
+        data_section_crc, = struct.unpack_from('<I', data, data_end_start + 9)
+        assert data_section_crc == zlib.crc32(data[:data_end_start])
+        # Footer: opcode, length, summary_start, summary_offset_start, summary_crc; magic.
+        footer_start = len(data) - 8 - 29
+        summary_start, _, summary_crc = struct.unpack_from('<QQI', data, footer_start + 9)
+        assert summary_start == data_end_start + 13
+        assert summary_crc == zlib.crc32(data[summary_start:len(data) - 8 - 4])
+        assert len(validated_chunks(data)) == len(chunks)
+
+
+@pytest.mark.parametrize('compression', COMPRESSIONS)
+def test_the_mcap_readers_read_every_message(outputs, compression):
+    (path,) = outputs['tf', compression]
+    data = path.read_bytes()
+    messages = read_all(data, NonSeekingReader)
+    assert messages == read_rosbags(path.parent)
+    assert sorted(messages) == sorted(read_all(data, SeekingReader))
+
+
+def positions_to_flip(data):
+    """
+    Return {what: position} in the data section: a byte of each kind of record.
+
+    Flipped, each but the magic and compressed chunk data leaves a file that parses: only a
+    CRC can tell.
+    """
+    found = records(data)
+    chunks = [(start, end) for opcode, start, end in found if opcode == CHUNK_OPCODE]
+    index_start = next(start for opcode, start, _ in found if opcode == MESSAGE_INDEX_OPCODE)
+    metadata_opcode, metadata_start, _ = found[-2]
+    assert metadata_opcode == METADATA_OPCODE
+    return {
+        'magic': 3,
+        'header record': 8 + 9 + 4,  # the first letter of its profile, 'ros2'
+        'chunk data': sum(chunks[1]) // 2,
+        'chunk data, last byte': chunks[1][1] - 1,
+        'chunk record fields': chunks[2][0] + 9 + 16,  # its uncompressed size
+        'message index entry': index_start + 9 + 2 + 4 + 16 * 10,  # a log time
+        'metadata record': metadata_start + 9 + 4,  # the first letter of 'rosbag2'
+    }
+
+
+@pytest.mark.parametrize('compression', COMPRESSIONS)
+@pytest.mark.parametrize('kind', KINDS)
+def test_a_flipped_byte_fails_the_crc_validating_reader(outputs, kind, compression):
+    data = outputs[kind, compression][0].read_bytes()
+    intact = validated_chunks(data)
+    # Compressed, damaged chunk data may fail to decompress before its CRC is checked.
+    chunk_errors = CRCValidationError if compression == 'none' else (
+        CRCValidationError, *DECOMPRESSION_ERRORS)
+    for what, position in positions_to_flip(data).items():
+        damaged = flipped(data, position)
+        # The data section's CRC covers every byte of it.
+        errors = {'magic': InvalidMagic}.get(
+            what, chunk_errors if what.startswith('chunk data') else CRCValidationError)
+        with pytest.raises(errors):
+            validated_chunks(damaged)
+        if what.startswith('chunk data'):
+            # A seeking reader checks the CRC of the chunk it opens, of its uncompressed
+            # records, not the data section's: that fails, or the flip left the records intact
+            # (zstd ignores the low bit of the last byte of these chunks).
+            (chunk,) = [record for record in SeekingReader(BytesIO(damaged)).get_summary()
+                        .chunk_indexes if record.chunk_start_offset < position
+                        < record.chunk_start_offset + record.chunk_length]
+            try:
+                records = read_chunk(damaged, chunk)
+            except chunk_errors:
+                continue
+            assert compression != 'none' and records in intact
+
+
+@pytest.mark.parametrize('compression', COMPRESSIONS)
+@pytest.mark.parametrize('kind', KINDS)
+def test_rosbags_reads_every_compression_as_the_same_messages(outputs, kind, compression):
+    """The same messages as uncompressed, whose content test_bag.py checks."""
+    for path, uncompressed in zip(outputs[kind, compression], outputs[kind, 'none'],
+                                  strict=True):
+        assert read_rosbags(path.parent) == read_rosbags(uncompressed.parent)
+
+
+def test_the_default_is_zstd_and_sqlite3_is_not_compressed(inputs, outputs, tmp_path,
+                                                          capsys):
+    directory, _ = inputs
+    assert DEFAULT_COMPRESSION == 'zstd'
+    status, _, _ = run_main([directory / 'drive', tmp_path / 'default'], capsys)
+    assert status == 0
+    (path,) = (tmp_path / 'default').glob('*.mcap')
+    with open(path, 'rb') as stream:
+        assert {record.compression for record in StreamReader(stream, emit_chunks=True).records
+                if isinstance(record, Chunk)} == {'zstd'}
+    for compression in ('none', 'lz4'):
+        status, _, _ = run_main([directory / 'drive', tmp_path / compression, '--storage',
+                                 'sqlite3', '--compression', compression], capsys)
+        assert status == 0
+        metadata = yaml.safe_load((tmp_path / compression / 'metadata.yaml').read_text())
+        info = metadata['rosbag2_bagfile_information']
+        assert (info['compression_format'], info['compression_mode']) == ('', '')
+        assert [Path(name).suffix for name in info['relative_file_paths']] == ['.db3']
+        assert read_rosbags(tmp_path / compression) == read_rosbags(
+            outputs['single', 'none'][0].parent)
+
+
+@pytest.mark.parametrize('compression', COMPRESSIONS)
+def test_compressed_input_bags_convert(tmp_path, capsys, compression):
+    """An input bag with compressed chunks, as ros2 bag record writes them, converts alike."""
+    angles = ANGLES[:300]
+    times = float64_bag(tmp_path / 'plain', angles)
+    with BulkWriter(tmp_path / 'in', version=9, storage_plugin=STORAGE_PLUGINS['mcap'],
+                    compression=compression) as writer:
+        connection = writer.add_connection('/steering_angle', FLOAT64, typestore=TYPESTORE)
+        for timestamp, angle in zip(times, angles):
+            writer.write(connection, timestamp, float64_cdr(angle))
+    (path,) = (tmp_path / 'in').glob('*.mcap')
+    with open(path, 'rb') as stream:
+        assert {record.compression for record in StreamReader(stream, emit_chunks=True).records
+                if isinstance(record, Chunk)} == {CHUNK_FIELD[compression]}
+    assert run_main([tmp_path / 'in', tmp_path / 'out'], capsys)[0] == 0
+    assert_outputs(tmp_path / 'out', angles, times, [stamp_of(t) for t in times])
