@@ -13,8 +13,9 @@
 # limitations under the License.
 
 """
-The CRCs and the chunk compression of steer_tyre_bag's mcap outputs, checked by an independent
-reader: the mcap library's, with CRC validation.
+steer_tyre_bag's mcap outputs: CRCs and chunk compression, checked by an independent reader.
+
+The reader is the mcap library's, with CRC validation.
 
 Each output kind (a single bag, a single bag with /tf, a fleet converted in worker processes)
 is written with each --compression. The mcap reader checks the chunk CRCs (seeking reader) and
@@ -28,9 +29,9 @@ from pathlib import Path
 import struct
 import zlib
 
+from mcap.data_stream import ReadDataStream
 from mcap.exceptions import InvalidMagic
 from mcap.reader import NonSeekingReader
-from mcap.data_stream import ReadDataStream
 from mcap.reader import SeekingReader
 from mcap.records import Chunk
 from mcap.stream_reader import CRCValidationError
@@ -248,8 +249,7 @@ def test_rosbags_reads_every_compression_as_the_same_messages(outputs, kind, com
         assert read_rosbags(path.parent) == read_rosbags(uncompressed.parent)
 
 
-def test_the_default_is_zstd_and_sqlite3_is_not_compressed(inputs, outputs, tmp_path,
-                                                          capsys):
+def test_the_default_is_zstd_and_sqlite3_is_not_compressed(inputs, outputs, tmp_path, capsys):
     directory, _ = inputs
     assert DEFAULT_COMPRESSION == 'zstd'
     status, _, _ = run_main([directory / 'drive', tmp_path / 'default'], capsys)
