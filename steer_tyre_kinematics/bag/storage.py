@@ -22,7 +22,7 @@ call, a row holding one message of each of several connections at one bag time.
 The mcap files carry what rosbags 0.11.9 leaves at 0, "not available": every chunk's CRC-32 of
 its uncompressed records, the data section's CRC-32 (from the file's first byte to the DataEnd
 record) and the summary's (from the summary's start through the footer's summary_offset_start),
-as the mcap specification defines them. Their chunks are compressed as COMPRESSIONS names.
+as the mcap specification defines them. Their chunks are compressed with one of COMPRESSIONS.
 """
 
 from collections import defaultdict
@@ -47,8 +47,8 @@ import zstandard
 
 STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 # --compression: of the mcap chunks; sqlite3 bags are not compressed. zstd at level 1, its
-# fastest standard level: on the chunks of the tool's outputs level 3 compressed 2 % more at
-# two thirds of the speed.
+# fastest standard level: on the chunks of the tool's outputs level 3 compressed under 2 % more
+# at 0.7 to 0.9 times the speed.
 COMPRESSIONS = ('none', 'zstd', 'lz4')
 DEFAULT_COMPRESSION = 'zstd'
 ZSTD_LEVEL = 1
