@@ -36,6 +36,8 @@ from rosbags.interfaces import QosHistory
 from rosbags.interfaces import QosLiveliness
 from rosbags.interfaces import QosReliability
 from rosbags.interfaces import QosTime
+from rosbags.rosbag2 import CompressionFormat
+from rosbags.rosbag2 import CompressionMode
 from rosbags.rosbag2 import Reader
 from rosbags.rosbag2 import StoragePlugin
 from rosbags.rosbag2 import Writer
@@ -175,11 +177,17 @@ def test_record_outputs_into_a_bag(tmp_path):
 
 
 def steering_bag(path, angles, start_ns, seed=4):
-    """Write Float64 angles, rad, 40 to 60 ms apart from start_ns; return the bag times."""
+    """
+    Write Float64 angles, rad, 40 to 60 ms apart from start_ns; return the bag times.
+
+    Its chunks are zstd-compressed (CompressionMode.STORAGE): the replay reads a compressed bag.
+    """
     rng = np.random.default_rng(seed)
     times = (start_ns + np.concatenate(([0], np.cumsum(
         rng.integers(40_000_000, 60_000_000, len(angles) - 1))))).tolist()
-    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+    writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    with writer:
         connection = writer.add_connection('/' + STEERING_ANGLE_TOPIC, STEERING_ANGLE_TYPE,
                                            typestore=TYPESTORE)
         for timestamp, delta in zip(times, angles):
