@@ -18,14 +18,17 @@ steer_tyre_bag's mcap outputs: CRCs and chunk compression, checked by an indepen
 The reader is the mcap library's, with CRC validation.
 
 Each output kind (a single bag, a single bag with /tf, a fleet converted in worker processes)
-is written with each --compression. The mcap reader checks the chunk CRCs (seeking reader) and
-the data section's CRC (streaming reader); the summary's CRC, which it does not check, is
-computed here from the spec. A byte flipped in each kind of record of the data section must fail
-the reader; rosbags, the project's reader, must read every compression as the same messages.
+is written with each --compression. The mcap library checks the chunk CRCs as its readers do
+when they open a chunk, and the data section's CRC as its streaming reader does; the summary's
+CRC, which it does not check, is computed here from the spec. A byte flipped in each kind of
+record of the data section must fail these checks; rosbags, the project's reader, must read
+every compression as the same messages, and refuse a chunk whose CRC fails, as the tool then
+refuses such an input.
 """
 
 from io import BytesIO
 from pathlib import Path
+import shutil
 import struct
 import zlib
 
@@ -40,6 +43,7 @@ from mcap.stream_reader import StreamReader
 import numpy as np
 import pytest
 from rosbags.rosbag2 import Reader
+from rosbags.rosbag2 import ReaderError
 from steer_tyre_kinematics.bag import command
 from steer_tyre_kinematics.bag.storage import BulkWriter
 from steer_tyre_kinematics.bag.storage import COMPRESSIONS
@@ -286,3 +290,21 @@ def test_compressed_input_bags_convert(tmp_path, capsys, compression):
                 if isinstance(record, Chunk)} == {CHUNK_FIELD[compression]}
     assert run_main([tmp_path / 'in', tmp_path / 'out'], capsys)[0] == 0
     assert_outputs(tmp_path / 'out', angles, times, [stamp_of(t) for t in times])
+
+
+def test_rosbags_and_the_tool_refuse_a_chunk_with_a_flipped_byte(outputs, tmp_path, capsys):
+    """The chunk CRCs that rosbags finds it checks, so the tool refuses such a bag as input."""
+    (path,) = outputs['single', 'none']
+    damaged = tmp_path / 'damaged'
+    shutil.copytree(path.parent, damaged)
+    data = path.read_bytes()
+    position = positions_to_flip(data)['chunk data']
+    (damaged / path.name).write_bytes(flipped(data, position))
+    with Reader(damaged) as reader, pytest.raises(ReaderError, match='checksum'):
+        list(reader.messages())
+    # Its /camber is Float64: read as steering angles, through the damaged chunk.
+    status, out, err = run_main([damaged, tmp_path / 'out', '--topic', '/camber'], capsys)
+    assert (status, out) == (1, '')
+    assert err == (f'steer_tyre_bag: error: cannot read input bag {damaged}: Chunk checksum '
+                   'mismatch.\n')
+    assert not (tmp_path / 'out').exists()
