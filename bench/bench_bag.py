@@ -31,6 +31,12 @@ console script pays them; they take about 0.2 s in either):
   default frame_id, Float64 0.0, so messages of the tool's sizes. There are no kinematics and
   no per-message (de)serialisation.
 
+For mcap the tool runs once per --compression of the chunks (none, zstd, lz4) in each
+repetition, beside the floor, in an order that rotates; its figures against the floor are those
+of the default compression, and each compression's wall time, CPU time (user and system, less
+disturbed by other load on the machine than the wall time) and output size are compared with
+none's. The floor writes uncompressed chunks, as rosbags' Writer does by default.
+
 After each run the output's topics, types, QoS and message counts are checked to be those of
 every other run. Figures are medians over the repetitions; ratio is tool time over floor time.
 The tool writes through bulk storage writers (bag.storage.BulkWriter), so it can beat the floor,
@@ -43,6 +49,7 @@ import argparse
 import math
 import os
 from pathlib import Path
+import resource
 import shutil
 import statistics
 import struct
@@ -57,6 +64,8 @@ from steer_tyre_kinematics.bag.cdr import CDR_LE_HEADER
 from steer_tyre_kinematics.bag.cdr import TYPESTORE
 from steer_tyre_kinematics.bag.conversion import OUTPUT_QOS
 from steer_tyre_kinematics.bag.conversion import output_topics
+from steer_tyre_kinematics.bag.storage import COMPRESSIONS
+from steer_tyre_kinematics.bag.storage import DEFAULT_COMPRESSION
 from steer_tyre_kinematics.bag.storage import STORAGES
 from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.interface import OUTPUTS
@@ -114,13 +123,23 @@ def floor(input_bag, output_bag, storage):
                 write(connection, timestamp, data)
 
 
+def children_cpu_s():
+    """Return the CPU time, user and system, s, of this process's waited-for children."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def timed_run(command, output_bag):
-    """Run command, which writes output_bag; return (wall time s, output description, bytes)."""
+    """
+    Run command, which writes output_bag.
+
+    Return (wall time s, CPU time s, output description, bytes).
+    """
     shutil.rmtree(output_bag, ignore_errors=True)
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), children_cpu_s()
     completed = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                text=True)
-    seconds = time.perf_counter() - start
+    seconds, cpu_seconds = time.perf_counter() - start, children_cpu_s() - start_cpu
     if completed.returncode:
         raise RuntimeError(f'{" ".join(command)} failed:\n{completed.stderr}')
     with Reader(output_bag) as reader:
@@ -128,7 +147,13 @@ def timed_run(command, output_bag):
                        for c in reader.connections]
     size = sum(path.stat().st_size for path in output_bag.iterdir())
     shutil.rmtree(output_bag)
-    return seconds, description, size
+    return seconds, cpu_seconds, description, size
+
+
+def tool_command(input_bag, output_bag, storage, compression):
+    """Return the command line of the installed tool writing output_bag."""
+    return [find_executable('steer_tyre_bag'), str(input_bag), str(output_bag), '--storage',
+            storage, '--compression', compression]
 
 
 def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
@@ -138,32 +163,47 @@ def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
     Return {storage: figures}: messages; tool_s, floor_s (median wall times, s) and every run's
     in tool_runs_s, floor_runs_s; tool_msgs_per_s, floor_msgs_per_s (input messages over the
     median); tool_output_msgs_per_s; ratio = tool_s / floor_s; tool_bytes, floor_bytes (size
-    of the output bag). Raises RuntimeError if a run fails or writes another output.
+    of the output bag). mcap's tool figures are those of compression, the default; its
+    compressions: {compression: tool_s, tool_runs_s, tool_msgs_per_s, bytes, time_ratio (tool_s
+    over none's), tool_cpu_s, tool_cpu_runs_s (CPU time, user and system, of the tool's process
+    and its children, s), cpu_ratio (tool_cpu_s over none's), size_ratio (none's bytes over
+    bytes)}. Raises RuntimeError if a run fails or
+    writes another output.
     """
     results = {}
     with tempfile.TemporaryDirectory(prefix='bench_bag_') as directory:
         for storage in storages:
             input_bag, output_bag = Path(directory) / 'input', Path(directory) / 'output'
             write_steering_bag(input_bag, storage, messages)
-            commands = {
-                'tool': [find_executable('steer_tyre_bag'), str(input_bag), str(output_bag),
-                         '--storage', storage],
-                'floor': [sys.executable, os.path.abspath(__file__), '--floor', str(input_bag),
-                          str(output_bag), storage],
-            }
+            # The tool's run of each compression: 'tool' that of the default.
+            compressions = {'tool': DEFAULT_COMPRESSION}
+            if storage == 'mcap':
+                compressions.update({compression: compression for compression in COMPRESSIONS
+                                     if compression != DEFAULT_COMPRESSION})
+            commands = {name: tool_command(input_bag, output_bag, storage, compression)
+                        for name, compression in compressions.items()}
+            commands['floor'] = [sys.executable, os.path.abspath(__file__), '--floor',
+                                 str(input_bag), str(output_bag), storage]
             runs = {name: [] for name in commands}
+            cpu_runs = {name: [] for name in commands}
             sizes = {}
             descriptions = set()
+            names = list(commands)
             for repeat in range(repeats):
-                for name in sorted(commands, reverse=repeat % 2 == 0):
-                    seconds, description, sizes[name] = timed_run(commands[name], output_bag)
+                for name in names[repeat % len(names):] + names[:repeat % len(names)]:
+                    seconds, cpu_seconds, description, sizes[name] = timed_run(
+                        commands[name], output_bag)
                     runs[name].append(seconds)
+                    cpu_runs[name].append(cpu_seconds)
                     descriptions.add(tuple(description))
             shutil.rmtree(input_bag)
             counts = {count for description in descriptions for _, _, count, _ in description}
             if len(descriptions) != 1 or counts != {messages}:
                 raise RuntimeError(f'{storage}: the runs wrote different outputs: {descriptions}')
-            tool_s, floor_s = (statistics.median(runs[name]) for name in ('tool', 'floor'))
+            medians = {name: statistics.median(seconds) for name, seconds in runs.items()}
+            cpu_medians = {name: statistics.median(seconds)
+                           for name, seconds in cpu_runs.items()}
+            tool_s, floor_s = medians['tool'], medians['floor']
             results[storage] = {
                 'messages': messages, 'tool_s': tool_s, 'floor_s': floor_s,
                 'tool_msgs_per_s': messages / tool_s, 'floor_msgs_per_s': messages / floor_s,
@@ -172,7 +212,31 @@ def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
                 'floor_runs_s': runs['floor'], 'tool_bytes': sizes['tool'],
                 'floor_bytes': sizes['floor'],
             }
+            if storage == 'mcap':
+                name = {compression: name for name, compression in compressions.items()}
+                none = name['none']
+                results[storage]['compression'] = DEFAULT_COMPRESSION
+                results[storage]['compressions'] = {
+                    compression: {
+                        'tool_s': medians[name[compression]],
+                        'tool_runs_s': runs[name[compression]],
+                        'tool_msgs_per_s': messages / medians[name[compression]],
+                        'bytes': sizes[name[compression]],
+                        'time_ratio': medians[name[compression]] / medians[none],
+                        'tool_cpu_s': cpu_medians[name[compression]],
+                        'tool_cpu_runs_s': cpu_runs[name[compression]],
+                        'cpu_ratio': cpu_medians[name[compression]] / cpu_medians[none],
+                        'size_ratio': sizes[none] / sizes[name[compression]]}
+                    for compression in COMPRESSIONS}
     return results
+
+
+def compression_rows(figures):
+    """Return the printed rows of the compressions of mcap figures, one per compression."""
+    return [f'{compression:8s} {each["tool_s"]:7.2f} {each["tool_msgs_per_s"]:10,.0f} '
+            f'{each["bytes"] / 1e6:9.1f} {each["time_ratio"]:9.2f}x {each["tool_cpu_s"]:7.2f} '
+            f'{each["cpu_ratio"]:9.2f}x {each["size_ratio"]:9.2f}x'
+            for compression, each in figures['compressions'].items()]
 
 
 def main():
@@ -187,13 +251,18 @@ def main():
         return
     print(f'{os.cpu_count()} cores; {arguments.messages} Float64 input messages, '
           f'{OUTPUTS_PER_INPUT} output messages each; median of {arguments.repeats} runs, '
-          'tool and floor alternating')
+          'tool and floor in rotating order')
     print(f'{"storage":8s} {"tool s":>7s} {"floor s":>7s} {"ratio":>6s} '
           f'{"tool in/s":>10s} {"floor in/s":>10s} {"tool out/s":>10s}')
-    for storage, figures in measure(arguments.messages, arguments.repeats).items():
+    results = measure(arguments.messages, arguments.repeats)
+    for storage, figures in results.items():
         print(f'{storage:8s} {figures["tool_s"]:7.2f} {figures["floor_s"]:7.2f} '
               f'{figures["ratio"]:6.2f} {figures["tool_msgs_per_s"]:10,.0f} '
               f'{figures["floor_msgs_per_s"]:10,.0f} {figures["tool_output_msgs_per_s"]:10,.0f}')
+    print(f'mcap chunks (the tool above: {DEFAULT_COMPRESSION}); time and size against none')
+    print(f'{"chunks":8s} {"tool s":>7s} {"tool in/s":>10s} {"MB":>9s} {"time":>10s} '
+          f'{"CPU s":>7s} {"CPU":>10s} {"smaller":>10s}')
+    print('\n'.join(compression_rows(results['mcap'])))
 
 
 if __name__ == '__main__':

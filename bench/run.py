@@ -27,7 +27,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
   (deserialised and raw, bench/null_node.py): the cost per subscribed output
   (bench_node.measure_outputs);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
-  output topics with rosbags and no kinematics (bench_bag.py);
+  output topics with rosbags and no kinematics, and for mcap each --compression of the chunks
+  against none, in time and in output size (bench_bag.py);
 * fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, a Dask
   LocalCluster of 2 single-threaded workers and 16 single-bag runs in sequence (bench_fleet.py).
 
@@ -69,6 +70,7 @@ QUICK = {
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
            'node_cpu_ratio': 1.05, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
+           'bag_zstd_size_ratio': 3.0,
            'fleet_jobs2_speedup': bench_fleet.TARGETS['jobs2_speedup'],
            'fleet_dask_speedup': bench_fleet.TARGETS['dask_speedup']}
 
@@ -166,6 +168,12 @@ def table(report):
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
                     f"{figures['ratio']:.2f}x (targets >= {TARGETS['bag_msgs_per_s']:,} msg/s, "
                     f"<= {TARGETS['bag_ratio']}x)")
+    if 'compressions' in report['bag'].get('mcap', {}):
+        rows.append('bag, mcap chunks ' + '; '.join(
+            f"{compression} {each['tool_msgs_per_s']:,.0f} msg/s {each['bytes'] / 1e6:.1f} MB "
+            f"({each['time_ratio']:.2f}x the time, {each['cpu_ratio']:.2f}x the CPU, "
+            f"{each['size_ratio']:.2f}x smaller than none)"
+            for compression, each in report['bag']['mcap']['compressions'].items()))
     if 'fleet' in report:
         rows += bench_fleet.table_rows(report['fleet'])
     return '\n'.join(rows)
@@ -241,6 +249,18 @@ def markdown_table(report):
                     f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
                     f"{figures['floor_msgs_per_s']:,.0f} msg/s | {figures['ratio']:.2f}× the "
                     'time | ≥ 100,000 msg/s, ≤ 1.5× |')
+    compressions = report['bag'].get('mcap', {}).get('compressions', {})
+    for compression, each in compressions.items():
+        if compression != 'none':
+            target = (f" ≥ {TARGETS['bag_zstd_size_ratio']:g}× smaller |"
+                      if compression == 'zstd' else ' |')
+            rows.append(
+                f'| `steer_tyre_bag`, 10⁶ Float64, mcap, `--compression {compression}` | '
+                f"{each['tool_msgs_per_s']:,.0f} msg/s, {each['bytes'] / 1e6:.1f} MB | "
+                f"`--compression none`: {compressions['none']['tool_msgs_per_s']:,.0f} msg/s, "
+                f"{compressions['none']['bytes'] / 1e6:.1f} MB | {each['time_ratio']:.2f}× the "
+                f"time, {each['cpu_ratio']:.2f}× the CPU, {each['size_ratio']:.2f}× smaller |"
+                f'{target}')
     if 'fleet' in report:
         rows += fleet_markdown_rows(report['fleet'])
     return '\n'.join(rows)

@@ -27,6 +27,7 @@ import bench_fleet  # noqa: E402
 import bench_node  # noqa: E402
 import pytest  # noqa: E402
 import run  # noqa: E402
+from steer_tyre_kinematics.bag.storage import COMPRESSIONS  # noqa: E402
 from steer_tyre_kinematics.interface import OUTPUTS  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 import stops  # noqa: E402
@@ -115,6 +116,28 @@ def test_bag_figures_are_against_the_floor(quick_run):
     for figures in report['bag'].values():
         assert figures['messages'] == run.QUICK['bag']['messages']
         assert figures['ratio'] == pytest.approx(figures['tool_s'] / figures['floor_s'])
+    mcap = report['bag']['mcap']
+    compressions = mcap['compressions']
+    assert list(compressions) == list(COMPRESSIONS)
+    assert compressions[mcap['compression']]['tool_s'] == mcap['tool_s']
+    for each in compressions.values():
+        assert each['time_ratio'] == pytest.approx(each['tool_s'] / compressions['none']['tool_s'])
+        assert each['cpu_ratio'] == pytest.approx(
+            each['tool_cpu_s'] / compressions['none']['tool_cpu_s'])
+        assert 0 < each['tool_cpu_s']
+        assert each['size_ratio'] == pytest.approx(compressions['none']['bytes'] / each['bytes'])
+    # Even the quick run's bag is large enough for compression to shrink it.
+    assert compressions['zstd']['bytes'] < compressions['none']['bytes']
+
+
+def test_markdown_table_has_compression_rows_only_with_compression_figures(quick_run):
+    report, _, _ = quick_run
+    mcap = {key: value for key, value in report['bag']['mcap'].items() if key != 'compressions'}
+    without = {**report, 'bag': {**report['bag'], 'mcap': mcap}}
+    rows = set(run.markdown_table(report).splitlines())
+    added = rows - set(run.markdown_table(without).splitlines())
+    assert len(added) == len(COMPRESSIONS) - 1
+    assert all('--compression' in row for row in added)
 
 
 def test_fleet_figures_count_every_mode(quick_run):
@@ -150,7 +173,7 @@ def test_table_has_a_row_per_figure(quick_run):
     report, table, _ = quick_run
     assert table.strip() == run.table(report)
     assert len(table.strip().splitlines()) == (
-        4 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag'])
+        4 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag']) + 1
         + len(bench_fleet.table_rows(report['fleet'])))
 
 
