@@ -47,6 +47,7 @@ from .kinematics import road_wheel_angle_reach
 from .kinematics import solve
 from .kinematics import steering_angle_from_road_wheel_angle
 from .parameters import axle_from_parameters
+from .parameters import AXLE_INPUT_CHOICES
 from .parameters import AXLE_TABLE
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
@@ -61,8 +62,6 @@ COLUMNS = (Column('delta_rad', 'delta[deg]', DEGREES),) + tuple(
 CSV_COLUMNS = tuple(column.csv for column in COLUMNS)
 # The axle's: every column of interface.AXLE_OUTPUTS, the steering-wheel angle first.
 AXLE_COLUMNS = tuple(column for output in AXLE_OUTPUTS for column in output.columns)
-# What --input sweeps with --axle; the first is the default.
-AXLE_INPUT_CHOICES = ('steering_wheel', 'bicycle')
 # The default --from, --to and --step (deg) of what is swept.
 RANGES = {'kingpin': (-45.0, 45.0, 1.0), 'road_wheel': (-45.0, 45.0, 1.0),
           'steering_wheel': (-540.0, 540.0, 10.0), 'bicycle': (-35.0, 35.0, 1.0)}

@@ -49,6 +49,7 @@ from .cdr import decode_float64
 from .cdr import ENCODERS
 from .cdr import TYPESTORE
 from .storage import BulkWriter
+from .storage import DEFAULT_COMPRESSION
 from .storage import STORAGES
 from ..interface import ACKERMANN_TYPE
 from ..interface import JOINT_STATES_TYPE
@@ -343,7 +344,8 @@ def _one_line(error):
 
 
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None, tf_child_frame=None, *, on_progress=None, counts=None):
+            wrench_topic=None, tf_child_frame=None, *, compression=DEFAULT_COMPRESSION,
+            on_progress=None, counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
@@ -359,6 +361,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     topic: the steering topic, of std_msgs/msg/Float64 or AckermannDriveStamped
     (drive.steering_angle, always a road-wheel angle psi, whatever values' input_angle), or of
     sensor_msgs/msg/JointState when joint is given.
+
+    compression: of the chunks of an mcap output, one of storage.COMPRESSIONS.
 
     progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
     on_progress(done, total): called after each chunk with the input messages read so far and
@@ -398,7 +402,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         scratch.mkdir(mode=0o700)
         lock = _lock_scratch(scratch, output_path.name)
         with progress_bar(total, progress_stream) as progress, \
-                BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
+                BulkWriter(staged, version=9, storage_plugin=STORAGES[storage],
+                           compression=compression) as writer:
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, msgtype in output_topics(namespace).items()]
