@@ -20,6 +20,7 @@ steering topic and one that does not exist; outputs are checked as test_bag chec
 run's, and against each other byte for byte across runners.
 """
 
+import gc
 import os
 from pathlib import Path
 import pickle
@@ -27,6 +28,7 @@ import re
 import signal
 import struct
 import subprocess
+import threading
 import time
 
 import numpy as np
@@ -354,6 +356,9 @@ def test_dask_cluster_gives_the_local_outputs_and_isolates_failures(tmp_path, ca
     assert status == 1
     assert [table_rows(out)[name][1] for name in GOOD] == ['complete'] * len(GOOD)
     assert file_identities(tmp_path / 'dask') == written
+    import distributed
+    with distributed.Client(cluster.scheduler_address, set_as_default=False) as client:
+        assert set(client.run(gc.get_freeze_count).values()) == {0}  # unfrozen after the bags
 
 
 def test_an_unknown_scheduler_is_one_line(tmp_path, capsys, fleet_inputs):
@@ -388,6 +393,69 @@ def test_convert_bag_returns_results_and_never_raises_for_a_bag(tmp_path, fleet_
     assert corrupt.output_bag == tmp_path / 'corrupt'
     assert pickle.loads(pickle.dumps((options, result, corrupt))) == (options, result, corrupt)
     assert {'BagOptions', 'BagResult', 'convert_bag', 'convert_bags'} <= set(bag.__all__)
+
+
+def collectable(thing):
+    """Return whether thing is in a generation the collector visits (not frozen)."""
+    return any(other is thing for other in gc.get_objects())
+
+
+def test_a_bag_converts_with_the_older_heap_frozen_and_unfreezes_it(tmp_path, fleet_inputs):
+    good, inputs = fleet_inputs
+    older = [object()]  # tracked by the collector before the conversion
+    during = []
+
+    def on_progress(done, total):
+        during.append((gc.get_freeze_count(), collectable(older)))
+
+    assert gc.get_freeze_count() == 0 and collectable(older)
+    assert bag.convert_bag(good['drive_a'][0], tmp_path, on_progress=on_progress).status == (
+        fleet.WRITTEN)
+    assert during and all(count > 0 and not visited for count, visited in during)
+    assert gc.get_freeze_count() == 0 and collectable(older)
+    assert bag.convert_bag(inputs[1], tmp_path).failed and gc.get_freeze_count() == 0
+
+
+def test_the_heap_stays_frozen_until_the_last_conversion_of_the_process_ends(tmp_path,
+                                                                             fleet_inputs):
+    good, _ = fleet_inputs
+    first_in, second_in, first_out = threading.Event(), threading.Event(), threading.Event()
+    seen = {}
+
+    def first_progress(done, total):
+        first_in.set()
+        assert second_in.wait(30)
+
+    def second_progress(done, total):
+        second_in.set()
+        assert first_out.wait(30)
+        seen.setdefault('second, after the first ended', gc.get_freeze_count())
+
+    def first():
+        seen['first'] = bag.convert_bag(good['drive_a'][0], tmp_path / 'first',
+                                        on_progress=first_progress).status
+        first_out.set()
+
+    thread = threading.Thread(target=first)
+    thread.start()
+    assert first_in.wait(30)
+    seen['second'] = bag.convert_bag(good['drive_c'][0], tmp_path / 'second',
+                                     on_progress=second_progress).status
+    thread.join()
+    assert seen['first'] == seen['second'] == fleet.WRITTEN
+    assert seen['second, after the first ended'] > 0
+    assert gc.get_freeze_count() == 0
+
+
+def test_a_heap_frozen_before_is_left_frozen(tmp_path, fleet_inputs):
+    good, _ = fleet_inputs
+    older = [object()]
+    gc.freeze()
+    try:
+        assert bag.convert_bag(good['drive_b'][0], tmp_path).status == fleet.WRITTEN
+        assert gc.get_freeze_count() > 0 and not collectable(older)
+    finally:
+        gc.unfreeze()
 
 
 def test_convert_bags_returns_results_in_input_order(tmp_path, fleet_inputs):

@@ -20,15 +20,19 @@ returns a BagResult; a bag's own failure (corrupt, absent topic, unwritable outp
 as its error line, never raised, so one bag cannot stop the others. An output that is already
 complete is left alone unless options.force: outputs appear only through convert()'s atomic
 rename, so an output directory whose metadata rosbags opens is one a run finished, and running
-the same fleet again resumes it. Arguments and results pickle, for Dask.
+the same fleet again resumes it. Arguments and results pickle, for Dask. While a bag converts,
+the objects of its process that are older than the conversion are frozen out of the garbage
+collector's reach (see _frozen_heap): a Dask worker's heap is twice to four times the tool's.
 
 convert_bags() runs convert_bag over many inputs: in this process (jobs=1), in worker processes
 of this machine (jobs>1, forkserver-started, one bag at a time each), or on a Dask distributed
 cluster (scheduler=ADDRESS or client=Client). main() is steer_tyre_bag's fleet form.
 """
 
+from contextlib import contextmanager
 from dataclasses import dataclass
 from dataclasses import field
+import gc
 import glob
 import multiprocessing
 from multiprocessing.connection import wait
@@ -37,6 +41,7 @@ from pathlib import Path
 import shutil
 import signal
 import sys
+import threading
 import time
 import uuid
 
@@ -145,7 +150,8 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
     path is replaced only with options.force, and only once the new output is complete.
     output_dir is created if missing. options: BagOptions (default: the defaults).
     progress_stream and on_progress(done, total) are convert()'s. Raises KeyboardInterrupt (and
-    other BaseExceptions) only, leaving no partial output.
+    other BaseExceptions) only, leaving no partial output. While it converts, the process's
+    older objects are out of the garbage collector's reach (_frozen_heap).
     """
     options = BagOptions() if options is None else options
     start = time.perf_counter()
@@ -169,10 +175,11 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
             raise BagError(f'output bag {output} exists and is not a directory')
         output.parent.mkdir(parents=True, exist_ok=True)
         counts = {}
-        summary = convert(input_path, output, options.values, options.steering_topic,
-                          options.joint, options.storage, options.namespace, progress_stream,
-                          options.wrench_topic, options.tf_child_frame,
-                          on_progress=on_progress, counts=counts)
+        with _frozen_heap():
+            summary = convert(input_path, output, options.values, options.steering_topic,
+                              options.joint, options.storage, options.namespace,
+                              progress_stream, options.wrench_topic, options.tf_child_frame,
+                              on_progress=on_progress, counts=counts)
         return result(WRITTEN, summary=summary, **counts)
     except (BagError, ParameterError) as error:
         return result(FAILED, error=str(error))
@@ -184,6 +191,44 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
 
 def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
+
+
+# Conversions under way in this process (Dask workers may run several at once, in threads) and
+# whether the first of them froze the heap, which the last then unfreezes.
+_conversions = 0
+_froze_heap = False
+_conversions_lock = threading.Lock()
+
+
+@contextmanager
+def _frozen_heap():
+    """
+    Keep the objects of this process older than the conversion out of garbage collections.
+
+    A conversion's chunks of messages outlive the young generations, so it sets off a full
+    collection every 35,000 or so input messages, and each visits every object of the process:
+    about 40,000 in the tool's own process, 80,000 in a Dask worker (distributed, tornado) and
+    more when the worker was spawned by a program that imports much (a spawned worker imports
+    its host's main module again): 135,000 with matplotlib. Measured on 4 * 10^5 inputs, the
+    12 full collections of a bag took 0.15 s of its 2.4 s in the tool's process, 0.45 to 0.68 s
+    on a Dask worker. gc.freeze() moves those objects to the permanent generation, which no
+    collection visits, until the last conversion under way ends (gc.unfreeze()); garbage among
+    them waits until then. A heap that something else froze before is left as it is.
+    """
+    global _conversions, _froze_heap
+    with _conversions_lock:
+        if not _conversions:
+            _froze_heap = not gc.get_freeze_count()
+        if _froze_heap:
+            gc.freeze()
+        _conversions += 1
+    try:
+        yield
+    finally:
+        with _conversions_lock:
+            _conversions -= 1
+            if not _conversions and _froze_heap:
+                gc.unfreeze()
 
 
 def plan(input_paths, output_dir):
