@@ -28,8 +28,9 @@ repetitions; the floors are measured in the same run, interleaved with what they
   (bench_node.measure_outputs);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics (bench_bag.py);
-* fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, a Dask
-  LocalCluster of 2 single-threaded workers and 16 single-bag runs in sequence (bench_fleet.py).
+* fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, Dask
+  LocalClusters of 2 single-threaded workers (one started by the benchmark, one by another
+  program) and 16 single-bag runs in sequence (bench_fleet.py).
 
 Usage: python bench/run.py [--output REPORT.json] [--quick]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures.)
