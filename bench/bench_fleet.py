@@ -34,9 +34,11 @@ once in an order that alternates:
 - one_bag: one run of steer_tyre_bag on the bag of 16 x 10^5 messages (the same work with one
   start-up and one bag).
 
-With --unfrozen, also dask_unfrozen and dask_other_host_unfrozen: the Dask modes with the
-workers' convert_bag leaving the heap to the garbage collector, as it did before it froze it
-(see fleet._frozen_heap); the before of that change, measured in the same repetitions.
+With --fleet-only, neither sequential nor one_bag nor the bulky bag below (nor the figures
+drawn from them). With --unfrozen, also dask_unfrozen and dask_other_host_unfrozen: the Dask
+modes with the workers' convert_bag leaving the heap to the garbage collector, as it did
+before it froze it (see fleet._frozen_heap); the before of that change, in the same
+repetitions.
 
 Each repetition also runs two CPU-bound Python processes one after the other and then at once:
 machine_parallel_speedup is what the machine gives two processes then (2 on two free cores,
@@ -60,7 +62,8 @@ message per input. Figures are medians over the repetitions; speed-ups are in me
 second over jobs1's, of the medians and of the fastest runs (on a shared machine the median
 shows others' load as much as ours).
 
-Usage: python bench/bench_fleet.py [--bags N] [--messages N] [--repeats N] [--unfrozen]
+Usage: python bench/bench_fleet.py [--bags N] [--messages N] [--repeats N] [--fleet-only]
+                                   [--unfrozen] [--output FIGURES.json]
 """
 
 import argparse
@@ -91,6 +94,7 @@ from steer_tyre_kinematics.files import find_executable
 
 BENCH = Path(__file__).resolve().parent
 MODES = ('jobs1', 'jobs2', 'dask', 'dask_other_host', 'sequential', 'one_bag')
+SINGLE_RUN_MODES = ('sequential', 'one_bag')
 # The Dask modes as convert_bag was before it froze the heap (--unfrozen).
 UNFROZEN_MODES = ('dask_unfrozen', 'dask_other_host_unfrozen')
 TARGETS = {'jobs2_speedup': 1.7, 'dask_speedup': 1.6}
@@ -241,7 +245,7 @@ def spread(values):
             'runs': list(values)}
 
 
-def measure(bags=16, messages=100_000, repeats=3, unfrozen=False):
+def measure(bags=16, messages=100_000, repeats=3, unfrozen=False, single_runs=True):
     """
     Time the modes (see the module docstring) on bags bags of messages Float64 inputs each.
 
@@ -253,12 +257,14 @@ def measure(bags=16, messages=100_000, repeats=3, unfrozen=False):
     spread()} of the parallel modes, per_bag: {where: {figure: spread()}} of probe_bag,
     single_run_overhead_s, fleet_bag_overhead_s (per bag; *_best_s of the fastest runs),
     bulk: {...}, machine_parallel_speedup(_best), load_average}. unfrozen: also run
-    UNFROZEN_MODES. Raises RuntimeError if a run fails or writes wrong outputs.
+    UNFROZEN_MODES; not single_runs: neither SINGLE_RUN_MODES nor bulk (nor sequential_speedup
+    and the *_overhead_* figures). Raises RuntimeError if a run fails or writes wrong outputs.
     """
     from distributed import Client
     tool = find_executable('steer_tyre_bag')
     total = bags * messages
-    modes = MODES + (UNFROZEN_MODES if unfrozen else ())
+    modes = tuple(mode for mode in MODES if single_runs or mode not in SINGLE_RUN_MODES) + (
+        UNFROZEN_MODES if unfrozen else ())
     load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix='bench_fleet_') as directory, \
             contextlib.ExitStack() as stack:
@@ -268,7 +274,8 @@ def measure(bags=16, messages=100_000, repeats=3, unfrozen=False):
         for path in inputs[1:]:
             shutil.copytree(inputs[0], path)
         one_bag = directory / 'one' / 'drive_all'
-        bench_bag.write_steering_bag(one_bag, 'mcap', total)
+        if single_runs:
+            bench_bag.write_steering_bag(one_bag, 'mcap', total)
         input_bytes = sum(bag_bytes(path) for path in inputs)
         cluster, cluster_startup_s = start_cluster(2)
         stack.callback(cluster.close)
@@ -319,11 +326,11 @@ def measure(bags=16, messages=100_000, repeats=3, unfrozen=False):
                     output_bytes = sum(bag_bytes(out / path.name) for path in inputs)
             for where in (list(probes) if repeat % 2 == 0 else list(probes)[::-1]):
                 probes[where].append(probe(prepare(where), inputs[0], out))
-        bulk = measure_bulk(directory / 'bulk', tool, messages, repeats)
+        bulk = measure_bulk(directory / 'bulk', tool, messages, repeats) if single_runs else None
     seconds = {mode: statistics.median(runs[mode]) for mode in modes}
     best = {mode: min(runs[mode]) for mode in modes}
     machine = [one / two for one, two in ceiling]
-    return {
+    figures = {
         'bags': bags, 'messages_per_bag': messages, 'messages': total,
         'input_bytes': input_bytes, 'output_bytes': output_bytes, 'cores': os.cpu_count(),
         'cluster_startup_s': cluster_startup_s, 'other_host_startup_s': other_host_startup_s,
@@ -343,17 +350,20 @@ def measure(bags=16, messages=100_000, repeats=3, unfrozen=False):
         'efficiency': {mode: spread([one / parallel / two for one, parallel, two
                                      in zip(runs['jobs1'], runs[mode], machine)])
                        for mode in ('jobs2', *dask)},
-        'per_bag': {where: {figure: spread([figures[figure] for figures in probes[where]])
+        'per_bag': {where: {figure: spread([bag[figure] for bag in probes[where]])
                             for figure in probes[where][0]} for where in probes},
-        'sequential_speedup': seconds['sequential'] / seconds['jobs1'],
-        'single_run_overhead_s': (seconds['sequential'] - seconds['one_bag']) / bags,
-        'fleet_bag_overhead_s': (seconds['jobs1'] - seconds['one_bag']) / bags,
-        'single_run_overhead_best_s': (best['sequential'] - best['one_bag']) / bags,
-        'fleet_bag_overhead_best_s': (best['jobs1'] - best['one_bag']) / bags,
-        'bulk': bulk,
         # The 1-minute load average before and after: others' work on a shared machine shows.
         'load_average': [load_before, os.getloadavg()[0]],
     }
+    if single_runs:
+        figures.update({
+            'sequential_speedup': seconds['sequential'] / seconds['jobs1'],
+            'single_run_overhead_s': (seconds['sequential'] - seconds['one_bag']) / bags,
+            'fleet_bag_overhead_s': (seconds['jobs1'] - seconds['one_bag']) / bags,
+            'single_run_overhead_best_s': (best['sequential'] - best['one_bag']) / bags,
+            'fleet_bag_overhead_best_s': (best['jobs1'] - best['one_bag']) / bags,
+            'bulk': bulk})
+    return figures
 
 
 def measure_bulk(directory, tool, messages, repeats):
@@ -380,31 +390,38 @@ def table_rows(figures):
             f"msg/s  {modes[mode]['input_mb_per_s']:5.1f} MB/s of input; fastest run "
             f"{modes[mode]['best_s']:6.2f} s  {modes[mode]['best_msgs_per_s']:9,.0f} msg/s"
             for mode in modes]
+    sequential = ('; --jobs 1 over sequential single runs '
+                  f"{figures['sequential_speedup']:.2f}x" if 'sequential' in modes else '')
     rows.append(f"fleet speed-ups over --jobs 1: --jobs 2 {figures['jobs2_speedup']:.2f}x "
                 f"(target >= {TARGETS['jobs2_speedup']}x), Dask {figures['dask_speedup']:.2f}x "
                 f"(target >= {TARGETS['dask_speedup']}x); of the fastest runs "
-                f"{figures['jobs2_speedup_best']:.2f}x and {figures['dask_speedup_best']:.2f}x; "
-                f"--jobs 1 over sequential single runs {figures['sequential_speedup']:.2f}x")
+                f"{figures['jobs2_speedup_best']:.2f}x and {figures['dask_speedup_best']:.2f}x"
+                + sequential)
     rows.append('fleet machine: two CPU-bound processes at once '
                 f"{figures['machine_parallel_speedup']:.2f}x one after the other (best "
-                f"{figures['machine_parallel_speedup_best']:.2f}x)")
+                f"{figures['machine_parallel_speedup_best']:.2f}x); 1-minute load average "
+                + ' then '.join(f'{load:.1f}' for load in figures['load_average']))
     rows.append("fleet speed-up over the machine's, per repetition (target >= "
                 f'{EFFICIENCY_TARGET}): ' + ', '.join(
                     f"{mode} {ratio['median']:.2f} ({ratio['min']:.2f} to {ratio['max']:.2f})"
                     for mode, ratio in figures['efficiency'].items()))
     rows.append(f"fleet per bag of {figures['messages_per_bag']:,}, CPU s of the converting "
-                'thread (full collections s, objects before): ' + ', '.join(
+                'thread (range; full collections s; objects before): ' + ', '.join(
                     f"{where} {bag['thread_cpu_s']['median']:.2f} ("
-                    f"{bag['full_collections_s']['median']:.2f} s, "
+                    f"{bag['thread_cpu_s']['min']:.2f} to {bag['thread_cpu_s']['max']:.2f}; "
+                    f"{bag['full_collections_s']['median']:.2f} s; "
                     f"{bag['objects']['median']:,.0f})"
                     for where, bag in figures['per_bag'].items()))
-    rows.append(f"fleet start-up per bag: single run {figures['single_run_overhead_s']:.3f} s "
-                f"(fastest runs {figures['single_run_overhead_best_s']:.3f} s), in a fleet run "
-                f"{figures['fleet_bag_overhead_s']:.3f} s "
-                f"({figures['fleet_bag_overhead_best_s']:.3f} s); LocalCluster start-up "
-                f"{figures['cluster_startup_s']:.2f} s; a bulky bag "
-                f"({figures['bulk']['bytes'] / 1e6:.0f} MB) {figures['bulk']['mb_per_s']:.0f} "
-                f"MB/s (fastest {figures['bulk']['best_mb_per_s']:.0f})")
+    single_runs = (
+        f"single run {figures['single_run_overhead_s']:.3f} s (fastest runs "
+        f"{figures['single_run_overhead_best_s']:.3f} s), in a fleet run "
+        f"{figures['fleet_bag_overhead_s']:.3f} s ({figures['fleet_bag_overhead_best_s']:.3f} "
+        f"s); a bulky bag ({figures['bulk']['bytes'] / 1e6:.0f} MB) "
+        f"{figures['bulk']['mb_per_s']:.0f} MB/s (fastest {figures['bulk']['best_mb_per_s']:.0f}"
+        '); ' if 'sequential' in modes else '')
+    rows.append(f'fleet start-up per bag: {single_runs}LocalCluster start-up '
+                f"{figures['cluster_startup_s']:.2f} s here, "
+                f"{figures['other_host_startup_s']:.2f} s in cluster_host.py")
     return rows
 
 
@@ -413,6 +430,8 @@ def main():
     parser.add_argument('--bags', type=int, default=16)
     parser.add_argument('--messages', type=int, default=100_000)
     parser.add_argument('--repeats', type=int, default=3)
+    parser.add_argument('--fleet-only', action='store_true',
+                        help='neither the single-run modes nor the bulky bag')
     parser.add_argument('--unfrozen', action='store_true',
                         help='also run the Dask modes as convert_bag was before it froze the '
                         'heap')
@@ -420,7 +439,8 @@ def main():
     arguments = parser.parse_args()
     print(f'{os.cpu_count()} cores; {arguments.bags} bags of {arguments.messages} Float64 '
           f'input messages; median of {arguments.repeats} runs of each mode, alternating')
-    figures = measure(arguments.bags, arguments.messages, arguments.repeats, arguments.unfrozen)
+    figures = measure(arguments.bags, arguments.messages, arguments.repeats, arguments.unfrozen,
+                      not arguments.fleet_only)
     if arguments.output:
         Path(arguments.output).write_text(json.dumps(figures, indent=1) + '\n')
     print('\n'.join(table_rows(figures)))
