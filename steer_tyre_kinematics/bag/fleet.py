@@ -207,13 +207,14 @@ def _frozen_heap():
 
     A conversion's chunks of messages outlive the young generations, so it sets off a full
     collection every 35,000 or so input messages, and each visits every object of the process:
-    about 40,000 in the tool's own process, 80,000 in a Dask worker (distributed, tornado) and
-    more when the worker was spawned by a program that imports much (a spawned worker imports
-    its host's main module again): 135,000 with matplotlib. Measured on 4 * 10^5 inputs, the
-    12 full collections of a bag took 0.15 s of its 2.4 s in the tool's process, 0.45 to 0.68 s
-    on a Dask worker. gc.freeze() moves those objects to the permanent generation, which no
-    collection visits, until the last conversion under way ends (gc.unfreeze()); garbage among
-    them waits until then. A heap that something else froze before is left as it is.
+    about 40,000 in the tool's own process, 80,000 to 96,000 in a Dask worker (distributed,
+    tornado) and more when the worker was spawned by a program that imports much (a spawned
+    worker imports its host's main module again): 140,000 with matplotlib. Measured on 4 * 10^5
+    inputs, the 12 full collections of a bag took 0.15 s of its 2.2 to 2.4 s of CPU in the
+    tool's process, 0.45 to 0.75 s on a Dask worker; frozen, 0.03 to 0.06 s. gc.freeze() moves
+    those objects to the permanent generation, which no collection visits, until the last
+    conversion under way ends (gc.unfreeze()); garbage among them waits until then. A heap that
+    something else froze before is left as it is.
     """
     global _conversions, _froze_heap
     with _conversions_lock:
