@@ -211,7 +211,7 @@ def _frozen_heap():
     tornado) and more when the worker was spawned by a program that imports much (a spawned
     worker imports its host's main module again): 140,000 with matplotlib. Measured on 4 * 10^5
     inputs, the 12 full collections of a bag took 0.15 s of its 2.2 to 2.4 s of CPU in the
-    tool's process, 0.45 to 0.75 s on a Dask worker; frozen, 0.03 to 0.06 s. gc.freeze() moves
+    tool's process, 0.45 to 0.95 s on a Dask worker; frozen, 0.03 to 0.06 s. gc.freeze() moves
     those objects to the permanent generation, which no collection visits, until the last
     conversion under way ends (gc.unfreeze()); garbage among them waits until then. A heap that
     something else froze before is left as it is.
