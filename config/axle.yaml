@@ -16,6 +16,14 @@
     steering_ratio: 15.0
     # Ackermann map of the ackermann linkage: 100 ideal Ackermann, 0 parallel steer, negative anti-Ackermann [%]
     ackermann_percentage: 100.0
+    # Header frame_id of the outputs: frame A, fixed to the car midway between the two unsteered wheel centres
+    frame_id: 'front_axle'
+    # What the steering input is: steering_wheel (theta [rad] on steering_wheel_angle, or the position of steering_joint) or bicycle (psi_b [rad] on bicycle_angle_cmd, the stack's single road-wheel angle, positive left; the node solves theta from it)
+    input: 'steering_wheel'
+    # JointState joint whose position is the steering-wheel angle theta [rad]; empty: subscribe to steering_wheel_angle (std_msgs/msg/Float64) instead
+    steering_joint: ''
+    # Age on the node clock after which the last left/tyre_wrench (or right/tyre_wrench) no longer applies and that wheel's static vertical_load does again; 0: it never expires [s]
+    tyre_wrench_timeout: 0.5
     left:
       # Left wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647

@@ -44,6 +44,8 @@ from .kinematics import KingpinGeometry
 INPUT_QOS_CHOICES = ('reliable', 'best_effort')
 # What the steering input is; the first is the default.
 INPUT_ANGLE_CHOICES = ('kingpin', 'road_wheel')
+# What the steered axle's input is; the first is the default.
+AXLE_INPUT_CHOICES = ('steering_wheel', 'bicycle')
 # The first is the default: the fastest correct executor measured by bench/run.py.
 EXECUTOR_CHOICES = ('events', 'single_threaded')
 
@@ -216,6 +218,26 @@ AXLE_PARAMETERS_OWN = (
         'negative anti-Ackermann', '%', '', -200.0, 200.0),
 )
 
+# The axle node's own parameters beside the geometry: its input, frame and tyre wrenches.
+AXLE_NODE_PARAMETERS = (
+    replace(SPECS['frame_id'], default='front_axle',
+            meaning='Header frame_id of the outputs: frame A, fixed to the car midway between '
+                    'the two unsteered wheel centres'),
+    ParameterSpec(
+        'input', AXLE_INPUT_CHOICES[0],
+        'What the steering input is: steering_wheel (theta [rad] on steering_wheel_angle, or '
+        'the position of steering_joint) or bicycle (psi_b [rad] on bicycle_angle_cmd, the '
+        "stack's single road-wheel angle, positive left; the node solves theta from it)",
+        choices=AXLE_INPUT_CHOICES),
+    replace(SPECS['steering_joint'],
+            meaning='JointState joint whose position is the steering-wheel angle theta [rad]; '
+                    'empty: subscribe to steering_wheel_angle (std_msgs/msg/Float64) instead'),
+    replace(SPECS['tyre_wrench_timeout'],
+            meaning='Age on the node clock after which the last left/tyre_wrench (or '
+                    "right/tyre_wrench) no longer applies and that wheel's static vertical_load "
+                    'does again; 0: it never expires'),
+)
+
 # Per wheel: the wheel's own kingpin and load parameters, then its tie rod in frame A.
 SIDE_WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
                          'vertical_load')
@@ -327,7 +349,7 @@ class ParameterTable:
         return {spec.name: spec.default for spec in self.parameters}
 
 
-AXLE_PARAMETERS = AXLE_PARAMETERS_OWN + tuple(
+AXLE_PARAMETERS = AXLE_PARAMETERS_OWN + AXLE_NODE_PARAMETERS + tuple(
     spec for side in SIDES for spec in _side_parameters(side))
 AXLE_SPECS = {spec.name: spec for spec in AXLE_PARAMETERS}
 AXLE_DEFAULTS = {spec.name: spec.default for spec in AXLE_PARAMETERS}
