@@ -53,17 +53,22 @@ JOINT_STATE = 'sensor_msgs/msg/JointState'
 BROADCASTER_QOS = (QosHistory.KEEP_LAST, 100, QosReliability.RELIABLE, QosDurability.VOLATILE)
 
 
-def tf_message_cdr(sec, nanosec, frame_id, child_frame_id, position, orientation):
-    """Return tf2_msgs/msg/TFMessage of one TransformStamped as rosbags serialises it."""
+def tf_message_cdr(sec, nanosec, frame_id, transforms):
+    """
+    Return tf2_msgs/msg/TFMessage as rosbags serialises it.
+
+    transforms: [(child_frame_id, position, orientation)], one TransformStamped each.
+    """
     types = TYPESTORE.types
     header = types['std_msgs/msg/Header'](
         stamp=types['builtin_interfaces/msg/Time'](sec=int(sec), nanosec=int(nanosec)),
         frame_id=frame_id)
-    transform = types['geometry_msgs/msg/Transform'](
-        translation=types['geometry_msgs/msg/Vector3'](*map(float, position)),
-        rotation=types['geometry_msgs/msg/Quaternion'](*map(float, orientation)))
     message = types[TF_MESSAGE](transforms=[types['geometry_msgs/msg/TransformStamped'](
-        header=header, child_frame_id=child_frame_id, transform=transform)])
+        header=header, child_frame_id=child_frame_id,
+        transform=types['geometry_msgs/msg/Transform'](
+            translation=types['geometry_msgs/msg/Vector3'](*map(float, position)),
+            rotation=types['geometry_msgs/msg/Quaternion'](*map(float, orientation))))
+        for child_frame_id, position, orientation in transforms])
     return bytes(TYPESTORE.serialize_cdr(message, TF_MESSAGE))
 
 
@@ -78,29 +83,35 @@ FRAME_PAIRS = [(frame_id, child) for frame_id in ('', 'c', 'ab', 'abc')
 
 
 @pytest.mark.parametrize('frame_id, child_frame_id', FRAME_PAIRS)
-def test_tf_message_cdr_is_rosbags_bytes(frame_id, child_frame_id):
+@pytest.mark.parametrize('second_child', [None, 'r', 'right_wheel'])
+def test_tf_message_cdr_is_rosbags_bytes(frame_id, child_frame_id, second_child):
+    """One transform (the wheel's) or two (the axle's), the second after every padding."""
     rng = np.random.default_rng(len(frame_id.encode()) * 16 + len(child_frame_id.encode()))
     count = 60
+    children = [child_frame_id] + ([] if second_child is None else [second_child])
     sec = rng.integers(-2**31, 2**31, count)
     nanosec = rng.integers(0, 1_000_000_000, count)
-    positions = special_floats(rng, 3 * count).reshape(count, 3)
-    orientations = rng.standard_normal((count, 4))
-    messages = cdr.cdr_tf_message(sec, nanosec, frame_id, child_frame_id, positions,
-                                  orientations)
+    poses = [(special_floats(rng, 3 * count).reshape(count, 3),
+              rng.standard_normal((count, 4))) for _ in children]
+    messages = cdr.cdr_tf_message(sec, nanosec, frame_id, [
+        (child, positions, orientations) for child, (positions, orientations)
+        in zip(children, poses)])
     assert messages.shape == (count,)
     for index in range(count):
         assert messages[index].tobytes() == tf_message_cdr(
-            sec[index], nanosec[index], frame_id, child_frame_id, positions[index],
-            orientations[index])
-        (decoded,) = TYPESTORE.deserialize_cdr(messages[index].tobytes(), TF_MESSAGE).transforms
-        assert (decoded.header.frame_id, decoded.child_frame_id) == (frame_id, child_frame_id)
+            sec[index], nanosec[index], frame_id, [
+                (child, positions[index], orientations[index])
+                for child, (positions, orientations) in zip(children, poses)])
+        decoded = TYPESTORE.deserialize_cdr(messages[index].tobytes(), TF_MESSAGE).transforms
+        assert [(transform.header.frame_id, transform.child_frame_id)
+                for transform in decoded] == [(frame_id, child) for child in children]
 
 
 def test_tf_message_cdr_of_no_messages():
-    messages = cdr.cdr_tf_message(np.zeros(0, int), np.zeros(0, int), 'a', 'b', np.zeros((0, 3)),
-                                  np.zeros((0, 4)))
+    messages = cdr.cdr_tf_message(np.zeros(0, int), np.zeros(0, int), 'a', [
+        ('b', np.zeros((0, 3)), np.zeros((0, 4)))])
     assert messages.shape == (0,)
-    assert messages.dtype.itemsize == len(tf_message_cdr(0, 0, 'a', 'b', (0,) * 3, (0,) * 4))
+    assert messages.dtype.itemsize == len(tf_message_cdr(0, 0, 'a', [('b', (0,) * 3, (0,) * 4)]))
 
 
 # --- /tf in output bags -------------------------------------------------------------------------

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from rosbags.rosbag2 import Writer
 from steer_tyre_kinematics.bag import conversion
+from steer_tyre_kinematics.bag import models
 from steer_tyre_kinematics.kinematics import kingpin_moment
 from steer_tyre_kinematics.kinematics import road_wheel_angle_reach
 from steer_tyre_kinematics.kinematics import solve
@@ -188,7 +189,7 @@ def test_road_wheel_input_is_solved_and_unreachable_angles_skipped(tmp_path, cap
     status, out, err = run_main([tmp_path / 'in', tmp_path / 'out', '--params-file',
                                  tmp_path / 'params.yaml'], capsys)
     assert (status, err) == (0, '')
-    assert (f'skipped 3 (1 {conversion.SKIP_NON_FINITE}, 2 {conversion.SKIP_UNREACHABLE})'
+    assert (f'skipped 3 (1 {conversion.SKIP_NON_FINITE}, 2 {models.SKIP_ROAD_WHEEL_UNREACHABLE})'
             in out)
     _, _, messages = read_bag(tmp_path / 'out')
     written = [m.data for topic, _, m in messages if topic.endswith('road_wheel_angle')]

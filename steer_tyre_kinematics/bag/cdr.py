@@ -16,8 +16,8 @@
 CDR of the outputs and the steering input: whole numpy arrays of messages, little-endian.
 
 Each encoder returns (n,) fixed-size numpy void messages byte-equal to rosbags' serialize_cdr;
-ENCODERS has one per message type of interface.OUTPUTS, all called as
-encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes the wheel pose as /tf.
+ENCODERS has one per message type of interface.OUTPUTS and AXLE_OUTPUTS, all called as
+encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes wheel poses as /tf.
 """
 
 import math
@@ -26,6 +26,7 @@ import numpy as np
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 
+from ..interface import AXLE_OUTPUTS
 from ..interface import FLOAT64
 from ..interface import OUTPUTS
 from ..interface import POINT_STAMPED
@@ -91,50 +92,61 @@ def cdr_pose_stamped(sec, nanosec, frame_id, positions, orientations):
         (np.asarray(positions, dtype=float), np.asarray(orientations, dtype=float)), axis=1))
 
 
-def _tf_message_dtype(frame_id, child_frame_id):
+def _tf_message_dtype(frame_id, child_frame_ids):
     """
-    Return the packed numpy dtype of a CDR tf2_msgs/msg/TFMessage of one TransformStamped.
+    Return the packed numpy dtype of a CDR tf2_msgs/msg/TFMessage of len(child_frame_ids).
 
-    Layout: encapsulation header, uint32 sequence length (1), Header (int32 sec, uint32
-    nanosec, string frame_id), string child_frame_id aligned to 4, padding to 8-byte alignment,
-    then Transform (translation x, y, z, rotation x, y, z, w, float64). A string is a uint32
-    length counting its NUL, its UTF-8 bytes, a NUL; alignment is counted after the
-    encapsulation header. frame_id, child_frame_id: str.
+    Layout: encapsulation header, uint32 sequence length, then per TransformStamped i: Header
+    (int32 sec, uint32 nanosec, string frame_id), string child_frame_id aligned to 4, padding to
+    8-byte alignment, then Transform (translation x, y, z, rotation x, y, z, w, float64) as
+    values{i}. A string is a uint32 length counting its NUL, its UTF-8 bytes, a NUL; alignment
+    is counted after the encapsulation header, and each Transform ends 8-aligned. frame_id,
+    child_frame_ids: str.
     """
-    parent, child = (name.encode() + b'\x00' for name in (frame_id, child_frame_id))
-    fields = [('encapsulation', 'V4'), ('count', '<u4'), ('sec', '<i4'), ('nanosec', '<u4'),
-              ('frame_id_length', '<u4'), ('frame_id', f'S{len(parent)}')]
-    end_of_frame_id = 4 + 4 + 4 + 4 + len(parent)
-    padding = -end_of_frame_id % 4
-    if padding:
-        fields.append(('padding_child', f'V{padding}'))
-    fields += [('child_frame_id_length', '<u4'), ('child_frame_id', f'S{len(child)}')]
-    padding = -(end_of_frame_id + padding + 4 + len(child)) % 8
-    if padding:
-        fields.append(('padding_transform', f'V{padding}'))
-    fields.append(('values', '<f8', (7,)))
-    return np.dtype(fields), parent, child
+    parent = frame_id.encode() + b'\x00'
+    fields = [('encapsulation', 'V4'), ('count', '<u4')]
+    offset = 4
+    for index, child_frame_id in enumerate(child_frame_ids):
+        child = child_frame_id.encode() + b'\x00'
+        fields += [(f'sec{index}', '<i4'), (f'nanosec{index}', '<u4'),
+                   (f'frame_id_length{index}', '<u4'), (f'frame_id{index}', f'S{len(parent)}')]
+        offset += 4 + 4 + 4 + len(parent)
+        padding = -offset % 4
+        if padding:
+            fields.append((f'padding_child{index}', f'V{padding}'))
+        fields += [(f'child_frame_id_length{index}', '<u4'),
+                   (f'child_frame_id{index}', f'S{len(child)}')]
+        offset += padding + 4 + len(child)
+        padding = -offset % 8
+        if padding:
+            fields.append((f'padding_transform{index}', f'V{padding}'))
+        fields.append((f'values{index}', '<f8', (7,)))
+        offset += padding + 7 * 8
+    return np.dtype(fields), parent
 
 
-def cdr_tf_message(sec, nanosec, frame_id, child_frame_id, positions, orientations):
+def cdr_tf_message(sec, nanosec, frame_id, transforms):
     """
-    Return (n,) CDR tf2_msgs/msg/TFMessage messages, each of one TransformStamped.
+    Return (n,) CDR tf2_msgs/msg/TFMessage messages, each of one TransformStamped per transform.
 
-    Transform i is from frame_id to child_frame_id at stamp (sec[i], nanosec[i]): translation
-    positions[i] (n, 3), m, rotation orientations[i] (n, 4), x, y, z, w.
+    transforms: [(child_frame_id, positions (n, 3), m, orientations (n, 4), x, y, z, w)]; in
+    message i, each is from frame_id to its child_frame_id at stamp (sec[i], nanosec[i]) with
+    translation positions[i] and rotation orientations[i].
     """
-    dtype, parent, child = _tf_message_dtype(frame_id, child_frame_id)
-    messages = np.zeros(len(positions), dtype)
+    dtype, parent = _tf_message_dtype(frame_id, [child for child, _, _ in transforms])
+    messages = np.zeros(len(sec), dtype)
     messages['encapsulation'] = np.void(CDR_LE_HEADER)
-    messages['count'] = 1
-    messages['sec'] = sec
-    messages['nanosec'] = nanosec
-    messages['frame_id_length'] = len(parent)
-    messages['frame_id'] = parent
-    messages['child_frame_id_length'] = len(child)
-    messages['child_frame_id'] = child
-    messages['values'][:, :3] = positions
-    messages['values'][:, 3:] = orientations
+    messages['count'] = len(transforms)
+    for index, (child_frame_id, positions, orientations) in enumerate(transforms):
+        child = child_frame_id.encode() + b'\x00'
+        messages[f'sec{index}'] = sec
+        messages[f'nanosec{index}'] = nanosec
+        messages[f'frame_id_length{index}'] = len(parent)
+        messages[f'frame_id{index}'] = parent
+        messages[f'child_frame_id_length{index}'] = len(child)
+        messages[f'child_frame_id{index}'] = child
+        messages[f'values{index}'][:, :3] = positions
+        messages[f'values{index}'][:, 3:] = orientations
     return messages.view(f'V{dtype.itemsize}')
 
 
@@ -166,6 +178,6 @@ ENCODERS = {
     POSE_STAMPED: cdr_pose_stamped,
 }
 
-_missing = sorted({output.msgtype for output in OUTPUTS} - ENCODERS.keys())
+_missing = sorted({output.msgtype for output in OUTPUTS + AXLE_OUTPUTS} - ENCODERS.keys())
 if _missing:
-    raise ImportError(f'interface.OUTPUTS uses message types without a CDR encoder: {_missing}')
+    raise ImportError(f'interface outputs use message types without a CDR encoder: {_missing}')

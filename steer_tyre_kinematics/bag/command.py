@@ -24,6 +24,11 @@ ROS installation or graph is needed.
 
 ``steer_tyre_bag INPUT_BAG... --output-dir DIR [--jobs N | --scheduler ADDRESS]`` converts many
 bags, each into DIR/<its name>, with the same options (bag.fleet).
+
+``steer_tyre_bag INPUT_BAG OUTPUT_BAG --axle PARAMS.yaml`` converts for the steered axle
+instead (bag.models.AxleModel): the steering-wheel angle (Float64 on /steering_wheel_angle, or a
+JointState joint), or with ``--input bicycle`` the bicycle angle (Float64 on
+/bicycle_angle_cmd), to every output of interface.AXLE_OUTPUTS the axle node publishes.
 """
 
 import argparse
@@ -35,6 +40,12 @@ import sys
 from . import fleet
 from .conversion import BagError
 from .conversion import convert
+from .models import AxleModel
+from .models import BICYCLE_ANGLE_COMMAND_TOPIC
+from .models import MODELS
+from .models import SIDE_PLACEHOLDER
+from .models import STEERING_WHEEL_ANGLE_TOPIC
+from .models import WheelModel
 from .storage import STORAGES
 from ..cli import ArgumentParser
 from ..interface import JOINT_STATES_TOPIC
@@ -43,6 +54,8 @@ from ..interface import STEERING_ANGLE_TOPIC
 from ..interface import TF_TOPIC
 from ..interface import TF_TYPE
 from ..interface import TYRE_WRENCH_TOPIC
+from ..parameters import AXLE_DEFAULTS
+from ..parameters import AXLE_INPUT_CHOICES
 from ..parameters import DEFAULTS
 from ..parameters import INPUT_ANGLE_CHOICES
 from ..parameters import load_parameters_file
@@ -62,7 +75,7 @@ def _argument_parser():
         description='Compute the steer_tyre_kinematics outputs ('
                     + ', '.join(output.topic for output in OUTPUTS) + ') of every steering '
                     'message in a rosbag2 and write them to a new rosbag2, at the input bag '
-                    'times.')
+                    'times; with --axle, those of steer_axle_kinematics.')
     parser.add_argument('bags', type=Path, nargs='+', metavar='BAG',
                         help='INPUT_BAG OUTPUT_BAG: the input rosbag2 directory (sqlite3 or '
                              'mcap) and the output one to create; with --output-dir, the input '
@@ -71,10 +84,12 @@ def _argument_parser():
                         help='ROS 2 params YAML file with the wheel geometry (default: the '
                              "node's defaults)")
     parser.add_argument('--topic', help=f'steering topic (default /{STEERING_ANGLE_TOPIC}, or '
-                                        f'/{JOINT_STATES_TOPIC} with --joint)')
+                                        f'/{JOINT_STATES_TOPIC} with --joint; with --axle '
+                                        f'/{STEERING_WHEEL_ANGLE_TOPIC} or '
+                                        f'/{BICYCLE_ANGLE_COMMAND_TOPIC})')
     parser.add_argument('--joint', help='read the steering angle as the position of this joint '
                                         'in sensor_msgs/msg/JointState messages')
-    parser.add_argument('--wrench-topic', default='/' + TYRE_WRENCH_TOPIC,
+    parser.add_argument('--wrench-topic',
                         help='topic of geometry_msgs/msg/WrenchStamped tyre wrenches for the '
                              'kingpin moment, applied as the node does if the bag has it '
                              f'(default /{TYRE_WRENCH_TOPIC})')
@@ -88,15 +103,33 @@ def _argument_parser():
                              f"file, else {DEFAULTS['input_angle']})")
     parser.add_argument('--storage', choices=sorted(STORAGES), default='mcap',
                         help='output storage (default mcap)')
+    axle = parser.add_argument_group(
+        'the steered axle', 'with --axle the bag is converted for the steer_axle_kinematics '
+                            'node: every output of both wheels (left/, right/) and of the axle; '
+                            '--params-file, --input-angle, --vertical-load and --wrench-topic '
+                            "are the wheel's")
+    axle.add_argument('--axle', type=Path, metavar='PARAMS_YAML',
+                      help='ROS 2 params YAML file with the axle geometry (config/axle.yaml)')
+    axle.add_argument('--input', choices=AXLE_INPUT_CHOICES,
+                      help='what the steering messages hold: steering_wheel (theta, on '
+                           f'/{STEERING_WHEEL_ANGLE_TOPIC}) or bicycle (psi_b, on '
+                           f'/{BICYCLE_ANGLE_COMMAND_TOPIC}, solved into theta as the node does; '
+                           f"default: from the params file, else {AXLE_DEFAULTS['input']})")
+    for side, topic in zip(AxleModel.wheels, AxleModel.wrench_topics):
+        axle.add_argument(f'--{side}-wrench-topic', metavar='TOPIC',
+                          help=f'topic of the {side} tyre wrenches (default {topic})')
     parser.add_argument('--namespace', default='/',
                         help='namespace of the output topics and of the node in the params '
                              'file (default /)')
     parser.add_argument('--frame-id', help='header frame_id of the outputs (default: from the '
-                                           f"params file, else {DEFAULTS['frame_id']!r})")
+                                           f"params file, else {DEFAULTS['frame_id']!r}, with "
+                                           f"--axle {AXLE_DEFAULTS['frame_id']!r})")
     parser.add_argument('--tf', metavar='CHILD_FRAME',
                         help=f'also write {TF_TOPIC} ({TF_TYPE}): per input the wheel pose as '
                              'the transform from frame_id to CHILD_FRAME, stamped as the '
-                             'outputs')
+                             "outputs; with --axle both wheels', "
+                             f'{SIDE_PLACEHOLDER} in CHILD_FRAME standing for left and right '
+                             f'({SIDE_PLACEHOLDER}_wheel)')
     parser.add_argument('--force', action='store_true',
                         help='replace OUTPUT_BAG if it exists (only once the new one is '
                              'complete); with --output-dir, convert again the bags whose output '
@@ -136,19 +169,48 @@ def _split_bags(parser, arguments):
         arguments.input_bag, arguments.output_bag = arguments.bags
 
 
-def _values_from_arguments(arguments):
+# Options of one model only, by model.
+MODEL_OPTIONS = {WheelModel.kind: ('params_file', 'input_angle', 'vertical_load', 'wrench_topic'),
+                 AxleModel.kind: ('input', 'left_wrench_topic', 'right_wrench_topic')}
+
+
+def _model_of(parser, arguments):
+    """Return the model kind of the command line; refuse options of the other model."""
+    kind = AxleModel.kind if arguments.axle is not None else WheelModel.kind
+    for other, names in MODEL_OPTIONS.items():
+        for name in names:
+            if other != kind and getattr(arguments, name) is not None:
+                option = '--' + name.replace('_', '-')
+                parser.error(f'{option} is not an option of the {kind}'
+                             + (' (without --axle)' if kind == WheelModel.kind else ' (--axle)'))
+    return kind
+
+
+def _wrench_topics(arguments, kind):
+    """Return the tyre wrench topics the options give, one per wheel, or None: the defaults."""
+    if kind == WheelModel.kind:
+        return None if arguments.wrench_topic is None else (arguments.wrench_topic,)
+    topics = [getattr(arguments, f'{side}_wrench_topic') for side in AxleModel.wheels]
+    return tuple(topic or default for topic, default in zip(topics, AxleModel.wrench_topics))
+
+
+def _values_from_arguments(arguments, kind):
     """Return the parameter values: params file or defaults, then the flags over them."""
     if ROS_NAMESPACE.fullmatch(arguments.namespace) is None:
         raise BagError(f'invalid namespace {arguments.namespace!r}: expected names of letters, '
                        'digits and underscores separated by /')
-    if arguments.params_file is None:
-        values = dict(DEFAULTS)
+    table = MODELS[kind].table
+    path = arguments.axle if kind == AxleModel.kind else arguments.params_file
+    if path is None:
+        values = dict(table.defaults)
     else:
-        values = load_parameters_file(arguments.params_file, namespace=arguments.namespace)
+        values = load_parameters_file(path, namespace=arguments.namespace, table=table)
     if arguments.frame_id is not None:
         values['frame_id'] = arguments.frame_id
     if arguments.input_angle is not None:
         values['input_angle'] = arguments.input_angle
+    if arguments.input is not None:
+        values['input'] = arguments.input
     if arguments.vertical_load is not None:
         reason = SPECS['vertical_load'].reason_to_reject(arguments.vertical_load)
         if reason:
@@ -179,17 +241,18 @@ def main(argv=None):
     parser = _argument_parser()
     arguments = parser.parse_args(argv)
     _split_bags(parser, arguments)
-    topic = arguments.topic or '/' + (JOINT_STATES_TOPIC if arguments.joint is not None
-                                      else STEERING_ANGLE_TOPIC)
+    kind = _model_of(parser, arguments)
+    wrench_topics = _wrench_topics(arguments, kind)
     previous_sigterm = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
-        values = _values_from_arguments(arguments)
+        values = _values_from_arguments(arguments, kind)
+        topic = arguments.topic or MODELS[kind].input_topic(values, arguments.joint)
         if arguments.output_dir is not None:
-            return fleet.main(arguments, values, topic)
+            return fleet.main(arguments, values, topic, kind, wrench_topics)
         _check_paths(arguments)
         summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
                           arguments.joint, arguments.storage, arguments.namespace, sys.stderr,
-                          arguments.wrench_topic, tf_child_frame=arguments.tf)
+                          wrench_topics, tf_child_frame=arguments.tf, model=kind)
     except (BagError, ParameterError) as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)
         return 1

@@ -16,13 +16,14 @@
 The conversion: steering messages of an input bag in, the node's outputs out, in bulk.
 
 convert() reads the steering angle (std_msgs/msg/Float64, or one joint's position in
-sensor_msgs/msg/JointState) and the tyre wrenches (geometry_msgs/msg/WrenchStamped) if the bag
-has them, skips what the node would ignore and counts why, solves a chunk of
-angles at a time with the vectorised kinematics.solve, encodes every output of
-interface.OUTPUTS as whole arrays of CDR and writes them through storage.BulkWriter, at the
-input's bag times, into a staging directory renamed into place once complete. A run first
-removes the staging directories that killed runs left beside the same output (see
-_remove_dead_scratch).
+sensor_msgs/msg/JointState) and the tyre wrenches (geometry_msgs/msg/WrenchStamped, one topic
+per wheel) if the bag has them, skips what the node would ignore and counts why, solves a chunk
+of angles at a time with the vectorised core of its model (models.WheelModel: kinematics.solve,
+the outputs of interface.OUTPUTS; models.AxleModel: axle.solve_axle, those of
+interface.AXLE_OUTPUTS), encodes every output as whole arrays of CDR and writes them through
+storage.BulkWriter, at the input's bag times, into a staging directory renamed into place once
+complete. A run first removes the staging directories that killed runs left beside the same
+output (see _remove_dead_scratch).
 """
 
 from collections import Counter
@@ -47,22 +48,18 @@ from .cdr import cdr_tf_message
 from .cdr import decode_float64
 from .cdr import ENCODERS
 from .cdr import TYPESTORE
+from .models import MODELS
+from .models import SIDE_PLACEHOLDER
 from .storage import BulkWriter
 from .storage import STORAGES
 from ..interface import JOINT_STATES_TYPE
 from ..interface import OUTPUT_QOS_DEPTH
-from ..interface import OUTPUTS
-from ..interface import POSE_STAMPED
 from ..interface import quantity_indices
-from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TYPE
 from ..interface import TF_QOS_DEPTH
 from ..interface import TF_TOPIC
 from ..interface import TF_TYPE
 from ..interface import TYRE_WRENCH_TYPE
-from ..kinematics import solve
-from ..kinematics import steering_angle_from_road_wheel_angle
-from ..parameters import geometry_from_parameters
 
 # Input messages solved and written together; bounds the memory used.
 CHUNK_MESSAGES = 10_000
@@ -83,7 +80,6 @@ SKIP_UNDECODABLE = 'not decodable as CDR'
 SKIP_LENGTH_MISMATCH = 'name/position length mismatch'
 SKIP_JOINT_ABSENT = 'joint absent'
 SKIP_NON_FINITE = 'non-finite steering angle'
-SKIP_UNREACHABLE = 'road-wheel angle beyond reach'
 # Why a tyre wrench is ignored, in the node's order of checks.
 IGNORE_UNDECODABLE = 'not decodable as CDR'
 IGNORE_FRAME = 'in another frame'
@@ -94,10 +90,10 @@ class BagError(Exception):
     """A bag or an argument the tool cannot use; the message is one line."""
 
 
-def output_topics(namespace):
-    """Return {topic: type} of interface.OUTPUTS under namespace ('/' or '/front_left')."""
+def output_topics(namespace, outputs=MODELS['wheel'].outputs):
+    """Return {topic: type} of outputs under namespace ('/' or '/front_left')."""
     prefix = '/' + namespace.strip('/') if namespace.strip('/') else ''
-    return {f'{prefix}/{output.topic}': output.msgtype for output in OUTPUTS}
+    return {f'{prefix}/{output.topic}': output.msgtype for output in outputs}
 
 
 class _NoBar:
@@ -140,23 +136,23 @@ def progress_bar(total, stream, **options):
 
 class _Steering:
     """
-    Decodes chunks of input messages into steering angles and header stamps.
+    Decodes chunks of input messages into the model's solved angles and header stamps.
 
-    With road_wheel_of (a KingpinGeometry) the input angles are road-wheel angles psi, turned
-    into steering angles delta on that geometry's branch; those beyond its reach are skipped.
+    The model (models.Model) turns the input angles into the angles it solves (psi into delta,
+    psi_b into theta); those it cannot reach are skipped and counted as model.unreachable.
     """
 
-    def __init__(self, joint, road_wheel_of=None):
+    def __init__(self, joint, model):
         self.joint = joint
-        self.road_wheel_of = road_wheel_of
+        self.model = model
         self.skipped = Counter()
 
     def decode(self, timestamps, raws):
         """
         Return (keep, delta, sec, nanosec) of a chunk of messages at bag times timestamps, ns.
 
-        keep: which messages give outputs; delta: their angles, rad; sec, nanosec: their output
-        header stamps (the JointState stamp when non-zero, else the bag time).
+        keep: which messages give outputs; delta: their solved angles, rad; sec, nanosec: their
+        output header stamps (the JointState stamp when non-zero, else the bag time).
         """
         sec = timestamps // NANOSECONDS_PER_SECOND
         nanosec = timestamps % NANOSECONDS_PER_SECOND
@@ -174,10 +170,11 @@ class _Steering:
                         sec[index], nanosec[index] = stamp
         finite = np.isfinite(delta)
         self.skipped[SKIP_NON_FINITE] += int(np.count_nonzero(decodable & ~finite))
-        if self.road_wheel_of is not None:
-            delta = steering_angle_from_road_wheel_angle(self.road_wheel_of, delta)
+        if self.model.unreachable is not None:
+            delta = self.model.solve_inputs(delta)
             reached = np.isfinite(delta)
-            self.skipped[SKIP_UNREACHABLE] += int(np.count_nonzero(decodable & finite & ~reached))
+            self.skipped[self.model.unreachable] += int(
+                np.count_nonzero(decodable & finite & ~reached))
             finite &= reached
         keep = decodable & finite
         return keep, delta[keep], sec[keep], nanosec[keep]
@@ -201,15 +198,17 @@ class _Steering:
 
 class _TyreWrenches:
     """
-    The tyre wrenches of a bag, applied to the steering messages by bag time as the node does.
+    The tyre wrenches of one wheel, applied to the steering messages by bag time as the node does.
 
     A wrench applies to the steering messages at its bag time and after, until one more recent
     replaces it or it is older than the timeout (0: never); else the static vertical load.
     """
 
-    def __init__(self, frame_id, timeout_s, vertical_load):
+    def __init__(self, topic, frame_id, timeout_s, vertical_load):
+        self.topic = topic
         self.frame_id = frame_id
         self.timeout_ns = round(timeout_s * NANOSECONDS_PER_SECOND)
+        self.vertical_load = vertical_load
         self.static_force = np.array([0.0, 0.0, vertical_load])
         self.applied = 0
         self.ignored = Counter()
@@ -313,53 +312,74 @@ def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
 
 
-def _check_tf_frames(frame_id, child_frame_id):
-    """Raise BagError unless tf2 takes transforms from frame_id to child_frame_id."""
-    for name, frame in ((f'--tf {child_frame_id!r}', child_frame_id),
-                        (f'frame_id {frame_id!r} (the parent frame of --tf)', frame_id)):
-        if not frame:
-            raise BagError(f'{name}: tf2 frame ids cannot be empty')
-        if frame.startswith('/'):
-            raise BagError(f"{name}: tf2 frame ids cannot start with '/'")
-    if child_frame_id == frame_id:
-        raise BagError(f'--tf {child_frame_id!r} is frame_id: tf2 ignores a transform from a '
-                       'frame to itself')
+def _check_tf_frames(frame_id, child_frame_ids):
+    """Raise BagError unless tf2 takes transforms from frame_id to each of child_frame_ids."""
+    for child_frame_id in child_frame_ids:
+        for name, frame in ((f'--tf {child_frame_id!r}', child_frame_id),
+                            (f'frame_id {frame_id!r} (the parent frame of --tf)', frame_id)):
+            if not frame:
+                raise BagError(f'{name}: tf2 frame ids cannot be empty')
+            if frame.startswith('/'):
+                raise BagError(f"{name}: tf2 frame ids cannot start with '/'")
+        if child_frame_id == frame_id:
+            raise BagError(f'--tf {child_frame_id!r} is frame_id: tf2 ignores a transform from a '
+                           'frame to itself')
+    if len(set(child_frame_ids)) < len(child_frame_ids):
+        raise BagError(f'--tf {child_frame_ids[0]!r} names every wheel the same: put '
+                       f'{SIDE_PLACEHOLDER} in it for the side (e.g. {SIDE_PLACEHOLDER}_wheel '
+                       'gives left_wheel and right_wheel)')
+
+
+def _open_wrenches(input_path, reader, model, wrench_topics):
+    """Return a _TyreWrenches per wheel of the model and the input's connections of them."""
+    wrenches = [_TyreWrenches(topic, model.frame_id, model.tyre_wrench_timeout, load)
+                for topic, load in zip(wrench_topics, model.vertical_loads, strict=True)]
+    connections = [c for c in reader.connections if c.topic in wrench_topics]
+    for topic in wrench_topics:
+        wrong = sorted({c.msgtype for c in connections
+                        if c.topic == topic and c.msgtype != TYRE_WRENCH_TYPE})
+        if wrong:
+            reader.close()
+            raise BagError(f'topic {topic} in {input_path} has type {", ".join(wrong)}, '
+                           f'expected {TYRE_WRENCH_TYPE}')
+    return wrenches, connections
 
 
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None, tf_child_frame=None, *, on_progress=None, counts=None):
+            wrench_topics=None, tf_child_frame=None, *, model='wheel', on_progress=None,
+            counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
-    values: parameter values (geometry, frame_id, vertical_load, tyre_wrench_timeout).
-    wrench_topic: the topic of the tyre wrenches, if the bag has it. The output is written in a
+    model: a key of models.MODELS, 'wheel' or 'axle'. values: its parameter values (geometry,
+    frame_id, the input angle, the vertical loads, tyre_wrench_timeout). wrench_topics: the
+    topics of each wheel's tyre wrenches, if the bag has them (None: the model's defaults,
+    /tyre_wrench, or /left/tyre_wrench and /right/tyre_wrench). The output is written in a
     temporary sibling directory and moved to output_path only once complete; an existing
-    output_path is replaced then. Raises BagError.
+    output_path is replaced then. Raises BagError, and ParameterError for invalid values.
 
-    tf_child_frame: if not None, also write TF_TOPIC, per input the wheel pose as the transform
-    from frame_id to this frame, stamped and timed as the outputs.
+    tf_child_frame: if not None, also write TF_TOPIC, per input the wheel poses as transforms
+    from frame_id to this frame (the axle's: {side} in it replaced by left and right, both in
+    one message), stamped and timed as the outputs.
 
     progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
     on_progress(done, total): called after each chunk with the input messages read so far and
     in all. counts: a dict to fill, when complete, with read (steering messages read), written
     (output messages written) and skipped (steering messages that gave no output).
     """
-    geometry = geometry_from_parameters(values)
-    frame_id = values['frame_id']
+    model = MODELS[model](values, joint)
+    frame_id = model.frame_id
+    wrench_topics = model.wrench_topics if wrench_topics is None else tuple(wrench_topics)
     if tf_child_frame is not None:
-        _check_tf_frames(frame_id, tf_child_frame)
+        child_frame_ids = model.tf_child_frames(tf_child_frame)
+        _check_tf_frames(frame_id, child_frame_ids)
     expected_type = STEERING_ANGLE_TYPE if joint is None else JOINT_STATES_TYPE
     reader, connections = _open_input(input_path, topic, expected_type)
-    wrench_connections = [c for c in reader.connections if c.topic == wrench_topic]
-    wrong = sorted({c.msgtype for c in wrench_connections if c.msgtype != TYRE_WRENCH_TYPE})
-    if wrong:
-        reader.close()
-        raise BagError(f'topic {wrench_topic} in {input_path} has type {", ".join(wrong)}, '
-                       f'expected {TYRE_WRENCH_TYPE}')
+    wrenches, wrench_connections = _open_wrenches(input_path, reader, model, wrench_topics)
+    wrenches_of = {wrench.topic: wrench for wrench in wrenches}
     total = sum(connection.msgcount for connection in connections + wrench_connections)
-    steering = _Steering(joint, geometry if values['input_angle'] == 'road_wheel' else None)
-    wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
-    output_indices = [quantity_indices(output) for output in OUTPUTS]
+    steering = _Steering(joint, model)
+    output_indices = [quantity_indices(output, model.quantities) for output in model.outputs]
     read = written = done = 0
     first_time = last_time = None
     latest_time = 0
@@ -376,13 +396,11 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 BulkWriter(staged, version=9, storage_plugin=STORAGES[storage]) as writer:
             connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
-                               for name, msgtype in output_topics(namespace).items()]
+                               for name, msgtype in output_topics(namespace,
+                                                                  model.outputs).items()]
             if tf_child_frame is not None:
                 tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
                                                       offered_qos_profiles=[TF_QOS])
-                # The content of the wheel pose output: wheel centre and orientation.
-                pose_indices = quantity_indices(
-                    next(output for output in OUTPUTS if output.msgtype == POSE_STAMPED))
             messages = reader.messages(connections=connections + wrench_connections)
             while True:
                 try:
@@ -398,9 +416,9 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 if on_progress is not None:
                     on_progress(done, total)
                 for connection, timestamp, raw in chunk:
-                    if connection.topic == wrench_topic:
-                        wrenches.add(timestamp, raw)
-                chunk = [message for message in chunk if message[0].topic != wrench_topic]
+                    if connection.topic in wrenches_of:
+                        wrenches_of[connection.topic].add(timestamp, raw)
+                chunk = [message for message in chunk if message[0].topic not in wrenches_of]
                 if not chunk:
                     continue
                 _, times, raws = zip(*chunk)
@@ -409,17 +427,19 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 first_time = times[0] if first_time is None else first_time
                 last_time = times[-1]
                 keep, delta, sec, nanosec = steering.decode(timestamps, raws)
-                quantities = quantity_values(geometry, solve(geometry, delta),
-                                             *wrenches.in_force(timestamps[keep]))
+                quantities = model.quantity_values(delta, [
+                    wrench.in_force(timestamps[keep]) for wrench in wrenches])
                 columns = [
                     (connection, ENCODERS[output.msgtype](
                         sec, nanosec, frame_id, *(quantities[index] for index in indices)))
                     for connection, output, indices in zip(
-                        connections_out, OUTPUTS, output_indices, strict=True)]
+                        connections_out, model.outputs, output_indices, strict=True)]
                 if tf_child_frame is not None:
                     columns.append((tf_connection, cdr_tf_message(
-                        sec, nanosec, frame_id, tf_child_frame,
-                        *(quantities[index] for index in pose_indices))))
+                        sec, nanosec, frame_id, [
+                            (child, *(quantities[index] for index in indices))
+                            for child, indices in zip(child_frame_ids, model.pose_indices,
+                                                      strict=True)])))
                 writer.write_rows(timestamps[keep], columns)
                 written += len(delta)
         if output_path.exists():
@@ -433,14 +453,18 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         if lock is not None:
             lock.close()
     summary = _summary(input_path, output_path, topic, read, written, steering.skipped,
-                       storage, namespace, first_time, last_time)
-    if wrench_connections:
-        summary += ' ' + _wrench_summary(wrench_topic, wrenches, values)
+                       storage, namespace, first_time, last_time, model.outputs)
+    for wrench in wrenches:
+        if any(connection.topic == wrench.topic for connection in wrench_connections):
+            summary += ' ' + _wrench_summary(wrench, model.tyre_wrench_timeout)
     if tf_child_frame is not None:
-        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), the wheel pose as the '
-                    f'transform from {frame_id!r} to {tf_child_frame!r}.')
+        poses = ('the wheel pose as the transform' if len(child_frame_ids) == 1
+                 else 'the wheel poses as the transforms')
+        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), {poses} from '
+                    f'{frame_id!r} to {" and ".join(repr(child) for child in child_frame_ids)}.')
     if counts is not None:
-        counts.update(read=read, written=(len(OUTPUTS) + (tf_child_frame is not None)) * written,
+        counts.update(read=read,
+                      written=(len(model.outputs) + (tf_child_frame is not None)) * written,
                       skipped=sum(steering.skipped.values()))
     return summary
 
@@ -452,20 +476,20 @@ def _reasons(counts):
 
 
 def _summary(input_path, output_path, topic, read, written, skipped, storage, namespace,
-             first_time, last_time):
+             first_time, last_time, outputs):
     span = ('no messages' if first_time is None else
             f'bag time {_seconds(first_time)} s to {_seconds(last_time)} s, '
             f'a span of {_seconds(last_time - first_time)} s')
-    return (f'Read {read} messages on {topic} from {input_path}; wrote {len(OUTPUTS) * written} '
-            f'({written} on each of {", ".join(output_topics(namespace))}) to {output_path} '
-            f'({storage}); skipped {sum(skipped.values())}{_reasons(skipped)}; {span}.')
+    return (f'Read {read} messages on {topic} from {input_path}; wrote {len(outputs) * written} '
+            f'({written} on each of {", ".join(output_topics(namespace, outputs))}) to '
+            f'{output_path} ({storage}); skipped {sum(skipped.values())}{_reasons(skipped)}; '
+            f'{span}.')
 
 
-def _wrench_summary(wrench_topic, wrenches, values):
-    timeout = values['tyre_wrench_timeout']
+def _wrench_summary(wrenches, timeout):
     expiry = f'each for {timeout:g} s' if timeout else 'none expiring'
-    return (f'Tyre wrenches on {wrench_topic}: applied {wrenches.applied} ({expiry}; else the '
-            f"vertical load {values['vertical_load']:g} N), ignored "
+    return (f'Tyre wrenches on {wrenches.topic}: applied {wrenches.applied} ({expiry}; else the '
+            f'vertical load {wrenches.vertical_load:g} N), ignored '
             f'{sum(wrenches.ignored.values())}{_reasons(wrenches.ignored)}.')
 
 

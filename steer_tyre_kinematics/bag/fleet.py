@@ -46,9 +46,7 @@ import yaml
 from .conversion import BagError
 from .conversion import convert
 from .conversion import progress_bar
-from ..interface import JOINT_STATES_TOPIC
-from ..interface import STEERING_ANGLE_TOPIC
-from ..interface import TYRE_WRENCH_TOPIC
+from .models import MODELS
 from ..parameters import DEFAULTS
 from ..parameters import ParameterError
 
@@ -66,11 +64,13 @@ class BagOptions:
     """
     How each bag is converted: steer_tyre_bag's options, as convert() takes them.
 
-    values: the parameter values (geometry, frame_id, input_angle, vertical_load,
-    tyre_wrench_timeout), e.g. parameters.load_parameters_file(path, namespace=...); default the
-    node's defaults. topic: the steering topic (default /steering_angle, or /joint_states with
-    joint). tf_child_frame: also write /tf with the wheel pose to this frame (--tf). force:
-    replace complete outputs too.
+    model: 'wheel' or 'axle' (--axle). values: the model's parameter values (geometry,
+    frame_id, the input angle, vertical loads, tyre_wrench_timeout), e.g.
+    parameters.load_parameters_file(path, namespace=..., table=...); default the wheel node's
+    defaults. topic: the steering topic (default: the model's, models.Model.input_topic).
+    wrench_topics: the tyre wrench topic of each wheel (default: the model's). tf_child_frame:
+    also write /tf with the wheel poses to this frame (--tf). force: replace complete outputs
+    too.
     """
 
     values: dict = field(default_factory=lambda: dict(DEFAULTS))
@@ -78,15 +78,15 @@ class BagOptions:
     joint: str | None = None
     storage: str = 'mcap'
     namespace: str = '/'
-    wrench_topic: str = '/' + TYRE_WRENCH_TOPIC
+    wrench_topics: tuple | None = None
     tf_child_frame: str | None = None
     force: bool = False
+    model: str = 'wheel'
 
     @property
     def steering_topic(self):
-        """Return the steering topic: topic, else the default of the input type."""
-        return self.topic or '/' + (STEERING_ANGLE_TOPIC if self.joint is None
-                                    else JOINT_STATES_TOPIC)
+        """Return the steering topic: topic, else the default of the model and input type."""
+        return self.topic or MODELS[self.model].input_topic(self.values, self.joint)
 
 
 @dataclass(frozen=True)
@@ -171,7 +171,7 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
         counts = {}
         summary = convert(input_path, output, options.values, options.steering_topic,
                           options.joint, options.storage, options.namespace, progress_stream,
-                          options.wrench_topic, options.tf_child_frame,
+                          options.wrench_topics, options.tf_child_frame, model=options.model,
                           on_progress=on_progress, counts=counts)
         return result(WRITTEN, summary=summary, **counts)
     except (BagError, ParameterError) as error:
@@ -235,7 +235,8 @@ class _FleetBar:
 
     def __init__(self, inputs, output_dir, options, stream):
         enabled = stream is not None and stream.isatty()
-        topics = {options.steering_topic, options.wrench_topic}
+        topics = {options.steering_topic, *(options.wrench_topics
+                                            or MODELS[options.model].wrench_topics)}
         # Counted only for a bar: it reads every input's (and output's) metadata.
         self._totals = [
             0 if not enabled or (not options.force and is_complete(
@@ -549,18 +550,19 @@ def table(results, wall_seconds):
     return '\n'.join(lines)
 
 
-def main(arguments, values, topic):
+def main(arguments, values, topic, model, wrench_topics):
     """
     Run steer_tyre_bag's fleet form; return the exit status (0, 1 if a bag failed, 130).
 
     arguments: the parsed command line (bags, output_dir, jobs, scheduler and the conversion
-    options); values: the parameter values; topic: the steering topic. Raises BagError before
+    options); values: the model's parameter values; topic: the steering topic; model: 'wheel'
+    or 'axle'; wrench_topics: per wheel, or None for the model's. Raises BagError before
     converting anything.
     """
     options = BagOptions(values=values, topic=topic, joint=arguments.joint,
                          storage=arguments.storage, namespace=arguments.namespace,
-                         wrench_topic=arguments.wrench_topic, tf_child_frame=arguments.tf,
-                         force=arguments.force)
+                         wrench_topics=wrench_topics, tf_child_frame=arguments.tf,
+                         force=arguments.force, model=model)
     written = []
     start = time.perf_counter()
     try:
