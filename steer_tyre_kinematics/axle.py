@@ -756,7 +756,8 @@ def _rack_inverse(axle, target, valid):
     low, high = axle.reach
     lower = np.where(valid, low, np.nan)
     upper = np.where(valid, high, np.nan)
-    theta = np.clip(target / _bicycle_rate(axle, solve_axle(axle, np.zeros(1)))[0], lower, upper)
+    start = np.where(valid, target, 0.0) / _bicycle_rate(axle, solve_axle(axle, np.zeros(1)))[0]
+    theta = np.clip(start, lower, upper)
     for _ in range(_INVERSE_ITERATIONS):
         state = solve_axle(axle, theta)
         residual = state.bicycle_angle - target
