@@ -27,6 +27,7 @@ import math
 import os
 from pathlib import Path
 import tempfile
+import warnings
 
 from hypothesis import given
 from hypothesis import settings
@@ -435,11 +436,14 @@ def test_options_of_the_other_model_are_usage_errors(tmp_path, argv, expected):
 # --- Damaged inputs ------------------------------------------------------------------------------
 
 def run_quietly(argv):
-    """Run command.main in-process; return (exit status, stdout, stderr)."""
+    """Run command.main in-process; return (exit status, stdout, stderr), warnings included."""
     out, err = io.StringIO(), io.StringIO()
-    with redirect_stdout(out), redirect_stderr(err):
+    with redirect_stdout(out), redirect_stderr(err), \
+            warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
         status = command.main([str(argument) for argument in argv])
-    return status, out.getvalue(), err.getvalue()
+    return status, out.getvalue(), err.getvalue() + ''.join(
+        f'{warning.category.__name__}: {warning.message}\n' for warning in caught)
 
 
 def expected_from_rosbags(bag, axle, values, kind):
