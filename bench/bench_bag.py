@@ -16,12 +16,17 @@
 Time steer_tyre_bag against its floor: input Float64 messages per second, mcap and sqlite3.
 
 For each storage a bag of Float64 steering angles (a slow sine sweep at 1 kHz bag time) is
-written in a temporary directory. Each repetition then runs two processes on it, the tool and
-its floor, in an order that alternates from one repetition to the next; each is timed by wall
-clock from its start to its exit, interpreter start-up and imports included (as a user of the
-console script pays them; they take about 0.2 s in either):
+written in a temporary directory, and one of as many steering-wheel angles for the axle (the
+same sweep, ten times wider: +-6 rad, within the default axle's reach). Each repetition then
+runs three processes, the tool, its floor and the tool on the axle, in an order that rotates
+from one repetition to the next; each is timed by wall clock from its start to its exit,
+interpreter start-up and imports included (as a user of the console script pays them; they take
+about 0.2 s in either), and by the CPU time (user + system) it used:
 
 - tool: the installed console script steer_tyre_bag, writing a bag of the same storage;
+- axle: steer_tyre_bag --axle config/axle.yaml on the axle's bag: every output of both wheels
+  and of the axle (interface.AXLE_OUTPUTS as the axle node publishes them for a Float64
+  steering-wheel input, 22 topics against the wheel's 7);
 - floor: this script with --floor, which does with rosbags' public API only the I/O the tool
   must do. It opens the input with rosbags' Reader and iterates Reader.messages() over the
   steering connection (raw CDR bytes, not deserialised); for each message it calls rosbags'
@@ -32,9 +37,12 @@ console script pays them; they take about 0.2 s in either):
   no per-message (de)serialisation.
 
 After each run the output's topics, types, QoS and message counts are checked to be those of
-every other run. Figures are medians over the repetitions; ratio is tool time over floor time.
+every other run of the wheel (of the axle). Figures are medians over the repetitions; ratio is
+tool time over floor time; the axle's wheel_ratio is its time over the tool's on as many inputs.
 The tool writes through bulk storage writers (bag.storage.BulkWriter), so it can beat the floor,
-which writes a message per call as rosbags' public API does.
+which writes a message per call as rosbags' public API does. On a machine shared with other
+work the wall times include waiting for a core: the CPU times and the ratios of one run are the
+figures to compare.
 
 Usage: python bench/bench_bag.py [--messages N] [--repeats N]
 """
@@ -43,6 +51,7 @@ import argparse
 import math
 import os
 from pathlib import Path
+import resource
 import shutil
 import statistics
 import struct
@@ -57,24 +66,28 @@ from steer_tyre_kinematics.bag.cdr import CDR_LE_HEADER
 from steer_tyre_kinematics.bag.cdr import TYPESTORE
 from steer_tyre_kinematics.bag.conversion import OUTPUT_QOS
 from steer_tyre_kinematics.bag.conversion import output_topics
+from steer_tyre_kinematics.bag.models import AxleModel
+from steer_tyre_kinematics.bag.models import STEERING_WHEEL_ANGLE_TOPIC
 from steer_tyre_kinematics.bag.storage import STORAGES
 from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import DEFAULTS
 
 STEERING_TOPIC = '/steering_angle'
 START_NS = 1_700_000_000_000_000_000
 PERIOD_NS = 1_000_000
 OUTPUTS_PER_INPUT = len(OUTPUTS)
+AXLE_PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'axle.yaml'
+AXLE_OUTPUTS_PER_INPUT = len(AxleModel(AXLE_DEFAULTS).outputs)
 
 
-def write_steering_bag(path, storage, count):
+def write_steering_bag(path, storage, count, topic=STEERING_TOPIC, amplitude=0.6):
     """Write count Float64 steering angles (a slow sine sweep, rad) at 1 kHz bag time."""
     with Writer(path, version=9, storage_plugin=STORAGES[storage]) as writer:
-        connection = writer.add_connection(STEERING_TOPIC, 'std_msgs/msg/Float64',
-                                           typestore=TYPESTORE)
+        connection = writer.add_connection(topic, 'std_msgs/msg/Float64', typestore=TYPESTORE)
         for index in range(count):
-            data = struct.pack('<4sd', CDR_LE_HEADER, 0.6 * math.sin(index * 1e-4))
+            data = struct.pack('<4sd', CDR_LE_HEADER, amplitude * math.sin(index * 1e-4))
             writer.write(connection, START_NS + index * PERIOD_NS, data)
 
 
@@ -114,13 +127,25 @@ def floor(input_bag, output_bag, storage):
                 write(connection, timestamp, data)
 
 
+def cpu_seconds_of_children():
+    """Return the user + system CPU time of this process's waited-for children, s."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def timed_run(command, output_bag):
-    """Run command, which writes output_bag; return (wall time s, output description, bytes)."""
+    """
+    Run command, which writes output_bag.
+
+    Return (wall time s, CPU time s, output description, bytes).
+    """
     shutil.rmtree(output_bag, ignore_errors=True)
+    cpu = cpu_seconds_of_children()
     start = time.perf_counter()
     completed = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                text=True)
     seconds = time.perf_counter() - start
+    cpu = cpu_seconds_of_children() - cpu
     if completed.returncode:
         raise RuntimeError(f'{" ".join(command)} failed:\n{completed.stderr}')
     with Reader(output_bag) as reader:
@@ -128,49 +153,78 @@ def timed_run(command, output_bag):
                        for c in reader.connections]
     size = sum(path.stat().st_size for path in output_bag.iterdir())
     shutil.rmtree(output_bag)
-    return seconds, description, size
+    return seconds, cpu, description, size
 
 
 def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
     """
-    Time the tool and its floor on a bag of messages Float64 inputs, repeats times each.
+    Time the tool, its floor and the tool on the axle on messages Float64 inputs, repeats times.
 
     Return {storage: figures}: messages; tool_s, floor_s (median wall times, s) and every run's
-    in tool_runs_s, floor_runs_s; tool_msgs_per_s, floor_msgs_per_s (input messages over the
-    median); tool_output_msgs_per_s; ratio = tool_s / floor_s; tool_bytes, floor_bytes (size
-    of the output bag). Raises RuntimeError if a run fails or writes another output.
+    in tool_runs_s, floor_runs_s; tool_cpu_s, floor_cpu_s (median CPU times, s);
+    tool_msgs_per_s, floor_msgs_per_s (input messages over the median); tool_output_msgs_per_s;
+    ratio = tool_s / floor_s; tool_bytes, floor_bytes (size of the output bag); axle: the same
+    of the tool on the axle (s, runs_s, cpu_s, msgs_per_s, cpu_msgs_per_s (inputs per CPU
+    second), output_msgs_per_s, outputs_per_input, bytes) with wheel_ratio = its s / tool_s and
+    wheel_cpu_ratio = its cpu_s / tool_cpu_s. Raises RuntimeError if a run fails or writes
+    another output than the other runs of its command.
     """
     results = {}
     with tempfile.TemporaryDirectory(prefix='bench_bag_') as directory:
         for storage in storages:
             input_bag, output_bag = Path(directory) / 'input', Path(directory) / 'output'
+            axle_bag = Path(directory) / 'axle_input'
             write_steering_bag(input_bag, storage, messages)
+            write_steering_bag(axle_bag, storage, messages, '/' + STEERING_WHEEL_ANGLE_TOPIC, 6.0)
             commands = {
                 'tool': [find_executable('steer_tyre_bag'), str(input_bag), str(output_bag),
                          '--storage', storage],
                 'floor': [sys.executable, os.path.abspath(__file__), '--floor', str(input_bag),
                           str(output_bag), storage],
+                'axle': [find_executable('steer_tyre_bag'), str(axle_bag), str(output_bag),
+                         '--storage', storage, '--axle', str(AXLE_PARAMS)],
             }
             runs = {name: [] for name in commands}
+            cpu = {name: [] for name in commands}
             sizes = {}
-            descriptions = set()
+            descriptions = {'wheel': set(), 'axle': set()}
+            names = list(commands)
             for repeat in range(repeats):
-                for name in sorted(commands, reverse=repeat % 2 == 0):
-                    seconds, description, sizes[name] = timed_run(commands[name], output_bag)
+                for name in names[repeat % 3:] + names[:repeat % 3]:
+                    seconds, cpu_s, description, sizes[name] = timed_run(commands[name],
+                                                                         output_bag)
                     runs[name].append(seconds)
-                    descriptions.add(tuple(description))
+                    cpu[name].append(cpu_s)
+                    descriptions['axle' if name == 'axle' else 'wheel'].add(tuple(description))
             shutil.rmtree(input_bag)
-            counts = {count for description in descriptions for _, _, count, _ in description}
-            if len(descriptions) != 1 or counts != {messages}:
-                raise RuntimeError(f'{storage}: the runs wrote different outputs: {descriptions}')
-            tool_s, floor_s = (statistics.median(runs[name]) for name in ('tool', 'floor'))
+            shutil.rmtree(axle_bag)
+            for kind, outputs in (('wheel', OUTPUTS_PER_INPUT), ('axle', AXLE_OUTPUTS_PER_INPUT)):
+                counts = [count for description in descriptions[kind]
+                          for _, _, count, _ in description]
+                if (len(descriptions[kind]) != 1 or set(counts) != {messages}
+                        or len(counts) != outputs):
+                    raise RuntimeError(f'{storage}: the {kind} runs wrote other outputs: '
+                                       f'{descriptions[kind]}')
+            median = {name: statistics.median(runs[name]) for name in commands}
+            median_cpu = {name: statistics.median(cpu[name]) for name in commands}
+            tool_s, floor_s, axle_s = median['tool'], median['floor'], median['axle']
             results[storage] = {
                 'messages': messages, 'tool_s': tool_s, 'floor_s': floor_s,
                 'tool_msgs_per_s': messages / tool_s, 'floor_msgs_per_s': messages / floor_s,
                 'tool_output_msgs_per_s': OUTPUTS_PER_INPUT * messages / tool_s,
                 'ratio': tool_s / floor_s, 'tool_runs_s': runs['tool'],
-                'floor_runs_s': runs['floor'], 'tool_bytes': sizes['tool'],
+                'floor_runs_s': runs['floor'], 'tool_cpu_s': median_cpu['tool'],
+                'floor_cpu_s': median_cpu['floor'], 'tool_bytes': sizes['tool'],
                 'floor_bytes': sizes['floor'],
+                'axle': {
+                    's': axle_s, 'runs_s': runs['axle'], 'cpu_s': median_cpu['axle'],
+                    'msgs_per_s': messages / axle_s,
+                    'cpu_msgs_per_s': messages / median_cpu['axle'],
+                    'output_msgs_per_s': AXLE_OUTPUTS_PER_INPUT * messages / axle_s,
+                    'outputs_per_input': AXLE_OUTPUTS_PER_INPUT, 'bytes': sizes['axle'],
+                    'wheel_ratio': axle_s / tool_s,
+                    'wheel_cpu_ratio': median_cpu['axle'] / median_cpu['tool'],
+                },
             }
     return results
 
@@ -186,14 +240,18 @@ def main():
         floor(Path(arguments.floor[0]), Path(arguments.floor[1]), arguments.floor[2])
         return
     print(f'{os.cpu_count()} cores; {arguments.messages} Float64 input messages, '
-          f'{OUTPUTS_PER_INPUT} output messages each; median of {arguments.repeats} runs, '
-          'tool and floor alternating')
+          f'{OUTPUTS_PER_INPUT} output messages each ({AXLE_OUTPUTS_PER_INPUT} for the axle); '
+          f'median of {arguments.repeats} runs, tool, floor and axle in rotation')
     print(f'{"storage":8s} {"tool s":>7s} {"floor s":>7s} {"ratio":>6s} '
-          f'{"tool in/s":>10s} {"floor in/s":>10s} {"tool out/s":>10s}')
+          f'{"tool in/s":>10s} {"floor in/s":>10s} {"tool out/s":>10s} {"axle s":>7s} '
+          f'{"axle in/s":>10s} {"in/CPU s":>10s} {"x wheel":>7s} {"x CPU":>6s}')
     for storage, figures in measure(arguments.messages, arguments.repeats).items():
+        axle = figures['axle']
         print(f'{storage:8s} {figures["tool_s"]:7.2f} {figures["floor_s"]:7.2f} '
               f'{figures["ratio"]:6.2f} {figures["tool_msgs_per_s"]:10,.0f} '
-              f'{figures["floor_msgs_per_s"]:10,.0f} {figures["tool_output_msgs_per_s"]:10,.0f}')
+              f'{figures["floor_msgs_per_s"]:10,.0f} {figures["tool_output_msgs_per_s"]:10,.0f} '
+              f'{axle["s"]:7.2f} {axle["msgs_per_s"]:10,.0f} {axle["cpu_msgs_per_s"]:10,.0f} '
+              f'{axle["wheel_ratio"]:7.2f} {axle["wheel_cpu_ratio"]:6.2f}')
 
 
 if __name__ == '__main__':

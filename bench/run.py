@@ -27,7 +27,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
   (deserialised and raw, bench/null_node.py): the cost per subscribed output
   (bench_node.measure_outputs);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
-  output topics with rosbags and no kinematics (bench_bag.py);
+  output topics with rosbags and no kinematics, and steer_tyre_bag --axle on as many
+  steering-wheel angles beside it (bench_bag.py);
 * fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, a Dask
   LocalCluster of 2 single-threaded workers and 16 single-bag runs in sequence (bench_fleet.py).
 
@@ -69,6 +70,7 @@ QUICK = {
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
            'node_cpu_ratio': 1.05, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
+           'bag_axle_msgs_per_s': 100_000,
            'fleet_jobs2_speedup': bench_fleet.TARGETS['jobs2_speedup'],
            'fleet_dask_speedup': bench_fleet.TARGETS['dask_speedup']}
 
@@ -166,6 +168,11 @@ def table(report):
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
                     f"{figures['ratio']:.2f}x (targets >= {TARGETS['bag_msgs_per_s']:,} msg/s, "
                     f"<= {TARGETS['bag_ratio']}x)")
+        if 'axle' in figures:
+            axle = figures['axle']
+            rows[-1] += (f"; axle {axle['msgs_per_s']:,.0f} msg/s ({axle['cpu_msgs_per_s']:,.0f} "
+                         f"per CPU s), {axle['wheel_ratio']:.2f}x the wheel's time (target >= "
+                         f"{TARGETS['bag_axle_msgs_per_s']:,} msg/s)")
     if 'fleet' in report:
         rows += bench_fleet.table_rows(report['fleet'])
     return '\n'.join(rows)
@@ -241,6 +248,13 @@ def markdown_table(report):
                     f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
                     f"{figures['floor_msgs_per_s']:,.0f} msg/s | {figures['ratio']:.2f}× the "
                     'time | ≥ 100,000 msg/s, ≤ 1.5× |')
+        if 'axle' in figures:
+            axle = figures['axle']
+            rows.append(f'| `steer_tyre_bag --axle`, 10⁶ Float64, {storage} | '
+                        f"{axle['msgs_per_s']:,.0f} msg/s, {axle['cpu_msgs_per_s']:,.0f} per CPU "
+                        f"s | the wheel's: {figures['tool_msgs_per_s']:,.0f} msg/s | "
+                        f"{axle['wheel_ratio']:.2f}× the time, {axle['wheel_cpu_ratio']:.2f}× "
+                        f"the CPU | ≥ {TARGETS['bag_axle_msgs_per_s']:,} msg/s |")
     if 'fleet' in report:
         rows += fleet_markdown_rows(report['fleet'])
     return '\n'.join(rows)

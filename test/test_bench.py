@@ -27,6 +27,7 @@ import bench_fleet  # noqa: E402
 import bench_node  # noqa: E402
 import pytest  # noqa: E402
 import run  # noqa: E402
+from steer_tyre_kinematics.interface import AXLE_OUTPUTS  # noqa: E402
 from steer_tyre_kinematics.interface import OUTPUTS  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 import stops  # noqa: E402
@@ -115,6 +116,20 @@ def test_bag_figures_are_against_the_floor(quick_run):
     for figures in report['bag'].values():
         assert figures['messages'] == run.QUICK['bag']['messages']
         assert figures['ratio'] == pytest.approx(figures['tool_s'] / figures['floor_s'])
+
+
+def test_axle_bag_figures_are_beside_the_wheels(quick_run):
+    report, _, _ = quick_run
+    # A Float64 steering-wheel input: every published axle output but steering_wheel_angle.
+    outputs = [output for output in AXLE_OUTPUTS if output.published]
+    for figures in report['bag'].values():
+        axle = figures['axle']
+        assert axle['outputs_per_input'] == len(outputs) - 1
+        assert len(axle['runs_s']) == run.QUICK['bag']['repeats']
+        assert axle['msgs_per_s'] == pytest.approx(figures['messages'] / axle['s'])
+        assert axle['wheel_ratio'] == pytest.approx(axle['s'] / figures['tool_s'])
+        assert axle['wheel_cpu_ratio'] == pytest.approx(axle['cpu_s'] / figures['tool_cpu_s'])
+        assert 0 < axle['cpu_s'] and axle['bytes'] > figures['tool_bytes']
 
 
 def test_fleet_figures_count_every_mode(quick_run):
