@@ -19,8 +19,9 @@ The library is convert() (and BagError), and for many bags convert_bag() (one ba
 directory, never raising for the bag's own failure: BagOptions in, BagResult out) and
 convert_bags() (many, in processes or on a Dask cluster); the command line is steer_tyre_bag
 (bag.command.main). Split by concern as rosbags is: cdr (encoders and decoders), storage (the
-bulk writers, the only code on rosbags internals), conversion (steering input, convert(),
-summary), fleet (many bags) and command (the command line). Needs the bag extra: rosbags and
+bulk writers, the only code on rosbags internals), models (what a bag is converted for: the
+wheel, or with --axle the steered axle), conversion (steering input, convert(), summary), fleet
+(many bags) and command (the command line). Needs the bag extra: rosbags and
 tqdm; on a cluster the cluster extra too: dask and distributed.
 """
 

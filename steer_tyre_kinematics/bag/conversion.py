@@ -401,6 +401,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
             if tf_child_frame is not None:
                 tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
                                                       offered_qos_profiles=[TF_QOS])
+                tf_frames = list(zip(child_frame_ids, model.pose_indices, strict=True))
             messages = reader.messages(connections=connections + wrench_connections)
             while True:
                 try:
@@ -438,8 +439,7 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                     columns.append((tf_connection, cdr_tf_message(
                         sec, nanosec, frame_id, [
                             (child, *(quantities[index] for index in indices))
-                            for child, indices in zip(child_frame_ids, model.pose_indices,
-                                                      strict=True)])))
+                            for child, indices in tf_frames])))
                 writer.write_rows(timestamps[keep], columns)
                 written += len(delta)
         if output_path.exists():

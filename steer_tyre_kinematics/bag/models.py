@@ -65,6 +65,10 @@ class Model:
     wrench topic per wheel). Instances: geometry, frame_id, tyre_wrench_timeout (s),
     vertical_loads (N, per wheel), outputs (the Outputs written, in order), unreachable (the skip
     reason of input angles the model cannot reach, or None if it reaches every finite angle).
+    Methods: input_topic(values, joint) (static: the default input topic), solve_inputs(angles)
+    (the angles it solves, rad, (n,), NaN where unreachable) and quantity_values(solved,
+    wrenches) (the tuple over quantities; wrenches: per wheel (forces, torques), N and N m in
+    the outputs' frame, (n, 3) each).
     """
 
     wheels = ('',)
