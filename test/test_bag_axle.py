@@ -59,6 +59,7 @@ from test_bag import run_main
 from test_bag import stamp_of
 from test_bag import STORAGE_PLUGINS
 from test_bag import TYPESTORE
+from test_bag_fleet import cluster  # noqa: F401 the Dask fixture
 from test_bag_wrench import WRENCH
 from test_bag_wrench import wrench_cdr
 import yaml
@@ -343,7 +344,11 @@ def test_tf_carries_both_wheel_poses(tmp_path, capsys, storage):
 
 # --- Many bags -----------------------------------------------------------------------------------
 
-def test_a_fleet_of_axle_bags_is_each_bags_single_conversion(tmp_path, capsys):
+@pytest.mark.parametrize('mode', ['jobs', 'scheduler'])
+def test_a_fleet_of_axle_bags_is_each_bags_single_conversion(tmp_path, capsys, request, mode):
+    """--jobs 2 (worker processes) or --scheduler (a Dask LocalCluster of test_bag_fleet)."""
+    where = (['--jobs', '2'] if mode == 'jobs'
+             else ['--scheduler', request.getfixturevalue('cluster').scheduler_address])
     axle, _ = axle_of({'linkage': 'ackermann'})
     params = params_file(tmp_path / 'axle.yaml', linkage='ackermann')
     inputs = []
@@ -354,8 +359,8 @@ def test_a_fleet_of_axle_bags_is_each_bags_single_conversion(tmp_path, capsys):
             '/bicycle_angle_cmd': (FLOAT64, input_messages('bicycle', angles, times))}))
     options = ['--axle', params, '--input', 'bicycle', '--storage', 'sqlite3']
 
-    status, out, err = run_main([*inputs, '--output-dir', tmp_path / 'fleet', '--jobs', '2',
-                                 *options], capsys)
+    status, out, err = run_main([*inputs, '--output-dir', tmp_path / 'fleet', *where, *options],
+                                capsys)
 
     assert (status, err) == (0, '')
     assert out.splitlines()[-1].split()[:2] == ['total', f'{200 + 201 + 202:,}']
