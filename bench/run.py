@@ -30,8 +30,9 @@ repetitions; the floors are measured in the same run, interleaved with what they
   only steering_wheel_torque, beside steer_tyre_node with every output subscribed
   (bench_node.measure_axle);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
-  output topics with rosbags and no kinematics, and for mcap each --compression of the chunks
-  against none, in time and in output size (bench_bag.py);
+  output topics with rosbags and no kinematics, for mcap each --compression of the chunks
+  against none, in time and in output size, and steer_tyre_bag --axle on as many
+  steering-wheel angles beside it (bench_bag.py);
 * fleet: steer_tyre_bag over 16 bags of 10^5 Float64, --jobs 1 against --jobs 2, a Dask
   LocalCluster of 2 single-threaded workers and 16 single-bag runs in sequence (bench_fleet.py).
 
@@ -77,7 +78,7 @@ QUICK = {
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
            'node_cpu_ratio': 1.05, 'axle_p99_us': 5000.0, 'axle_cpu_ratio_all': 1.8,
            'axle_cpu_ratio_torque': 0.8, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
-           'bag_zstd_size_ratio': 3.0,
+           'bag_zstd_size_ratio': 3.0, 'bag_axle_msgs_per_s': 100_000,
            'fleet_jobs2_speedup': bench_fleet.TARGETS['jobs2_speedup'],
            'fleet_dask_speedup': bench_fleet.TARGETS['dask_speedup']}
 
@@ -219,6 +220,11 @@ def table(report):
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
                     f"{figures['ratio']:.2f}x (targets >= {TARGETS['bag_msgs_per_s']:,} msg/s, "
                     f"<= {TARGETS['bag_ratio']}x)")
+        if 'axle' in figures:
+            axle = figures['axle']
+            rows[-1] += (f"; axle {axle['msgs_per_s']:,.0f} msg/s ({axle['cpu_msgs_per_s']:,.0f} "
+                         f"per CPU s), {axle['wheel_ratio']:.2f}x the wheel's time (target >= "
+                         f"{TARGETS['bag_axle_msgs_per_s']:,} msg/s)")
     if 'compressions' in report['bag'].get('mcap', {}):
         rows.append('bag, mcap chunks ' + '; '.join(
             f"{compression} {each['tool_msgs_per_s']:,.0f} msg/s {each['bytes'] / 1e6:.1f} MB "
@@ -305,6 +311,13 @@ def markdown_table(report):
                     f"{figures['tool_msgs_per_s']:,.0f} msg/s | rosbags read + write: "
                     f"{figures['floor_msgs_per_s']:,.0f} msg/s | {figures['ratio']:.2f}× the "
                     'time | ≥ 100,000 msg/s, ≤ 1.5× |')
+        if 'axle' in figures:
+            axle = figures['axle']
+            rows.append(f'| `steer_tyre_bag --axle`, 10⁶ Float64, {storage} | '
+                        f"{axle['msgs_per_s']:,.0f} msg/s, {axle['cpu_msgs_per_s']:,.0f} per CPU "
+                        f"s | the wheel's: {figures['tool_msgs_per_s']:,.0f} msg/s | "
+                        f"{axle['wheel_ratio']:.2f}× the time, {axle['wheel_cpu_ratio']:.2f}× "
+                        f"the CPU | ≥ {TARGETS['bag_axle_msgs_per_s']:,} msg/s |")
     compressions = report['bag'].get('mcap', {}).get('compressions', {})
     for compression, each in compressions.items():
         if compression != 'none':

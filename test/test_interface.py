@@ -19,9 +19,11 @@ import math
 import numpy as np
 import pytest
 from steer_tyre_kinematics.bag.cdr import ENCODERS
+from steer_tyre_kinematics.interface import AXLE_OUTPUTS
 from steer_tyre_kinematics.interface import output_numbers
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import published_axle_outputs
 from steer_tyre_kinematics.interface import QUANTITIES
 from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.kinematics import solve
@@ -77,3 +79,14 @@ def test_readable_columns_convert_angles_to_degrees():
         for column in output.columns:
             if column.csv.endswith('_rad'):
                 assert column.scale == pytest.approx(180.0 / math.pi)
+
+
+@pytest.mark.parametrize('theta_is_input', [True, False])
+@pytest.mark.parametrize('linkage', ['rack', 'ackermann'])
+def test_published_axle_outputs_drop_theta_as_input_and_a_missing_rack(theta_is_input, linkage):
+    topics = [output.topic for output in published_axle_outputs(theta_is_input, linkage)]
+    assert ('steering_wheel_angle' in topics) is not theta_is_input
+    assert ('rack_force' in topics) is (linkage == 'rack')
+    assert 'ackermann_percentage' not in topics
+    assert topics == [output.topic for output in AXLE_OUTPUTS if output.topic in topics]
+    assert len(topics) == len(AXLE_OUTPUTS) - 1 - theta_is_input - (linkage != 'rack')

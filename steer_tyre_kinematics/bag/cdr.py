@@ -16,8 +16,8 @@
 CDR of the outputs and the steering input: whole numpy arrays of messages, little-endian.
 
 Each encoder returns (n,) fixed-size numpy void messages byte-equal to rosbags' serialize_cdr;
-ENCODERS has one per message type of interface.OUTPUTS, all called as
-encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes the wheel's transforms as
+ENCODERS has one per message type of interface.OUTPUTS and AXLE_OUTPUTS, all called as
+encode(sec, nanosec, frame_id, *quantities); cdr_tf_message encodes the wheels' transforms as
 /tf.
 """
 
@@ -27,6 +27,7 @@ import numpy as np
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 
+from ..interface import AXLE_OUTPUTS
 from ..interface import FLOAT64
 from ..interface import OUTPUTS
 from ..interface import POINT_STAMPED
@@ -174,6 +175,6 @@ ENCODERS = {
     POSE_STAMPED: cdr_pose_stamped,
 }
 
-_missing = sorted({output.msgtype for output in OUTPUTS} - ENCODERS.keys())
+_missing = sorted({output.msgtype for output in OUTPUTS + AXLE_OUTPUTS} - ENCODERS.keys())
 if _missing:
-    raise ImportError(f'interface.OUTPUTS uses message types without a CDR encoder: {_missing}')
+    raise ImportError(f'interface outputs use message types without a CDR encoder: {_missing}')

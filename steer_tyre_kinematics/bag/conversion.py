@@ -16,14 +16,14 @@
 The conversion: steering messages of an input bag in, the node's outputs out, in bulk.
 
 convert() reads the steering angle (std_msgs/msg/Float64, one joint's position in
-sensor_msgs/msg/JointState, or the road-wheel angle of ackermann_msgs/msg/AckermannDriveStamped)
-and the tyre wrenches (geometry_msgs/msg/WrenchStamped) if the bag
-has them, skips what the node would ignore and counts why, solves a chunk of
-angles at a time with the vectorised kinematics.solve, encodes every output of
-interface.OUTPUTS as whole arrays of CDR and writes them through storage.BulkWriter, at the
-input's bag times, into a staging directory renamed into place once complete. A run first
-removes the staging directories that killed runs left beside the same output (see
-_remove_dead_scratch).
+sensor_msgs/msg/JointState, or drive.steering_angle of ackermann_msgs/msg/AckermannDriveStamped)
+and the tyre wrenches (geometry_msgs/msg/WrenchStamped, one topic per wheel) if the bag has
+them, skips what the node would ignore and counts why, solves a chunk of angles at a time with
+the vectorised core of its model (models.WheelModel: kinematics.solve, the outputs of
+interface.OUTPUTS; models.AxleModel: axle.solve_axle, those of interface.AXLE_OUTPUTS), encodes
+every output as whole arrays of CDR and writes them through storage.BulkWriter, at the input's
+bag times, into a staging directory renamed into place once complete. A run first removes the
+staging directories that killed runs left beside the same output (see _remove_dead_scratch).
 """
 
 from collections import Counter
@@ -48,23 +48,20 @@ from .cdr import cdr_tf_message
 from .cdr import decode_float64
 from .cdr import ENCODERS
 from .cdr import TYPESTORE
+from .models import MODELS
+from .models import SIDE_PLACEHOLDER
 from .storage import BulkWriter
 from .storage import DEFAULT_COMPRESSION
 from .storage import STORAGES
 from ..interface import ACKERMANN_TYPE
 from ..interface import JOINT_STATES_TYPE
 from ..interface import OUTPUT_QOS_DEPTH
-from ..interface import OUTPUTS
 from ..interface import quantity_indices
-from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TYPE
 from ..interface import TF_QOS_DEPTH
 from ..interface import TF_TOPIC
 from ..interface import TF_TYPE
 from ..interface import TYRE_WRENCH_TYPE
-from ..kinematics import solve
-from ..kinematics import steering_angle_from_road_wheel_angle
-from ..parameters import geometry_from_parameters
 from ..tf_frames import frames_problem
 from ..tf_frames import wheel_frames
 from ..tf_frames import wheel_transforms
@@ -89,7 +86,6 @@ SKIP_UNDECODABLE = 'not decodable as CDR'
 SKIP_LENGTH_MISMATCH = 'name/position length mismatch'
 SKIP_JOINT_ABSENT = 'joint absent'
 SKIP_NON_FINITE = 'non-finite steering angle'
-SKIP_UNREACHABLE = 'road-wheel angle beyond reach'
 # Why a tyre wrench is ignored, in the node's order of checks.
 IGNORE_UNDECODABLE = 'not decodable as CDR'
 IGNORE_FRAME = 'in another frame'
@@ -100,10 +96,10 @@ class BagError(Exception):
     """A bag or an argument the tool cannot use; the message is one line."""
 
 
-def output_topics(namespace):
-    """Return {topic: type} of interface.OUTPUTS under namespace ('/' or '/front_left')."""
+def output_topics(namespace, outputs=MODELS['wheel'].outputs):
+    """Return {topic: type} of outputs under namespace ('/' or '/front_left')."""
     prefix = '/' + namespace.strip('/') if namespace.strip('/') else ''
-    return {f'{prefix}/{output.topic}': output.msgtype for output in OUTPUTS}
+    return {f'{prefix}/{output.topic}': output.msgtype for output in outputs}
 
 
 class _NoBar:
@@ -146,26 +142,26 @@ def progress_bar(total, stream, **options):
 
 class _Steering:
     """
-    Decodes chunks of input messages of type msgtype into steering angles and header stamps.
+    Decodes chunks of input messages of type msgtype into the model's solved angles and stamps.
 
-    With road_wheel_of (a KingpinGeometry) the input angles are road-wheel angles psi, turned
-    into steering angles delta on that geometry's branch; those beyond its reach are skipped.
+    The model (models.Model) turns the input angles into the angles it solves (psi into delta,
+    psi_b into theta); those it cannot reach are skipped and counted as model.unreachable.
     joint: the joint of JointState input.
     """
 
-    def __init__(self, msgtype, joint, road_wheel_of=None):
+    def __init__(self, msgtype, joint, model):
         self.msgtype = msgtype
         self.joint = joint
-        self.road_wheel_of = road_wheel_of
+        self.model = model
         self.skipped = Counter()
 
     def decode(self, timestamps, raws):
         """
         Return (keep, delta, sec, nanosec) of a chunk of messages at bag times timestamps, ns.
 
-        keep: which messages give outputs; delta: their angles, rad; sec, nanosec: their output
-        header stamps (the JointState or AckermannDriveStamped stamp when non-zero, else the
-        bag time).
+        keep: which messages give outputs; delta: their solved angles, rad; sec, nanosec: their
+        output header stamps (the JointState or AckermannDriveStamped stamp when non-zero, else
+        the bag time).
         """
         sec = timestamps // NANOSECONDS_PER_SECOND
         nanosec = timestamps % NANOSECONDS_PER_SECOND
@@ -185,10 +181,11 @@ class _Steering:
                         sec[index], nanosec[index] = stamp
         finite = np.isfinite(delta)
         self.skipped[SKIP_NON_FINITE] += int(np.count_nonzero(decodable & ~finite))
-        if self.road_wheel_of is not None:
-            delta = steering_angle_from_road_wheel_angle(self.road_wheel_of, delta)
+        if self.model.unreachable is not None:
+            delta = self.model.solve_inputs(delta)
             reached = np.isfinite(delta)
-            self.skipped[SKIP_UNREACHABLE] += int(np.count_nonzero(decodable & finite & ~reached))
+            self.skipped[self.model.unreachable] += int(
+                np.count_nonzero(decodable & finite & ~reached))
             finite &= reached
         keep = decodable & finite
         return keep, delta[keep], sec[keep], nanosec[keep]
@@ -221,15 +218,17 @@ class _Steering:
 
 class _TyreWrenches:
     """
-    The tyre wrenches of a bag, applied to the steering messages by bag time as the node does.
+    The tyre wrenches of one wheel, applied to the steering messages by bag time as the node does.
 
     A wrench applies to the steering messages at its bag time and after, until one more recent
     replaces it or it is older than the timeout (0: never); else the static vertical load.
     """
 
-    def __init__(self, frame_id, timeout_s, vertical_load):
+    def __init__(self, topic, frame_id, timeout_s, vertical_load):
+        self.topic = topic
         self.frame_id = frame_id
         self.timeout_ns = round(timeout_s * NANOSECONDS_PER_SECOND)
+        self.vertical_load = vertical_load
         self.static_force = np.array([0.0, 0.0, vertical_load])
         self.applied = 0
         self.ignored = Counter()
@@ -343,24 +342,62 @@ def _one_line(error):
     return ' '.join(str(error).split()) or type(error).__name__
 
 
+def _tf_frames(model, frame_id, tf_child_frame):
+    """
+    Return the (parent, child) frames of --tf: tf_frames.wheel_frames of each wheel of model.
+
+    Raises BagError unless tf2 takes each wheel's (tf_frames.frames_problem) and the wheels'
+    child frames differ. model: a models.Model class.
+    """
+    child_frame_ids = model.tf_child_frames(tf_child_frame)
+    for child_frame_id in child_frame_ids:
+        problem = frames_problem(frame_id, child_frame_id, '--tf')
+        if problem:
+            raise BagError(problem)
+    if len(set(child_frame_ids)) < len(child_frame_ids):
+        raise BagError(f'--tf {tf_child_frame!r} names every wheel the same: put '
+                       f'{SIDE_PLACEHOLDER} in it for the side (e.g. {SIDE_PLACEHOLDER}_wheel '
+                       'gives left_wheel and right_wheel)')
+    return [frames for child_frame_id in child_frame_ids
+            for frames in wheel_frames(frame_id, child_frame_id)]
+
+
+def _open_wrenches(input_path, reader, model, wrench_topics):
+    """Return a _TyreWrenches per wheel of the model and the input's connections of them."""
+    wrenches = [_TyreWrenches(topic, model.frame_id, model.tyre_wrench_timeout, load)
+                for topic, load in zip(wrench_topics, model.vertical_loads, strict=True)]
+    connections = [c for c in reader.connections if c.topic in wrench_topics]
+    for topic in wrench_topics:
+        wrong = sorted({c.msgtype for c in connections
+                        if c.topic == topic and c.msgtype != TYRE_WRENCH_TYPE})
+        if wrong:
+            raise BagError(f'topic {topic} in {input_path} has type {", ".join(wrong)}, '
+                           f'expected {TYRE_WRENCH_TYPE}')
+    return wrenches, connections
+
+
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
-            wrench_topic=None, tf_child_frame=None, *, compression=DEFAULT_COMPRESSION,
-            on_progress=None, counts=None):
+            wrench_topics=None, tf_child_frame=None, *, model='wheel',
+            compression=DEFAULT_COMPRESSION, on_progress=None, counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
-    values: parameter values (geometry, frame_id, vertical_load, tyre_wrench_timeout).
-    wrench_topic: the topic of the tyre wrenches, if the bag has it. The output is written in a
+    model: a key of models.MODELS, 'wheel' or 'axle'. values: its parameter values (geometry,
+    frame_id, the input angle, the vertical loads, tyre_wrench_timeout). wrench_topics: the
+    topics of each wheel's tyre wrenches, if the bag has them (None: the model's defaults,
+    /tyre_wrench, or /left/tyre_wrench and /right/tyre_wrench). The output is written in a
     temporary sibling directory and moved to output_path only once complete; an existing
-    output_path is replaced then. Raises BagError.
+    output_path is replaced then. Raises BagError, and ParameterError for invalid values.
 
     tf_child_frame: if not None, also write TF_TOPIC, per input the transforms of
-    tf_frames.wheel_frames(frame_id, tf_child_frame): the wheel pose and the tyre contact frame,
-    stamped and timed as the outputs.
+    tf_frames.wheel_frames(frame_id, tf_child_frame) of each wheel: the wheel pose and the tyre
+    contact frame, stamped and timed as the outputs; the axle's two wheels' four in one message,
+    {side} in tf_child_frame replaced by left and right.
 
     topic: the steering topic, of std_msgs/msg/Float64 or AckermannDriveStamped
-    (drive.steering_angle, always a road-wheel angle psi, whatever values' input_angle), or of
-    sensor_msgs/msg/JointState when joint is given.
+    (drive.steering_angle: the wheel's road-wheel angle psi whatever values' input_angle, the
+    axle's bicycle angle psi_b whatever values' input), or of sensor_msgs/msg/JointState when
+    joint is given.
 
     compression: of the chunks of an mcap output, one of storage.COMPRESSIONS.
 
@@ -369,26 +406,24 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     in all. counts: a dict to fill, when complete, with read (steering messages read), written
     (output messages written) and skipped (steering messages that gave no output).
     """
-    geometry = geometry_from_parameters(values)
+    model_class = MODELS[model]
     frame_id = values['frame_id']
     if tf_child_frame is not None:
-        problem = frames_problem(frame_id, tf_child_frame, '--tf')
-        if problem:
-            raise BagError(problem)
+        tf_frames = _tf_frames(model_class, frame_id, tf_child_frame)
     expected_types = (STEERING_ANGLE_TYPE, ACKERMANN_TYPE) if joint is None \
         else (JOINT_STATES_TYPE,)
     reader, connections, msgtype = _open_input(input_path, topic, expected_types)
-    wrench_connections = [c for c in reader.connections if c.topic == wrench_topic]
-    wrong = sorted({c.msgtype for c in wrench_connections if c.msgtype != TYRE_WRENCH_TYPE})
-    if wrong:
+    try:
+        model = model_class(values, joint, msgtype)
+        wrench_topics = model.wrench_topics if wrench_topics is None else tuple(wrench_topics)
+        wrenches, wrench_connections = _open_wrenches(input_path, reader, model, wrench_topics)
+    except BaseException:
         reader.close()
-        raise BagError(f'topic {wrench_topic} in {input_path} has type {", ".join(wrong)}, '
-                       f'expected {TYRE_WRENCH_TYPE}')
+        raise
+    wrenches_of = {wrench.topic: wrench for wrench in wrenches}
     total = sum(connection.msgcount for connection in connections + wrench_connections)
-    road_wheel = values['input_angle'] == 'road_wheel' or msgtype == ACKERMANN_TYPE
-    steering = _Steering(msgtype, joint, geometry if road_wheel else None)
-    wrenches = _TyreWrenches(frame_id, values['tyre_wrench_timeout'], values['vertical_load'])
-    output_indices = [quantity_indices(output) for output in OUTPUTS]
+    steering = _Steering(msgtype, joint, model)
+    output_indices = [quantity_indices(output, model.quantities) for output in model.outputs]
     read = written = done = 0
     first_time = last_time = None
     latest_time = 0
@@ -404,13 +439,13 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         with progress_bar(total, progress_stream) as progress, \
                 BulkWriter(staged, version=9, storage_plugin=STORAGES[storage],
                            compression=compression) as writer:
-            connections_out = [writer.add_connection(name, msgtype, typestore=TYPESTORE,
+            connections_out = [writer.add_connection(name, output_type, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
-                               for name, msgtype in output_topics(namespace).items()]
+                               for name, output_type in output_topics(namespace,
+                                                                      model.outputs).items()]
             if tf_child_frame is not None:
                 tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
                                                       offered_qos_profiles=[TF_QOS])
-                tf_frames = wheel_frames(frame_id, tf_child_frame)
             messages = reader.messages(connections=connections + wrench_connections)
             while True:
                 try:
@@ -426,9 +461,9 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 if on_progress is not None:
                     on_progress(done, total)
                 for connection, timestamp, raw in chunk:
-                    if connection.topic == wrench_topic:
-                        wrenches.add(timestamp, raw)
-                chunk = [message for message in chunk if message[0].topic != wrench_topic]
+                    if connection.topic in wrenches_of:
+                        wrenches_of[connection.topic].add(timestamp, raw)
+                chunk = [message for message in chunk if message[0].topic not in wrenches_of]
                 if not chunk:
                     continue
                 _, times, raws = zip(*chunk)
@@ -437,17 +472,19 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 first_time = times[0] if first_time is None else first_time
                 last_time = times[-1]
                 keep, delta, sec, nanosec = steering.decode(timestamps, raws)
-                state = solve(geometry, delta)
-                quantities = quantity_values(geometry, state,
-                                             *wrenches.in_force(timestamps[keep]))
+                state = model.solve(delta)
+                quantities = model.quantity_values(state, [
+                    wrench.in_force(timestamps[keep]) for wrench in wrenches])
                 columns = [
                     (connection, ENCODERS[output.msgtype](
                         sec, nanosec, frame_id, *(quantities[index] for index in indices)))
                     for connection, output, indices in zip(
-                        connections_out, OUTPUTS, output_indices, strict=True)]
+                        connections_out, model.outputs, output_indices, strict=True)]
                 if tf_child_frame is not None:
                     columns.append((tf_connection, cdr_tf_message(
-                        sec, nanosec, tf_frames, wheel_transforms(state))))
+                        sec, nanosec, tf_frames, [
+                            transform for wheel in model.wheel_states(state)
+                            for transform in wheel_transforms(wheel)])))
                 writer.write_rows(timestamps[keep], columns)
                 written += len(delta)
         if output_path.exists():
@@ -461,19 +498,23 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         if lock is not None:
             lock.close()
     summary = _summary(input_path, output_path, topic, read, written, steering.skipped,
-                       storage, namespace, first_time, last_time)
+                       storage, namespace, first_time, last_time, model.outputs)
     if msgtype == ACKERMANN_TYPE:
-        summary += (f' {topic} is {ACKERMANN_TYPE}: its drive.steering_angle is the road-wheel '
-                    'angle psi, solved into delta.')
-    if wrench_connections:
-        summary += ' ' + _wrench_summary(wrench_topic, wrenches, values)
+        summary += (f' {topic} is {ACKERMANN_TYPE}: its drive.steering_angle is '
+                    f'{model.ackermann_angle}.')
+    for wrench in wrenches:
+        if any(connection.topic == wrench.topic for connection in wrench_connections):
+            summary += ' ' + _wrench_summary(wrench, model.tyre_wrench_timeout)
     if tf_child_frame is not None:
-        (wheel, contact) = wheel_frames(frame_id, tf_child_frame)
-        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), each the transforms from '
-                    f'{wheel[0]!r} to {wheel[1]!r} (the wheel pose) and from {contact[0]!r} to '
-                    f'{contact[1]!r} (the tyre contact frame).')
+        transforms = ', and '.join(
+            f'from {wheel[0]!r} to {wheel[1]!r} (the wheel pose) and from {contact[0]!r} to '
+            f'{contact[1]!r} (the tyre contact frame)'
+            for wheel, contact in zip(tf_frames[::2], tf_frames[1::2]))
+        summary += (f' Also wrote {written} on {TF_TOPIC} ({TF_TYPE}), each the transforms '
+                    f'{transforms}.')
     if counts is not None:
-        counts.update(read=read, written=(len(OUTPUTS) + (tf_child_frame is not None)) * written,
+        counts.update(read=read,
+                      written=(len(model.outputs) + (tf_child_frame is not None)) * written,
                       skipped=sum(steering.skipped.values()))
     return summary
 
@@ -485,20 +526,20 @@ def _reasons(counts):
 
 
 def _summary(input_path, output_path, topic, read, written, skipped, storage, namespace,
-             first_time, last_time):
+             first_time, last_time, outputs):
     span = ('no messages' if first_time is None else
             f'bag time {_seconds(first_time)} s to {_seconds(last_time)} s, '
             f'a span of {_seconds(last_time - first_time)} s')
-    return (f'Read {read} messages on {topic} from {input_path}; wrote {len(OUTPUTS) * written} '
-            f'({written} on each of {", ".join(output_topics(namespace))}) to {output_path} '
-            f'({storage}); skipped {sum(skipped.values())}{_reasons(skipped)}; {span}.')
+    return (f'Read {read} messages on {topic} from {input_path}; wrote {len(outputs) * written} '
+            f'({written} on each of {", ".join(output_topics(namespace, outputs))}) to '
+            f'{output_path} ({storage}); skipped {sum(skipped.values())}{_reasons(skipped)}; '
+            f'{span}.')
 
 
-def _wrench_summary(wrench_topic, wrenches, values):
-    timeout = values['tyre_wrench_timeout']
+def _wrench_summary(wrenches, timeout):
     expiry = f'each for {timeout:g} s' if timeout else 'none expiring'
-    return (f'Tyre wrenches on {wrench_topic}: applied {wrenches.applied} ({expiry}; else the '
-            f"vertical load {values['vertical_load']:g} N), ignored "
+    return (f'Tyre wrenches on {wrenches.topic}: applied {wrenches.applied} ({expiry}; else the '
+            f'vertical load {wrenches.vertical_load:g} N), ignored '
             f'{sum(wrenches.ignored.values())}{_reasons(wrenches.ignored)}.')
 
 
