@@ -433,7 +433,8 @@ def render_parameters_yaml(values, comment, table=WHEEL_TABLE):
     for spec in table.parameters:
         prefix, _, name = spec.name.rpartition('.')
         if prefix != group:
-            lines.append(f'    {prefix}:')
+            if prefix:
+                lines.append(f'    {prefix}:')
             group = prefix
         indent = '      ' if prefix else '    '
         value = values[spec.name]

@@ -63,6 +63,24 @@ def test_config_files_are_as_written_by_the_parameter_table(file_name):
         parameters.render_parameters_yaml(values, comment, table)
 
 
+def test_a_plain_name_after_a_nested_group_reads_back(tmp_path):
+    """Nested groups between plain names: each group line once, no empty one ('    :')."""
+    specs = parameters.AXLE_PARAMETERS
+    left, right = ([spec for spec in specs if spec.name.startswith(f'{side}.')]
+                   for side in ('left', 'right'))
+    plain = [spec for spec in specs if '.' not in spec.name]
+    half = len(plain) // 2
+    table = parameters.ParameterTable(parameters.AXLE_NODE_NAME,
+                                      tuple(left + plain[:half] + right + plain[half:]),
+                                      parameters.axle_from_parameters)
+    text = parameters.render_parameters_yaml(table.defaults, 'interleaved', table)
+    lines = text.splitlines()
+    assert '    :' not in lines
+    assert lines.count('    left:') == lines.count('    right:') == 1
+    values = load_parameters_file(write(tmp_path, text), table=table)
+    assert values == table.defaults == parameters.AXLE_DEFAULTS
+
+
 def test_defaults_are_the_papers_example_for_a_front_left_wheel():
     assert math.degrees(DEFAULTS['caster_angle']) == pytest.approx(-5.0)
     assert math.degrees(DEFAULTS['lean_angle']) == pytest.approx(13.0)
