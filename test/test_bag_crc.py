@@ -17,13 +17,13 @@ steer_tyre_bag's mcap outputs: CRCs and chunk compression, checked by an indepen
 
 The reader is the mcap library's, with CRC validation.
 
-Each output kind (a single bag, a single bag with /tf, a fleet converted in worker processes)
-is written with each --compression. The mcap library checks the chunk CRCs as its readers do
-when they open a chunk, and the data section's CRC as its streaming reader does; the summary's
-CRC, which it does not check, is computed here from the spec. A byte flipped in each kind of
-record of the data section must fail these checks; rosbags, the project's reader, must read
-every compression as the same messages, and refuse a chunk whose CRC fails, as the tool then
-refuses such an input.
+Each output kind (a single bag, a single bag with /tf, a fleet converted in worker processes,
+and the same three for the steered axle, --axle) is written with each --compression. The mcap
+library checks the chunk CRCs as its readers do when they open a chunk, and the data section's
+CRC as its streaming reader does; the summary's CRC, which it does not check, is computed here
+from the spec. A byte flipped in each kind of record of the data section must fail these
+checks; rosbags, the project's reader, must read every compression as the same messages, and
+refuse a chunk whose CRC fails, as the tool then refuses such an input.
 """
 
 from io import BytesIO
@@ -62,7 +62,10 @@ import zstandard
 # Enough inputs for several 1 MiB chunks.
 ANGLES = np.linspace(-0.6, 0.6, 8000)
 FLEET = ('drive_a', 'drive_b')
-KINDS = ('single', 'tf', 'fleet')
+KINDS = ('single', 'tf', 'fleet', 'axle', 'axle tf', 'axle fleet')
+# The axle reads the same Float64 angles as steering-wheel angles, within its reach.
+AXLE_OPTIONS = ['--axle', Path(__file__).resolve().parents[1] / 'config' / 'axle.yaml',
+                '--topic', '/steering_angle']
 CHUNK_FIELD = {'none': '', 'zstd': 'zstd', 'lz4': 'lz4'}
 CHUNK_OPCODE, MESSAGE_INDEX_OPCODE, METADATA_OPCODE, DATA_END_OPCODE = 0x06, 0x07, 0x0C, 0x0F
 # What a reader raises on damaged chunks besides the mcap library's errors: zstandard's, and
@@ -92,10 +95,15 @@ def outputs(inputs, tmp_path_factory):
             'tf': [directory / 'drive', work / 'tf', '--tf', 'wheel'],
             'fleet': [*(directory / name for name in FLEET), '--output-dir', work / 'fleet',
                       '--jobs', '2'],
+            'axle': [directory / 'drive', work / 'axle', *AXLE_OPTIONS],
+            'axle tf': [directory / 'drive', work / 'axle_tf', '--tf', '{side}_wheel',
+                        *AXLE_OPTIONS],
+            'axle fleet': [*(directory / name for name in FLEET), '--output-dir',
+                           work / 'axle_fleet', '--jobs', '2', *AXLE_OPTIONS],
         }
         for kind, argv in argvs.items():
             assert command_status(argv + ['--compression', compression]) == 0
-            files[kind, compression] = sorted((work / kind).glob('**/*.mcap'))
+            files[kind, compression] = sorted((work / kind.replace(' ', '_')).glob('**/*.mcap'))
     return files
 
 
@@ -161,7 +169,7 @@ def flipped(data, position):
 @pytest.mark.parametrize('kind', KINDS)
 def test_every_crc_is_written_and_valid(outputs, kind, compression):
     paths = outputs[kind, compression]
-    assert len(paths) == (len(FLEET) if kind == 'fleet' else 1)
+    assert len(paths) == (len(FLEET) if kind.endswith('fleet') else 1)
     for path in paths:
         data = path.read_bytes()
         with open(path, 'rb') as stream:
@@ -184,8 +192,9 @@ def test_every_crc_is_written_and_valid(outputs, kind, compression):
 
 
 @pytest.mark.parametrize('compression', COMPRESSIONS)
-def test_the_mcap_readers_read_every_message(outputs, compression):
-    (path,) = outputs['tf', compression]
+@pytest.mark.parametrize('kind', ['tf', 'axle tf'])
+def test_the_mcap_readers_read_every_message(outputs, kind, compression):
+    (path,) = outputs[kind, compression]
     data = path.read_bytes()
     messages = read_all(data, NonSeekingReader)
     assert messages == read_rosbags(path.parent)
