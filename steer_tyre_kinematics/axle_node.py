@@ -54,11 +54,11 @@ from .diagnostics import AXLE_IGNORE_CAUSES
 from .diagnostics import UNREACHABLE_BICYCLE_ANGLE
 from .diagnostics import UNREACHABLE_STEERING_WHEEL_ANGLE
 from .interface import AXLE_NODE_NAME
-from .interface import AXLE_OUTPUTS
 from .interface import AXLE_QUANTITIES
 from .interface import axle_quantity_values
 from .interface import AXLE_TYRE_WRENCH_TOPICS
 from .interface import BICYCLE_ANGLE_CMD_TOPIC
+from .interface import published_axle_outputs
 from .interface import STEERING_WHEEL_ANGLE_TOPIC
 from .marker_messages import fill_linkage_marker
 from .marker_messages import fill_marker_array
@@ -81,16 +81,11 @@ def advertised_outputs(values, linkage):
     """
     Return the rows of interface.AXLE_OUTPUTS the node publishes with these parameter values.
 
-    The published ones, but steering_wheel_angle while it is the input topic (input
-    steering_wheel, no steering_joint) and rack_force for the ackermann linkage.
+    interface.published_axle_outputs: steering_wheel_angle is the input topic for input
+    steering_wheel without a steering_joint.
     """
-    dropped = set()
-    if values['input'] == 'steering_wheel' and not values['steering_joint']:
-        dropped.add(STEERING_WHEEL_ANGLE_TOPIC)
-    if linkage != 'rack':
-        dropped.add('rack_force')
-    return tuple(output for output in AXLE_OUTPUTS
-                 if output.published and output.topic not in dropped)
+    return published_axle_outputs(
+        values['input'] == 'steering_wheel' and not values['steering_joint'], linkage)
 
 
 class SteerAxleNode(SteeringNode):

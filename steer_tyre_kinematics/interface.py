@@ -219,6 +219,20 @@ AXLE_QUANTITIES = ('steering_wheel_angle', 'bicycle_angle') + tuple(
     'ackermann_percentage')
 
 
+def published_axle_outputs(theta_is_input, linkage):
+    """
+    Return the rows of AXLE_OUTPUTS published for an input and a linkage, in table order.
+
+    The published ones, but steering_wheel_angle when the steering-wheel angle theta is the
+    input itself (theta_is_input) and rack_force for a linkage other than 'rack'.
+    """
+    dropped = {STEERING_WHEEL_ANGLE_TOPIC} if theta_is_input else set()
+    if linkage != 'rack':
+        dropped.add('rack_force')
+    return tuple(output for output in AXLE_OUTPUTS
+                 if output.published and output.topic not in dropped)
+
+
 def quantity_values(geometry, state, force, torque=None):
     """
     Return the tuple over QUANTITIES of a kinematics.WheelState of geometry.
