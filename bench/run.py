@@ -167,7 +167,7 @@ def axle_rows(axle):
 
 
 def axle_markdown_rows(axle):
-    """Return the README table's rows of the axle section: each cell, then the two ratios."""
+    """Return the Performance table's rows of the axle section: each cell, then the two ratios."""
     rows = []
     for name, cell in axle['cells'].items():
         what = AXLE_CELL_WORDS[name].format(count=cell['outputs_subscribed'])
@@ -243,7 +243,7 @@ def listed(subject, key, style):
 
 
 def outputs_markdown_rows(outputs):
-    """Return the README table's rows of the node's cost by subscribed outputs, at 1 kHz."""
+    """Return the Performance table's rows of the node's cost by subscribed outputs, at 1 kHz."""
     cells = {(cell['subject'], cell['subscribed']): cell for cell in outputs['cells']}
     paired = {ratio['subscribed']: ratio for ratio in outputs['paired_ratios']}
     rows = []
@@ -269,7 +269,7 @@ def outputs_markdown_rows(outputs):
 
 
 def markdown_table(report):
-    """Return the README's Performance table of a report: figure, floor, ratio and target."""
+    """Return the Performance table (doc/performance.md) of a report: figure, floor, ratio and target."""
     rows = ['| what | figure | floor, same run | ratio | target |', '|---|---|---|---|---|']
     if 'core' not in report:  # --only axle
         return '\n'.join(rows + axle_markdown_rows(report['axle']))
@@ -337,7 +337,7 @@ def markdown_table(report):
 
 
 def fleet_markdown_rows(fleet):
-    """Return the README table's rows of the fleet section of a report."""
+    """Return the Performance table's rows of the fleet section of a report."""
     modes = fleet['modes']
     bags = f"{fleet['bags']} bags × {fleet['messages_per_bag']:,}"
     return [
@@ -367,7 +367,7 @@ def main():
     parser.add_argument('--only', choices=('axle',),
                         help='measure this section alone (with the machine and settings)')
     parser.add_argument('--markdown-from', metavar='REPORT',
-                        help="print the README's table of an earlier report; measure nothing")
+                        help="print the documentation's table of an earlier report; measure nothing")
     arguments = parser.parse_args()
     if arguments.markdown_from:
         print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))

@@ -141,7 +141,7 @@ def table(report):
 
 
 def markdown_table(report):
-    """Return the README's table of a soak report, a row per minute."""
+    """Return the table of a soak report in doc/reliability.md, a row per minute."""
     rows = ['| minute | sent at the rate | delivered | latency p50 | latency p99 | '
             'resident memory | CPU per input |', '|---|---|---|---|---|---|---|']
     for minute in report['minutes']:
@@ -159,7 +159,7 @@ def main():
     parser.add_argument('--duration', type=float, default=600.0, help='seconds of sending')
     parser.add_argument('--output', help='JSON report to write')
     parser.add_argument('--markdown-from', metavar='REPORT',
-                        help="print the README's table of an earlier report; measure nothing")
+                        help="print the documentation's table of an earlier report; measure nothing")
     arguments = parser.parse_args()
     if arguments.markdown_from:
         print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Draw the node's RViz markers as the README shows them: docs/markers.png.
+Draw the node's RViz markers as the documentation shows them (doc/topics.md): docs/markers.png.
 
     python scripts/marker_picture.py             # writes docs/markers.png
     python scripts/marker_picture.py --check     # fails when docs/markers.png is out of date
@@ -187,7 +187,7 @@ def draw(array, title=''):
 
 
 def picture_title(delta_deg=DELTA_DEG, values=DEFAULTS):
-    """Return the README picture's title: the steering angle and the geometry."""
+    """Return the picture's title: the steering angle and the geometry."""
     geometry = geometry_from_parameters(values)
     return (f'markers of steer_tyre_node at delta = {delta_deg:g} deg (steered right), '
             f'default geometry: phi = {math.degrees(geometry.caster_angle):g} deg, '

@@ -18,7 +18,7 @@ The node's ROS interface: names, message types, QoS depth and the table of its o
 OUTPUTS is the one declaration of what the node publishes: per output its topic, message type,
 unit, meaning, the quantities that fill it and its columns in the sweep's CSV and tables. The
 node's publishers, the bag tool's topics and encoders, the sweep, the demo, the tests, the
-benchmark and the README's topic table all come from it. No rclpy: the tools import it too.
+benchmark and the documentation's topic tables all come from it. No rclpy: the tools import it too.
 """
 
 import math
@@ -101,9 +101,9 @@ class Output(NamedTuple):
     quantities: tuple
     """Names in QUANTITIES that fill the message, in its field order."""
     unit: str
-    """Unit of the content, as the README shows it."""
+    """Unit of the content, as the documentation's topic tables show it."""
     meaning: str
-    """What the content is, with its paper symbol and sign, as the README shows it."""
+    """What the content is, with its paper symbol and sign, as the topic tables show it."""
     columns: tuple
     """One Column per number of the content, in message order."""
     published: bool = True

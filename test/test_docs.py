@@ -12,11 +12,16 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The documentation site builds with Sphinx with no warning (make docs does the same)."""
+"""The documentation site builds with no warning (as make docs), and holds what the README did."""
 
 from pathlib import Path
 import subprocess
 import sys
+
+from documentation import headings
+from documentation import PAGES
+from documentation import README
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,3 +34,32 @@ def test_the_site_builds_without_a_warning(tmp_path):
     assert completed.returncode == 0, completed.stderr
     assert (tmp_path / 'html' / 'index.html').is_file()
     assert (tmp_path / 'html' / 'api.html').is_file()
+
+
+# The headings of the README before the documentation moved into doc/: each has a home.
+FORMER_README_HEADINGS = (
+    'Two commands on a fresh machine', 'Frames, units and signs', 'Parameters', 'Topics',
+    'TF and RViz', 'RViz markers', 'Diagnostics and logs',
+    'The steered axle node: `steer_axle_node`', 'On a ROS 2 Jazzy install', 'Python API',
+    'Steered axle', "The paper's eq. (21)", 'Bags: recording, replay and `steer_tyre_bag`',
+    'Many bags: `--output-dir`, `--jobs`, `--scheduler`', 'Sweeps, figures and validation',
+    'Reliability', 'Performance', 'Cost per input, output by output', 'Steered axle node')
+
+
+@pytest.mark.parametrize('heading', FORMER_README_HEADINGS)
+def test_every_former_readme_section_has_a_home(heading):
+    assert heading in headings()
+
+
+def test_the_readme_fits_on_a_few_screens():
+    assert len(README.encode()) <= 20_000
+
+
+def test_every_page_is_in_the_table_of_contents_and_the_readmes():
+    index = PAGES['index']
+    for page in PAGES:
+        if page != 'index':
+            assert f'\n{page}\n' in index, page
+            # The README links the document that the validation page includes.
+            assert ('(docs/VALIDATION.md)' if page == 'validation' else f'(doc/{page}.md)') \
+                in README, page

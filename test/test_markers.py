@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The RViz markers' geometry against the wheel state, the MarkerArray and its README picture."""
+"""The RViz markers' geometry against the wheel state, the MarkerArray and their picture."""
 
 import importlib.util
 import math
@@ -223,4 +223,5 @@ def test_readme_picture_is_up_to_date(picture, tmp_path):
     assert picture.main(['--check', '--output', str(stale)]) == 1
     assert picture.main(['--output', str(stale)]) == 0
     assert stale.read_bytes() == (ROOT / 'docs' / 'markers.png').read_bytes()
-    assert '![RViz markers](docs/markers.png)' in (ROOT / 'README.md').read_text('utf-8')
+    topics = (ROOT / 'doc' / 'topics.md').read_text('utf-8')
+    assert '![RViz markers](../docs/markers.png)' in topics

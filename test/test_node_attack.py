@@ -18,8 +18,8 @@ The nodes under attack, through real processes and DDS: the wheel node and the a
 Malformed wire data on every input, generated parameter requests, generated params files, a
 flood, and signals under load; each against both nodes (ros_harness.WHEEL, AXLE).
 
-Every generator is seeded, so the counts below are those of every run; the README's Reliability
-section quotes them (test_readme checks it).
+Every generator is seeded, so the counts below are those of every run; doc/reliability.md
+quotes them (test_readme checks it).
 """
 
 import math
@@ -67,7 +67,7 @@ JOINT = 'front_left_steer'
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# Generated cases per kind (seeded); the README's Reliability section quotes these numbers.
+# Generated cases per kind (seeded); doc/reliability.md quotes these numbers.
 WIRE_CASES_PER_TOPIC = 120
 PARAMETER_REQUESTS = 150
 PARAMS_FILE_CASES = 24

@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The README's tables agree with the code."""
+"""The tables of the README and the documentation pages agree with the code."""
 
 import math
 from pathlib import Path
@@ -20,8 +20,11 @@ import re
 import subprocess
 import sys
 
+from documentation import DOCUMENTATION
+from documentation import PAGES
+from documentation import section
+from documentation import table_row
 import pytest
-
 from steer_tyre_kinematics import kinematics
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.interface import AXLE_OUTPUTS
@@ -33,40 +36,13 @@ from steer_tyre_kinematics.parameters import AXLE_DEFAULTS, axle_from_parameters
 from steer_tyre_kinematics.parameters import AXLE_NODE_PARAMETERS
 from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
 
-README = (Path(__file__).resolve().parents[1] / 'README.md').read_text(encoding='utf-8')
-AXLE_NODE_HEADING = '## The steered axle node'
-
-
-def section(heading):
-    """Return the README's text from the heading to the next heading of its level."""
-    level = heading.split()[0]
-    text = README.split(f'\n{heading}\n', 1)[1]
-    return re.split(rf'^{level} ', text, maxsplit=1, flags=re.MULTILINE)[0]
-
-
-def split_section(text, heading):
-    """Return (the section of text under heading, up to the next '## ', and the rest)."""
-    start = text.index(heading)
-    end = text.find('\n## ', start)
-    end = len(text) if end < 0 else end + 1
-    return text[start:end], text[:start] + text[end:]
-
-
-AXLE_NODE_README, WHEEL_README = split_section(README, AXLE_NODE_HEADING)
-
-
-def table_row(first_cell, text=WHEEL_README):
-    rows = [line for line in text.splitlines() if line.startswith(f'| {first_cell} |')]
-    assert len(rows) == 1, f'expected one README table row for {first_cell}'
-    # Cells split at each | that is not escaped (\|, a | in a cell); given back unescaped.
-    return [cell.strip().replace('\\|', '|')
-            for cell in re.split(r'(?<!\\)\|', rows[0].strip().strip('|'))]
+WHEEL_TOPICS, AXLE_NODE = PAGES['topics'], PAGES['axle_node']
 
 
 @pytest.mark.parametrize('spec', [spec for spec in AXLE_PARAMETERS
                                   if spec not in AXLE_NODE_PARAMETERS], ids=lambda spec: spec.name)
 def test_axle_parameter_table(spec):
-    _, unit, default, allowed = table_row(f'`{spec.name}`', section('## Steered axle'))
+    _, unit, default, allowed = table_row(f'`{spec.name}`', section('Steered axle'))
     assert unit == (spec.unit or '—')
     if spec.length:
         assert default == '[' + ', '.join(map(repr, spec.default)) + ']'
@@ -82,7 +58,7 @@ def test_axle_parameter_table(spec):
 def test_axle_example_table_is_the_default_car():
     axle = axle_from_parameters(AXLE_DEFAULTS)
     rows = re.findall(r'^\| (\d+) \| ([\d.]+), ([\d.]+) \| ([\d.]+) \| ([\d.]+) \| (\d+) % \| '
-                      r'(\S+) \| (\d+) \| ([\d.]+) \| ([\d.]+) \|$', section('## Steered axle'),
+                      r'(\S+) \| (\d+) \| ([\d.]+) \| ([\d.]+) \|$', section('Steered axle'),
                       re.MULTILINE)
     assert len(rows) == 4
     for row in rows:
@@ -101,7 +77,7 @@ def test_axle_example_table_is_the_default_car():
 
 @pytest.mark.parametrize('spec', PARAMETERS, ids=lambda spec: spec.name)
 def test_parameter_table(spec):
-    cells = table_row(f'`{spec.name}`', section('## Parameters'))
+    cells = table_row(f'`{spec.name}`', section('Parameters'))
     if spec.minimum is not None:
         assert cells[2] == spec.unit
         assert cells[3].split()[0] == repr(spec.default)
@@ -114,14 +90,14 @@ def test_parameter_table(spec):
 
 @pytest.mark.parametrize('output', OUTPUTS, ids=lambda output: output.topic)
 def test_topic_table(output):
-    assert table_row(f'`{output.topic}`') == [
+    assert table_row(f'`{output.topic}`', WHEEL_TOPICS) == [
         f'`{output.topic}`', output.msgtype, 'out', output.unit, output.meaning,
         f'reliable, volatile, depth {OUTPUT_QOS_DEPTH}']
 
 
 def test_topic_table_lists_the_outputs_in_table_order():
-    for text, outputs in ((WHEEL_README, OUTPUTS),
-                          (AXLE_NODE_README, [row for row in AXLE_OUTPUTS if row.published])):
+    for text, outputs in ((WHEEL_TOPICS, OUTPUTS),
+                          (AXLE_NODE, [row for row in AXLE_OUTPUTS if row.published])):
         rows = [line.split('|')[1].strip() for line in text.splitlines()
                 if line.endswith(f'| reliable, volatile, depth {OUTPUT_QOS_DEPTH} |')]
         assert rows == [f'`{output.topic}`' for output in outputs]
@@ -152,17 +128,18 @@ def markdown_row(cells):
 @pytest.mark.parametrize('output', [row for row in AXLE_OUTPUTS if row.published],
                          ids=lambda output: output.topic)
 def test_axle_node_topic_table(output):
-    assert table_row(f'`{output.topic}`', AXLE_NODE_README) == axle_topic_row(output)
+    assert table_row(f'`{output.topic}`', AXLE_NODE) == axle_topic_row(output)
 
 
 @pytest.mark.parametrize('spec', AXLE_NODE_PARAMETERS, ids=lambda spec: spec.name)
 def test_axle_node_parameter_table(spec):
-    assert table_row(f'`{spec.name}`', AXLE_NODE_README) == axle_parameter_row(spec)
+    assert table_row(f'`{spec.name}`', AXLE_NODE) == axle_parameter_row(spec)
 
 
 def test_eq21_table():
     geometry = geometry_from_parameters(DEFAULTS)
-    rows = re.findall(r'^\| ([+-]\d+) \| (\S+) \| (\S+) \| (\S+) \|$', README, re.MULTILINE)
+    rows = re.findall(r'^\| ([+-]\d+) \| (\S+) \| (\S+) \| (\S+) \|$', PAGES['eq21'],
+                      re.MULTILINE)
     assert len(rows) >= 4
     for delta_deg, camber_deg, drift_deg, eq21_deg in rows:
         delta = math.radians(float(delta_deg))
@@ -185,14 +162,14 @@ def test_measured_table_is_the_committed_report(script, report):
     completed = subprocess.run(
         [sys.executable, str(root / 'bench' / script), '--markdown-from',
          str(root / 'docs' / report)], capture_output=True, text=True, check=True)
-    assert completed.stdout.strip() in README
+    assert completed.stdout.strip() in DOCUMENTATION
 
 
 def test_reliability_counts_are_the_tests_own():
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import test_node_attack
     rows = {row[0]: row for row in ([cell.strip() for cell in line.strip('|').split(' | ')]
-                                    for line in README.splitlines()
+                                    for line in PAGES['reliability'].splitlines()
                                     if line.startswith('| node, '))}
     assert rows['node, wire (`test/test_node_attack.py`)'][1].startswith(
         f'{test_node_attack.WIRE_CASES_PER_TOPIC} per input topic, '

@@ -19,6 +19,8 @@ import math
 from pathlib import Path
 import re
 
+from documentation import README
+from documentation import section
 import pytest
 
 pytest.importorskip('mujoco')
@@ -26,7 +28,6 @@ pytest.importorskip('matplotlib')
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / 'docs'
-README = (ROOT / 'README.md').read_text(encoding='utf-8')
 
 
 def _load_validate():
@@ -136,15 +137,15 @@ def test_readme_quotes_the_fixed_contact_numbers_of_the_document(fresh_document)
         r' predicts no moment at ([\d.]+) %'), intro)
     vanishing = re.search(r'^\| \+-30 \| .* \| \d+ \(([\d.]+) %\) \|$', fresh_document, re.M)
     assert match.groups() == numbers[30] + (vanishing.group(1),)
-    section = README.split('\n## Sweeps, figures and validation\n')[1].split('\n## ')[0]
+    sweeps = section('Sweeps, figures and validation')
     match = re.search(_phrase(
         r'by up to ([\d.]+), ([\d.]+) and ([\d.]+) mm within ±15°, ±30° and ±45° of steering, a'
         r' median (\d+), (\d+) and (\d+) % of the moment at 15°, 30° and 45°; within those'
         r' ranges the moment at T0 has the wrong sign at ([\d.]+), ([\d.]+) and ([\d.]+) %'),
-        section)
+        sweeps)
     assert match.groups() == tuple(numbers[lock][column] for column in range(3)
                                    for lock in (15, 30, 45))
-    assert f'< {validate.ROUNDOFF:.0e} relative to |F| R_w' in section
+    assert f'< {validate.ROUNDOFF:.0e} relative to |F| R_w' in sweeps
 
 
 def test_axle_agrees_with_mujoco_within_the_issue_tolerances(fresh_document):
