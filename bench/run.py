@@ -269,7 +269,7 @@ def outputs_markdown_rows(outputs):
 
 
 def markdown_table(report):
-    """Return the Performance table (doc/performance.md) of a report: figure, floor, ratio and target."""
+    """Return the Performance table (doc/performance.md) of a report: figure, floor, ratio."""
     rows = ['| what | figure | floor, same run | ratio | target |', '|---|---|---|---|---|']
     if 'core' not in report:  # --only axle
         return '\n'.join(rows + axle_markdown_rows(report['axle']))
@@ -367,7 +367,7 @@ def main():
     parser.add_argument('--only', choices=('axle',),
                         help='measure this section alone (with the machine and settings)')
     parser.add_argument('--markdown-from', metavar='REPORT',
-                        help="print the documentation's table of an earlier report; measure nothing")
+                        help='print the documented table of an earlier report; measure nothing')
     arguments = parser.parse_args()
     if arguments.markdown_from:
         print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))

@@ -159,7 +159,7 @@ def main():
     parser.add_argument('--duration', type=float, default=600.0, help='seconds of sending')
     parser.add_argument('--output', help='JSON report to write')
     parser.add_argument('--markdown-from', metavar='REPORT',
-                        help="print the documentation's table of an earlier report; measure nothing")
+                        help='print the documented table of an earlier report; measure nothing')
     arguments = parser.parse_args()
     if arguments.markdown_from:
         print(markdown_table(json.loads(Path(arguments.markdown_from).read_text())))

@@ -349,8 +349,8 @@ class AxleGeometry:
         r = 0 of the quartic A(r)^2 + B(r)^2 - D(r)^2 (the constraint has a root while
         |D| <= hypot(A, B)), the narrower of the two wheels, as theta = r / (dr/d(theta));
         narrowed further, for linkages that steer the wheels that far, to where the bicycle
-        angle reaches +-pi/2 (psi_L + psi_R = +-pi, found by bisection), beyond which it is
-        undefined. ackermann: steering_ratio * (-pi/2, pi/2), narrowed where a wheel's
+        angle reaches +-pi/2 (psi_L + psi_R = +-pi, found by sampling and bisection), beyond
+        which it is undefined. ackermann: steering_ratio * (-pi/2, pi/2), narrowed where a wheel's
         road-wheel angle leaves its kingpin's reach (kinematics.road_wheel_angle_reach); the
         ends are excluded.
         """
@@ -371,24 +371,38 @@ class AxleGeometry:
                 solve_axle(self, high).bicycle_angle)
 
 
-def _heading_sum(axle, theta):
-    """Return psi_L + psi_R, rad, of the rack linkage at theta (rad), within the toggles."""
+def _bicycle_angle_defined(axle, theta):
+    """
+    Return whether psi_b is defined at theta (rad) of the rack linkage, within the toggles.
+
+    Both road-wheel angles have theta's sign (a wheel past 180 deg wraps to the other) and
+    |psi_L + psi_R| < pi (at pi the mean turn centre, and so psi_b, is at 90 deg).
+    """
     rack = axle.rack_rate * theta
-    return sum(solve_float(side.kingpin, _rack_solution(side, rack)[0]).road_wheel_angle
-               for side in axle.sides)
+    left, right = (solve_float(side.kingpin, _rack_solution(side, rack)[0]).road_wheel_angle
+                   for side in axle.sides)
+    return left * theta >= 0.0 and right * theta >= 0.0 and abs(left + right) < math.pi
+
+
+# Steering-wheel angles sampled from centre to a toggle to find where psi_b stops being defined.
+_REACH_SAMPLES = 64
 
 
 def _within_right_angle(axle, end):
-    """Return the toggle end (rad), or the theta before it where psi_L + psi_R = +-pi."""
-    if abs(_heading_sum(axle, end)) < math.pi:
+    """Return the toggle end (rad), or the theta before it where psi_b stops being defined."""
+    inside = 0.0
+    for outside in np.linspace(0.0, end, _REACH_SAMPLES + 1)[1:].tolist():
+        if not _bicycle_angle_defined(axle, outside):
+            break
+        inside = outside
+    else:
         return end
-    # psi_L + psi_R increases with theta, from 0 at centre.
-    inside, outside = 0.0, end
+    # psi_L and psi_R increase with theta from 0 at centre: bisect the first crossing.
     for _ in range(200):
         middle = 0.5 * (inside + outside)
         if middle in (inside, outside):
             break
-        if abs(_heading_sum(axle, middle)) < math.pi:
+        if _bicycle_angle_defined(axle, middle):
             inside = middle
         else:
             outside = middle
