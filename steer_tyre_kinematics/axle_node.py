@@ -70,6 +70,7 @@ from .parameters import AXLE_PARAMETERS_OWN
 from .parameters import AXLE_TABLE
 from .publishing import describe_value
 from .publishing import describe_wrench
+from .publishing import FLOAT64_INPUT
 from .publishing import main as run
 from .publishing import OutputPublishers
 from .publishing import SteeringNode
@@ -115,9 +116,9 @@ class SteerAxleNode(SteeringNode):
         for topic in AXLE_TYRE_WRENCH_TOPICS:
             self._subscribe_wrench(topic)
 
-    def _angle_topic(self, values):
-        return BICYCLE_ANGLE_CMD_TOPIC if values['input'] == 'bicycle' \
-            else STEERING_WHEEL_ANGLE_TOPIC
+    def _angle_input(self, values):
+        return (BICYCLE_ANGLE_CMD_TOPIC if values['input'] == 'bicycle'
+                else STEERING_WHEEL_ANGLE_TOPIC), FLOAT64_INPUT
 
     def _angle_description(self):
         return ('bicycle angle psi_b, rad, solved to the steering-wheel angle theta'

@@ -74,6 +74,7 @@ from .parameters import SPECS
 from .parameters import WHEEL_TABLE
 from .publishing import describe_value
 from .publishing import describe_wrench
+from .publishing import FLOAT64_INPUT
 from .publishing import main as run
 from .publishing import OutputPublishers
 from .publishing import SteeringNode
@@ -97,8 +98,8 @@ class SteerTyreNode(SteeringNode):
         self._outputs = OutputPublishers(self, OUTPUTS, QUANTITIES)
         self._subscribe_wrench(TYRE_WRENCH_TOPIC)
 
-    def _angle_topic(self, values):
-        return STEERING_ANGLE_TOPIC
+    def _angle_input(self, values):
+        return STEERING_ANGLE_TOPIC, FLOAT64_INPUT
 
     def _angle_description(self):
         return ('road-wheel angle psi, the heading of the wheel, rad' if self._road_wheel_input

@@ -17,13 +17,15 @@ What the wheel node (node.py) and the axle node (axle_node.py) share.
 
 SteeringNode is a node of one parameter table (parameters.ParameterTable) and one outputs table
 (interface.OUTPUTS, interface.AXLE_OUTPUTS). It declares the table's parameters and changes them
-all or none; takes its steering input raw (Float64 on a topic of the subclass's, or the position
-of joint ``steering_joint`` in ``joint_states``) and decodes it itself (wire.py); checks, counts
-and expires tyre wrenches; publishes through OutputPublishers, one pre-serialised publisher per
-output, skipping those nobody subscribes to; and runs the ``markers`` and ``/diagnostics``
-timers. A subclass says what its geometry and state are: it solves an input in _publish and
-gives the pieces of its markers, logs and diagnostics that are its own, and which transforms it
-broadcasts on /tf (tf_publisher.TfPublisher; none unless the subclass says so).
+all or none; takes its steering input raw (an AngleInput, FLOAT64_INPUT or ACKERMANN_INPUT, on a
+topic of the subclass's, or the position of joint ``steering_joint`` in ``joint_states``) and
+decodes it itself (wire.py), stamping the outputs with its header stamp when it has a non-zero
+one, else with the node clock; checks, counts and expires tyre wrenches; publishes through
+OutputPublishers, one pre-serialised publisher per output, skipping those nobody subscribes to;
+and runs the ``markers`` and ``/diagnostics`` timers. A subclass says what its geometry and
+state are: it solves an input in _publish and gives its input (_angle_input) and the pieces of
+its markers, logs and diagnostics that are its own, and which transforms it broadcasts on /tf
+(tf_publisher.TfPublisher; none unless the subclass says so).
 
 When the node clock jumps back (``use_sim_time`` with ``ros2 bag play --loop``), a tyre wrench
 received after the new time is dropped, the ages of the inputs restart from the jump, one INFO
@@ -40,6 +42,9 @@ import signal
 import sys
 import tempfile
 import time
+from typing import NamedTuple
+
+from ackermann_msgs.msg import AckermannDriveStamped
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
@@ -79,6 +84,7 @@ from .diagnostics import NON_FINITE_POSITION
 from .diagnostics import Tally
 from .diagnostics import WRENCH_IGNORE_CAUSES
 from .diagnostics import WRONG_FRAME
+from .interface import ACKERMANN_TYPE
 from .interface import DIAGNOSTICS_TASK
 from .interface import DIAGNOSTICS_TOPIC
 from .interface import INPUT_QOS_DEPTH
@@ -94,7 +100,8 @@ from .messages import message_class
 from .messages import MESSAGE_TYPES
 from .parameters import ParameterError
 from .tf_publisher import TfPublisher
-from .wire import decode_float64
+from .wire import decode_ackermann_drive_stamped
+from .wire import decode_float64_angle
 from .wire import decode_joint_state
 
 # The executor loop wakes at least this often (s), so a signal ends it within this time.
@@ -109,6 +116,22 @@ INPUT_RELIABILITY = {
 OUTPUT_QOS = QoSProfile(depth=OUTPUT_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 LATEST_QOS = QoSProfile(depth=LATEST_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
 DIAGNOSTIC_LEVELS = (DiagnosticStatus.OK, DiagnosticStatus.WARN)
+
+
+class AngleInput(NamedTuple):
+    """A message type of the steering input angle, as the node subscribes to it: raw."""
+
+    message_class: type
+    type_name: str
+    """Its ROS 2 type, for the logs and /diagnostics."""
+    decode: object
+    """Its bytes -> (sec, nanosec, angle): the header stamp, (0, 0) for none; None if malformed."""
+
+
+FLOAT64_INPUT = AngleInput(Float64, STEERING_ANGLE_TYPE, decode_float64_angle)
+# drive.steering_angle (float32) is the angle.
+ACKERMANN_INPUT = AngleInput(AckermannDriveStamped, ACKERMANN_TYPE,
+                             decode_ackermann_drive_stamped)
 
 
 def input_qos(reliability):
@@ -205,7 +228,7 @@ class SteeringNode(Node):
     steering_joint, tyre_wrench_timeout, marker_rate, wheel_width, diagnostics_period,
     input_timeout, input_qos and executor) and IGNORED (the causes of ignored inputs they count,
     diagnostics.IGNORE_CAUSES or more) and implement _configure, _create_interfaces,
-    _angle_topic, _publish, _new_marker_array, _fill_markers, _angle_description,
+    _angle_input, _publish, _new_marker_array, _fill_markers, _angle_description,
     _model_description and _status_values; and, to broadcast on /tf, _tf_frames,
     _tf_transforms and _tf_problem.
     """
@@ -220,6 +243,8 @@ class SteeringNode(Node):
         self._values = dict(self.TABLE.defaults)
         self._geometry = self.TABLE.build(self._values)
         self._input_subscription = self._outputs = None
+        # (topic, AngleInput) of the angle input without steering_joint, set by _subscribe_input.
+        self._angle_source = None
         # Per tyre wrench topic, its last valid message: (force, torque, receipt time on the
         # node clock, ns), or None.
         self._wrenches = {}
@@ -274,8 +299,8 @@ class SteeringNode(Node):
         """Create the output publishers and the tyre wrench subscriptions (_subscribe_wrench)."""
         raise NotImplementedError
 
-    def _angle_topic(self, values):
-        """Return the relative Float64 input topic of parameter values without steering_joint."""
+    def _angle_input(self, values):
+        """Return (relative topic, AngleInput) of the input of values without steering_joint."""
         raise NotImplementedError
 
     def _publish(self, angle, sec, nanosec):
@@ -363,7 +388,7 @@ class SteeringNode(Node):
         self._configure(old_values)
         self._update_tf_publisher()
         if self._input_subscription is not None and (
-                self._input_topic(values) != self._input_topic(old_values)):
+                self._input_source(values) != self._input_source(old_values)):
             old_input = self._input_subscription.topic_name
             self._subscribe_input()
             self.get_logger().info(
@@ -434,9 +459,10 @@ class SteeringNode(Node):
                 f'{self._input_description()}; outputs in frame {self._values["frame_id"]!r}: '
                 f'{outputs} per input, {markers}, {diagnostics}')
 
-    def _input_topic(self, values):
-        """Return the input topic of parameter values: joint_states for a steering_joint."""
-        return JOINT_STATES_TOPIC if values['steering_joint'] else self._angle_topic(values)
+    def _input_source(self, values):
+        """Return (topic, AngleInput) of the input of values; (joint_states, None) for a joint."""
+        return (JOINT_STATES_TOPIC, None) if values['steering_joint'] \
+            else self._angle_input(values)
 
     def _input_description(self):
         """Return the input topic, its type and what it carries, for the logs."""
@@ -445,23 +471,25 @@ class SteeringNode(Node):
         if joint:
             return (f'{topic} ({JOINT_STATES_TYPE}, the position of joint {joint!r}: '
                     f'{self._angle_description()})')
-        return f'{topic} ({STEERING_ANGLE_TYPE}: {self._angle_description()})'
+        return f'{topic} ({self._angle_source[1].type_name}: {self._angle_description()})'
 
     def _subscribe_input(self):
-        """(Re-)create the input subscription: the Float64 topic, or joint_states for a joint."""
+        """(Re-)create the input subscription: the angle input, or joint_states for a joint."""
         if self._input_subscription is not None:
             self.destroy_subscription(self._input_subscription)
         qos = input_qos(self._values['input_qos'])
+        self._angle_source = topic, angle_input = self._angle_input(self._values)
         if self._values['steering_joint']:
             self._input_subscription = self.create_subscription(
                 JointState, JOINT_STATES_TOPIC, self._on_joint_state, qos, raw=True)
         else:
             self._input_subscription = self.create_subscription(
-                Float64, self._angle_topic(self._values), self._on_steering_angle, qos, raw=True)
+                angle_input.message_class, topic, self._on_steering_angle, qos, raw=True)
 
     def _input_type(self):
         """Return the message type of the input subscription."""
-        return JOINT_STATES_TYPE if self._values['steering_joint'] else STEERING_ANGLE_TYPE
+        return JOINT_STATES_TYPE if self._values['steering_joint'] \
+            else self._angle_source[1].type_name
 
     def _ignore_malformed(self, topic, data):
         """Count and report serialised bytes on an input topic that are no message."""
@@ -478,19 +506,26 @@ class SteeringNode(Node):
             f'ignoring {angle} rad: beyond the reach [{low:.6g}, {high:.6g}] rad of the {owner} '
             f'in force', throttle_duration_sec=WARNING_THROTTLE_S)
 
+    def _publish_stamped(self, angle, sec, nanosec):
+        """_publish the input angle at its header stamp, or at the node clock for (0, 0)."""
+        if sec == 0 and nanosec == 0:
+            sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
+        self._publish(angle, sec, nanosec)
+
     def _on_steering_angle(self, data):
-        topic = self._angle_topic(self._values)
-        angle = decode_float64(data)
-        if angle is None:
+        topic, angle_input = self._angle_source
+        decoded = angle_input.decode(data)
+        if decoded is None:
             self._ignore_malformed(topic, data)
             return
+        sec, nanosec, angle = decoded
         if not math.isfinite(angle):
             self.get_logger().warning(
                 f'ignoring non-finite steering angle {angle} on {topic}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[NON_FINITE_ANGLE] += 1
             return
-        self._publish(angle, *divmod(self.get_clock().now().nanoseconds, 10**9))
+        self._publish_stamped(angle, sec, nanosec)
 
     def _on_joint_state(self, data):
         decoded = decode_joint_state(data)
@@ -519,9 +554,7 @@ class SteeringNode(Node):
                 throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[NON_FINITE_POSITION] += 1
             return
-        if sec == 0 and nanosec == 0:
-            sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
-        self._publish(delta, sec, nanosec)
+        self._publish_stamped(delta, sec, nanosec)
 
     def _subscribe_wrench(self, topic):
         """Subscribe to tyre wrenches on topic, read by _wrench_in_force(topic, ...)."""

@@ -47,6 +47,17 @@ def decode_float64(data):
     return _FLOAT64[order].unpack_from(data, HEADER_SIZE)[0]
 
 
+def decode_float64_angle(data):
+    """
+    Return (0, 0, value) of a serialised std_msgs/msg/Float64, or None if malformed.
+
+    The form of the stamped inputs' decoders (decode_ackermann_drive_stamped), with the zero
+    stamp of a message that has none.
+    """
+    value = decode_float64(data)
+    return None if value is None else (0, 0, value)
+
+
 def decode_joint_state(data):
     """
     Return (sec, nanosec, names, positions) of a serialised sensor_msgs/msg/JointState.
