@@ -52,6 +52,10 @@ NAMESPACE = '/axle'
 JOINT = 'steering_wheel_joint'
 # The node computes with the same float64 formulas (float path; here the array path).
 TOLERANCE = 1e-12
+# Relative: the two paths' sums of products (the kingpin moments, their sum the steering-wheel
+# torque) differ by tens of ulp, and rack_force, that torque over a rack rate of some 0.008 m/rad,
+# is thousands of N (one generated geometry of test_node_attack: 1.04e-14).
+RELATIVE_TOLERANCE = 1e-13
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 OUTPUT_ROWS = {output.topic: output for output in AXLE_OUTPUTS}
 
@@ -73,7 +77,7 @@ def assert_axle_outputs_match(outputs, values, theta, wrenches=None):
         output = OUTPUT_ROWS[topic]
         np.testing.assert_allclose(
             MESSAGE_TYPES[output.msgtype].read(message),
-            output_numbers(output, expected, (1,), AXLE_QUANTITIES)[0], rtol=1e-14,
+            output_numbers(output, expected, (1,), AXLE_QUANTITIES)[0], rtol=RELATIVE_TOLERANCE,
             atol=TOLERANCE, err_msg=topic)
         if hasattr(message, 'header'):
             headers.append(message.header)
