@@ -16,9 +16,9 @@
     steering_ratio: 15.0
     # Ackermann map of the ackermann linkage: 100 ideal Ackermann, 0 parallel steer, negative anti-Ackermann [%]
     ackermann_percentage: 100.0
-    # What the steering input is: steering_wheel (theta [rad], the steering-wheel angle, positive left, on steering_wheel_angle) or bicycle (psi_b [rad], the bicycle angle, on bicycle_angle_cmd; the node solves theta from it)
+    # What the steering input is: steering_wheel (theta [rad], the steering-wheel angle, positive left, on steering_wheel_angle), bicycle (psi_b [rad], the bicycle angle, on bicycle_angle_cmd; the node solves theta from it) or ackermann (psi_b as drive.steering_angle of ackermann_msgs/msg/AckermannDriveStamped on ackermann_cmd, the outputs stamped with its header stamp when non-zero)
     input: 'steering_wheel'
-    # JointState joint whose position is the steering input (see input) [rad]; empty: subscribe to steering_wheel_angle or bicycle_angle_cmd (std_msgs/msg/Float64) instead
+    # JointState joint whose position is the steering input [rad]: theta for input steering_wheel, else psi_b; empty: subscribe to the topic of input instead
     steering_joint: ''
     # Header frame_id of the outputs: frame A, fixed to the car midway between the two unsteered wheel centres
     frame_id: 'front_axle'
@@ -37,6 +37,8 @@
     # Executor the node spins on: events (rclpy.experimental.EventsExecutor) or single_threaded (rclpy's SingleThreadedExecutor); read-only
     executor: 'events'
     left:
+      # Left wheel: TF child frame: when set, the TFMessage that the node publishes on /tf per input holds the transforms from frame_id to it (this wheel's pose in A) and from it to its name with the suffix _contact (its tyre contact frame); empty: none of this wheel's
+      tf_child_frame: ''
       # Left wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647
       # Left wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta
@@ -52,6 +54,8 @@
       # Left wheel: steering-arm ball joint of the tie rod, (x, y, z) in A at delta = 0; it turns with the knuckle about the kingpin (rack linkage) [m]
       tie_rod_outer: [-0.14, 0.68, -0.05]
     right:
+      # Right wheel: TF child frame: when set, the TFMessage that the node publishes on /tf per input holds the transforms from frame_id to it (this wheel's pose in A) and from it to its name with the suffix _contact (its tyre contact frame); empty: none of this wheel's
+      tf_child_frame: ''
       # Right wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647
       # Right wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta

@@ -21,8 +21,11 @@ Input (relative names), by parameter ``input``:
   ``steering_wheel_angle`` (std_msgs/msg/Float64) when ``steering_joint`` is empty;
 * bicycle: the bicycle angle psi_b (rad, the stack's single road-wheel angle) on
   ``bicycle_angle_cmd`` (Float64), solved to theta (axle.steering_wheel_angle_from_bicycle_angle);
+* ackermann: psi_b as ``drive.steering_angle`` (float32) of an
+  ackermann_msgs/msg/AckermannDriveStamped on ``ackermann_cmd``, solved to theta as for bicycle;
+  its header stamp is the outputs' when non-zero, else the node clock;
 * with ``steering_joint`` set, that joint's position in ``joint_states`` (JointState) is the
-  input instead, stamped as in the wheel node;
+  input instead (theta for steering_wheel, else psi_b), stamped as in the wheel node;
 * ``left/tyre_wrench``, ``right/tyre_wrench`` (geometry_msgs/msg/WrenchStamped, optional): the
   ground's force and couple on each tyre at its contact point, in frame A (header frame_id empty
   or ``frame_id``), until older than ``tyre_wrench_timeout``; else (0, 0, that wheel's
@@ -33,10 +36,14 @@ in frame A (header frame_id = ``frame_id``): the axle's (steering_wheel_angle, b
 steering_wheel_torque, rack_force, body_lift, body_roll, ackermann_error) and every wheel output
 under ``left/`` and ``right/``. ``steering_wheel_angle`` is not advertised while it is the input
 topic itself, ``rack_force`` not for the ackermann linkage; a change of ``input``,
-``steering_joint`` or ``linkage`` advertises them again. ``markers``: both wheels as the wheel
-node draws them and the rack and tie rods (LINE_LIST); ``/diagnostics``: the status of the
-steering input with the linkage and its reach. A steering-wheel or bicycle angle beyond the
-linkage's reach is ignored, counted, with a throttled warning giving the reach.
+``steering_joint`` or ``linkage`` advertises them again. With ``left.tf_child_frame`` or
+``right.tf_child_frame`` set, also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped
+as the outputs, of that wheel's transforms frame_id -> child frame (the wheel pose in A) and
+child frame -> <child frame>_contact (tf_frames.py), of both wheels when both are set.
+``markers``: both wheels as the wheel node draws them and the rack and tie rods (LINE_LIST);
+``/diagnostics``: the status of the steering input with the linkage and its reach. A
+steering-wheel or bicycle angle beyond the linkage's reach is ignored, counted, with a
+throttled warning giving the reach.
 
 Everything but solving an input and the pieces of the logs, markers and diagnostics that are the
 axle's is publishing.SteeringNode's, shared with the wheel node (node.py).
@@ -53,6 +60,7 @@ from .axle import steering_wheel_angle_from_bicycle_angle
 from .diagnostics import AXLE_IGNORE_CAUSES
 from .diagnostics import UNREACHABLE_BICYCLE_ANGLE
 from .diagnostics import UNREACHABLE_STEERING_WHEEL_ANGLE
+from .interface import ACKERMANN_CMD_TOPIC
 from .interface import AXLE_NODE_NAME
 from .interface import AXLE_OUTPUTS
 from .interface import AXLE_QUANTITIES
@@ -68,14 +76,30 @@ from .markers import linkage_lines
 from .markers import marker_geometry
 from .parameters import AXLE_PARAMETERS_OWN
 from .parameters import AXLE_TABLE
+from .publishing import ACKERMANN_INPUT
 from .publishing import describe_value
 from .publishing import describe_wrench
 from .publishing import FLOAT64_INPUT
 from .publishing import main as run
 from .publishing import OutputPublishers
 from .publishing import SteeringNode
+from .tf_frames import wheel_frames
+from .tf_frames import wheel_transforms
+from .tf_frames import wheels_frames_problem
 
 PROGRAM = 'steer_axle_node'
+# Parameter input -> (topic, publishing.AngleInput) of the input without steering_joint.
+ANGLE_INPUTS = {
+    'steering_wheel': (STEERING_WHEEL_ANGLE_TOPIC, FLOAT64_INPUT),
+    'bicycle': (BICYCLE_ANGLE_CMD_TOPIC, FLOAT64_INPUT),
+    'ackermann': (ACKERMANN_CMD_TOPIC, ACKERMANN_INPUT),
+}
+
+
+def tf_children(values):
+    """Return (parameter name, child frame) of each wheel, left first, that values give TF."""
+    names = (f'{side}.tf_child_frame' for side in SIDES)
+    return tuple((name, values[name]) for name in names if values[name])
 
 
 def advertised_outputs(values, linkage):
@@ -104,7 +128,10 @@ class SteerAxleNode(SteeringNode):
         values = self._values
         self._static_forces = tuple((0.0, 0.0, values[f'{side}.vertical_load'])
                                     for side in SIDES)
-        self._bicycle_input = values['input'] == 'bicycle'
+        self._bicycle_input = values['input'] != 'steering_wheel'
+        # The wheels (indices into SIDES) whose transforms go on /tf.
+        self._tf_wheels = tuple(index for index, side in enumerate(SIDES)
+                                if values[f'{side}.tf_child_frame'])
         if self._outputs is not None:
             outputs = advertised_outputs(values, self._geometry.linkage)
             if outputs != self._outputs.outputs:
@@ -117,12 +144,15 @@ class SteerAxleNode(SteeringNode):
             self._subscribe_wrench(topic)
 
     def _angle_input(self, values):
-        return (BICYCLE_ANGLE_CMD_TOPIC if values['input'] == 'bicycle'
-                else STEERING_WHEEL_ANGLE_TOPIC), FLOAT64_INPUT
+        return ANGLE_INPUTS[values['input']]
 
     def _angle_description(self):
-        return ('bicycle angle psi_b, rad, solved to the steering-wheel angle theta'
-                if self._bicycle_input else 'steering-wheel angle theta, rad')
+        if not self._bicycle_input:
+            return 'steering-wheel angle theta, rad'
+        angle = 'bicycle angle psi_b, rad, solved to the steering-wheel angle theta'
+        if self._values['input'] == 'ackermann' and not self._values['steering_joint']:
+            return f'drive.steering_angle, the {angle}'
+        return angle
 
     def _model_description(self):
         axle = self._geometry
@@ -170,6 +200,17 @@ class SteerAxleNode(SteeringNode):
                               marker_geometry(side, wheel, self._values['wheel_width']))
         fill_linkage_marker(self._linkage_marker, stamp, frame_id,
                             linkage_lines(axle, state), axle.wheel_radius)
+
+    def _tf_frames(self, values):
+        return tuple(frame for _, child in tf_children(values)
+                     for frame in wheel_frames(values['frame_id'], child))
+
+    def _tf_transforms(self, state):
+        return tuple(transform for index in self._tf_wheels
+                     for transform in wheel_transforms(state.wheels[index]))
+
+    def _tf_problem(self, values):
+        return wheels_frames_problem(values['frame_id'], tf_children(values))
 
     def _status_values(self):
         axle = self._geometry

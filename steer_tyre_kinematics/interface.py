@@ -154,9 +154,11 @@ STEERING_ANGLE_OUTPUT = Output(
     "kingpin angle δ of this wheel, the linkage's answer to the steering-wheel angle",
     (Column('steering_angle_rad', 'delta[deg]', DEGREES),))
 # The axle node's inputs (axle_node.py): the steering-wheel angle (the output's topic, which the
-# node then does not publish), the bicycle angle, or joint_states; a tyre wrench per wheel.
+# node then does not publish), the bicycle angle as Float64 or in an AckermannDriveStamped
+# (ACKERMANN_TYPE), or joint_states; a tyre wrench per wheel.
 STEERING_WHEEL_ANGLE_TOPIC = 'steering_wheel_angle'
 BICYCLE_ANGLE_CMD_TOPIC = 'bicycle_angle_cmd'
+ACKERMANN_CMD_TOPIC = 'ackermann_cmd'
 AXLE_TYRE_WRENCH_TOPICS = tuple(f'{side}/{TYRE_WRENCH_TOPIC}' for side in SIDES)
 # Of a wheel's outputs, these keep their title in the axle's readable tables.
 AXLE_TABLE_QUANTITIES = ('steering_angle', 'road_wheel_angle', 'camber')

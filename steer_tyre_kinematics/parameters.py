@@ -221,25 +221,66 @@ AXLE_PARAMETERS_OWN = (
         'negative anti-Ackermann', '%', '', -200.0, 200.0),
 )
 
-# What the axle node's steering input is; the first is the default.
-AXLE_INPUT_CHOICES = ('steering_wheel', 'bicycle')
-# The axle node's own parameters: its input, then the wheel node's where they mean the same.
+
+def _lowered(meaning):
+    """Return a meaning with its first letter in lower case, unless it starts an acronym (TF)."""
+    return meaning if meaning[:2].isupper() else meaning[0].lower() + meaning[1:]
+
+
+def mirrored(values):
+    """Return the parameter values of the mirror-image wheel (y -> -y)."""
+    def mirror(name, value):
+        if name in MIRRORED_PARAMETERS:
+            return -value
+        if name in MIRRORED_ARRAYS:
+            return [value[0], -value[1], value[2]]
+        return value
+    return {name: mirror(name, value) for name, value in values.items()}
+
+
+def _side_parameters(side, specs):
+    """Return the ParameterSpecs of one wheel of the axle, named side.name; right: mirrored."""
+    defaults = {spec.name: spec.default for spec in specs}
+    if side == 'right':
+        defaults = mirrored(defaults)
+    return tuple(replace(spec, name=f'{side}.{spec.name}', default=defaults[spec.name],
+                         meaning=f'{side.capitalize()} wheel: {_lowered(spec.meaning)}')
+                 for spec in specs)
+
+
+# What the axle node's steering input angle is, and what steer_tyre_sweep --axle --input sweeps;
+# the first is the default.
+AXLE_INPUT_ANGLES = ('steering_wheel', 'bicycle')
+# The axle node's inputs: those angles on their Float64 topics, or ackermann: the bicycle angle
+# as drive.steering_angle of an AckermannDriveStamped.
+AXLE_INPUT_CHOICES = AXLE_INPUT_ANGLES + ('ackermann',)
+# Per wheel of the axle node, as left. and right.: the wheel node's TF frame of the wheel.
+SIDE_NODE_PARAMETERS = (
+    replace(SPECS['tf_child_frame'], meaning=(
+        'TF child frame: when set, the TFMessage that the node publishes on /tf per input '
+        "holds the transforms from frame_id to it (this wheel's pose in A) and from it to its "
+        "name with the suffix _contact (its tyre contact frame); empty: none of this wheel's")),
+)
+# The axle node's own parameters: its input, then the wheel node's where they mean the same,
+# then each wheel's TF frame.
 AXLE_NODE_PARAMETERS = (
     ParameterSpec(
         'input', AXLE_INPUT_CHOICES[0],
         'What the steering input is: steering_wheel (theta [rad], the steering-wheel angle, '
-        'positive left, on steering_wheel_angle) or bicycle (psi_b [rad], the bicycle angle, '
-        'on bicycle_angle_cmd; the node solves theta from it)', choices=AXLE_INPUT_CHOICES),
+        'positive left, on steering_wheel_angle), bicycle (psi_b [rad], the bicycle angle, '
+        'on bicycle_angle_cmd; the node solves theta from it) or ackermann (psi_b as '
+        'drive.steering_angle of ackermann_msgs/msg/AckermannDriveStamped on ackermann_cmd, '
+        'the outputs stamped with its header stamp when non-zero)', choices=AXLE_INPUT_CHOICES),
     replace(SPECS['steering_joint'], meaning=(
-        'JointState joint whose position is the steering input (see input) [rad]; empty: '
-        'subscribe to steering_wheel_angle or bicycle_angle_cmd (std_msgs/msg/Float64) '
-        'instead')),
+        'JointState joint whose position is the steering input [rad]: theta for input '
+        'steering_wheel, else psi_b; empty: subscribe to the topic of input instead')),
     replace(SPECS['frame_id'], default='front_axle', meaning=(
         'Header frame_id of the outputs: frame A, fixed to the car midway between the two '
         'unsteered wheel centres')),
 ) + tuple(SPECS[name] for name in (
     'tyre_wrench_timeout', 'marker_rate', 'wheel_width', 'diagnostics_period', 'input_timeout',
-    'input_qos', 'executor'))
+    'input_qos', 'executor')) + tuple(
+    spec for side in SIDES for spec in _side_parameters(side, SIDE_NODE_PARAMETERS))
 
 # Per wheel: the wheel's own kingpin and load parameters, then its tie rod in frame A.
 SIDE_WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
@@ -254,29 +295,7 @@ TIE_ROD_PARAMETERS = (
         'Steering-arm ball joint of the tie rod, (x, y, z) in A at delta = 0; it turns with '
         'the knuckle about the kingpin (rack linkage)', 'm', '', -5.0, 5.0, length=3),
 )
-
-
-def mirrored(values):
-    """Return the parameter values of the mirror-image wheel (y -> -y)."""
-    def mirror(name, value):
-        if name in MIRRORED_PARAMETERS:
-            return -value
-        if name in MIRRORED_ARRAYS:
-            return [value[0], -value[1], value[2]]
-        return value
-    return {name: mirror(name, value) for name, value in values.items()}
-
-
-def _side_parameters(side):
-    """Return the ParameterSpecs of one wheel of the axle, named side.name; right: mirrored."""
-    specs = tuple(SPECS[name] for name in SIDE_WHEEL_PARAMETERS) + TIE_ROD_PARAMETERS
-    defaults = {spec.name: spec.default for spec in specs}
-    if side == 'right':
-        defaults = mirrored(defaults)
-    return tuple(replace(spec, name=f'{side}.{spec.name}', default=defaults[spec.name],
-                         meaning=f'{side.capitalize()} wheel: {spec.meaning[0].lower()}'
-                                 f'{spec.meaning[1:]}')
-                 for spec in specs)
+SIDE_PARAMETERS = tuple(SPECS[name] for name in SIDE_WHEEL_PARAMETERS) + TIE_ROD_PARAMETERS
 
 
 class ParameterError(ValueError):
@@ -353,7 +372,7 @@ class ParameterTable:
 
 
 AXLE_PARAMETERS = AXLE_PARAMETERS_OWN + AXLE_NODE_PARAMETERS + tuple(
-    spec for side in SIDES for spec in _side_parameters(side))
+    spec for side in SIDES for spec in _side_parameters(side, SIDE_PARAMETERS))
 AXLE_SPECS = {spec.name: spec for spec in AXLE_PARAMETERS}
 AXLE_DEFAULTS = {spec.name: spec.default for spec in AXLE_PARAMETERS}
 WHEEL_TABLE = ParameterTable(NODE_NAME, PARAMETERS, geometry_from_parameters)
@@ -425,21 +444,24 @@ def render_parameters_yaml(values, comment, table=WHEEL_TABLE):
     """
     Return a params YAML document for every node (``/**``) holding the given values.
 
-    Dotted names are written nested (left.caster_angle under left:), as ROS 2 reads them.
+    Dotted names are written nested (left.caster_angle under left:), as ROS 2 reads them: each
+    group once, where its first parameter is in the table, holding all of its parameters in
+    table order (a mapping cannot repeat a key).
     """
     lines = [f'# {comment}', '# Written by: python -m steer_tyre_kinematics.parameters config',
              '/**:', '  ros__parameters:']
-    group = ''
+    groups = {}
     for spec in table.parameters:
-        prefix, _, name = spec.name.rpartition('.')
-        if prefix != group:
+        groups.setdefault(spec.name.rpartition('.')[0], []).append(spec)
+    for prefix, specs in groups.items():
+        if prefix:
             lines.append(f'    {prefix}:')
-            group = prefix
         indent = '      ' if prefix else '    '
-        value = values[spec.name]
-        lines.append(f'{indent}# {spec.description}')
-        lines.append(f"{indent}{name}: '{value}'" if isinstance(value, str)
-                     else f'{indent}{name}: {list(value) if spec.length else value!r}')
+        for spec in specs:
+            name, value = spec.name.rpartition('.')[2], values[spec.name]
+            lines.append(f'{indent}# {spec.description}')
+            lines.append(f"{indent}{name}: '{value}'" if isinstance(value, str)
+                         else f'{indent}{name}: {list(value) if spec.length else value!r}')
     return '\n'.join(lines) + '\n'
 
 

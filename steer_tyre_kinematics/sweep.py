@@ -47,7 +47,7 @@ from .kinematics import road_wheel_angle_reach
 from .kinematics import solve
 from .kinematics import steering_angle_from_road_wheel_angle
 from .parameters import axle_from_parameters
-from .parameters import AXLE_INPUT_CHOICES
+from .parameters import AXLE_INPUT_ANGLES
 from .parameters import AXLE_TABLE
 from .parameters import DEFAULTS
 from .parameters import geometry_from_parameters
@@ -107,7 +107,7 @@ def build_parser():
                         help='sweep the steered axle of this ROS 2 params file (of the axle '
                              'node, steer_axle_kinematics; config/axle.yaml) instead of one '
                              'wheel')
-    parser.add_argument('--input', choices=AXLE_INPUT_CHOICES,
+    parser.add_argument('--input', choices=AXLE_INPUT_ANGLES,
                         help='with --axle, what --from, --to and --step sweep: steering_wheel '
                              '(theta, the default) or bicycle (psi_b)')
     parser.add_argument('--from', dest='start', type=float, metavar='DEG',
@@ -312,7 +312,7 @@ def swept_angles(arguments, swept):
 
 def run_axle(arguments):
     """Run the axle sweep the parsed arguments describe; raises SweepError or ParameterError."""
-    swept = arguments.input or AXLE_INPUT_CHOICES[0]
+    swept = arguments.input or AXLE_INPUT_ANGLES[0]
     angles = swept_angles(arguments, swept)
     values = axle_values_from_arguments(arguments)
     axle = axle_from_parameters(values)

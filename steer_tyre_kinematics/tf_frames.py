@@ -20,8 +20,9 @@ Per wheel two transforms: from frame C (``frame_id``) to W (the wheel pose, chil
 ``child_frame_id``), and from W to the tyre contact frame ``<child_frame_id>_contact``
 (kinematics.contact_frame). The node sends them as one tf2_msgs/msg/TFMessage per input
 (tf_publisher.TfPublisher with messages.tf_message_encoder), the bag tool writes them in bulk
-(bag.cdr.cdr_tf_message); a node of several wheels concatenates their frames and transforms
-into one message.
+(bag.cdr.cdr_tf_message); a node of several wheels (the axle node) concatenates their frames
+and transforms into one message, under one frame_id, and checks them with
+wheels_frames_problem.
 """
 
 from .kinematics import contact_frame
@@ -70,4 +71,28 @@ def frames_problem(frame_id, child_frame_id, child_name):
     if contact_frame_id(child_frame_id) == frame_id:
         return (f'{child_name} {child_frame_id!r}: its contact frame '
                 f'{contact_frame_id(child_frame_id)!r} is frame_id, a loop in the TF tree')
+    return None
+
+
+def wheels_frames_problem(frame_id, children):
+    """
+    Return why tf2 would not take the frames of several wheels under frame_id, or None.
+
+    children: (child_name, child_frame_id) of each wheel with TF, child_name the setting of its
+    child frame ('left.tf_child_frame'). Each wheel's frames as frames_problem says; and no
+    frame of a wheel (its child frame, its contact frame) may be one of another wheel's: a TF
+    frame has one parent.
+    """
+    owners = {}
+    for child_name, child_frame_id in children:
+        problem = frames_problem(frame_id, child_frame_id, child_name)
+        if problem:
+            return problem
+        for frame in (child_frame_id, contact_frame_id(child_frame_id)):
+            if frame in owners:
+                other_name, other_frame_id = owners[frame]
+                return (f'{child_name} {child_frame_id!r} collides with {other_name} '
+                        f'{other_frame_id!r}: both give frame {frame!r} a parent, and a TF '
+                        'frame has one')
+            owners[frame] = (child_name, child_frame_id)
     return None

@@ -35,6 +35,7 @@ import tempfile
 import time
 from typing import NamedTuple
 
+from ackermann_msgs.msg import AckermannDriveStamped
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.srv import DescribeParameters
 from rcl_interfaces.srv import GetParameters
@@ -51,6 +52,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from steer_tyre_kinematics.axle_node import advertised_outputs
 from steer_tyre_kinematics.files import find_executable
+from steer_tyre_kinematics.interface import ACKERMANN_CMD_TOPIC
 from steer_tyre_kinematics.interface import AXLE_TYRE_WRENCH_TOPICS
 from steer_tyre_kinematics.interface import BICYCLE_ANGLE_CMD_TOPIC
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
@@ -84,6 +86,8 @@ class Subject(NamedTuple):
     wrench_topics: tuple
     outputs: object
     """{parameter name: value} -> the rows of the outputs table it publishes."""
+    ackermann_topic: str = ''
+    """The AckermannDriveStamped input topic (parameter input ackermann), '' for none."""
 
     @property
     def node_name(self):
@@ -99,7 +103,7 @@ WHEEL = Subject('steer_tyre_node', WHEEL_TABLE, (STEERING_ANGLE_TOPIC,), (TYRE_W
                 lambda values: OUTPUTS)
 AXLE = Subject('steer_axle_node', AXLE_TABLE,
                (STEERING_WHEEL_ANGLE_TOPIC, BICYCLE_ANGLE_CMD_TOPIC), AXLE_TYRE_WRENCH_TOPICS,
-               lambda values: advertised_outputs(values, values['linkage']))
+               lambda values: advertised_outputs(values, values['linkage']), ACKERMANN_CMD_TOPIC)
 
 
 def node_command(parameters=None, namespace=None, ros_args=(), executable=None, subject=WHEEL):
@@ -200,10 +204,10 @@ class RosClient:
     """
     A client node in the test process, in the node's namespace, on its own rclpy Context.
 
-    It publishes the subject's inputs (steering_angle, or steering_wheel_angle and
-    bicycle_angle_cmd; joint_states; the tyre wrenches), buffers the outputs that the node
-    publishes with parameters (over the table's defaults; subscribe_outputs() changes them) in
-    arrival order and calls the node's parameter services. Every wait spins a
+    It publishes the subject's inputs (steering_angle, or steering_wheel_angle,
+    bicycle_angle_cmd and ackermann_cmd; joint_states; the tyre wrenches), buffers the outputs
+    that the node publishes with parameters (over the table's defaults; subscribe_outputs()
+    changes them) in arrival order and calls the node's parameter services. Every wait spins a
     SingleThreadedExecutor. ``node`` is the rclpy Node, for anything else (graph queries, more
     publishers).
     """
@@ -220,6 +224,9 @@ class RosClient:
         self.angle_publishers = {topic: self.node.create_publisher(Float64, topic, qos)
                                  for topic in subject.angle_topics}
         self.angle_publisher = self.angle_publishers[subject.angle_topics[0]]
+        self.ackermann_publisher = self.node.create_publisher(
+            AckermannDriveStamped, subject.ackermann_topic, qos) if subject.ackermann_topic \
+            else None
         self.joint_state_publisher = self.node.create_publisher(
             JointState, JOINT_STATES_TOPIC, qos)
         self.wrench_publishers = {topic: self.node.create_publisher(WrenchStamped, topic, qos)
@@ -316,26 +323,50 @@ class RosClient:
         check(until(lambda: all(c.service_is_ready() for c in services)
                     and all(s.get_publisher_count() > 0 for s in self._subscriptions)),
               'not discovered')
-        names = ['steering_joint'] + (['input'] if len(self.subject.angle_topics) > 1 else [])
-        selected = self.get_parameters(names)
-        joint = selected['steering_joint']
-        angle_topic = self.subject.angle_topic(selected)
-        publisher = self.joint_state_publisher if joint else self.angle_publishers[angle_topic]
+        selected = self.get_parameters([name for name in ('steering_joint', 'input')
+                                        if name in self.subject.table.specs])
+        publisher = self.input_publisher(selected)
         check(until(lambda: publisher.get_subscription_count() > 0), 'not discovered')
         if not probe:
             return
         answered = False
         while not answered and time.monotonic() < deadline:
-            if joint:
-                self.publish_joint_state([joint], [0.0])
-            else:
-                self.publish_angle(0.0, angle_topic)
+            self.publish_input(selected, 0.0)
             answered = self.spin_until(lambda: min(self.pending().values()) > 0,
                                        min(PROBE_INTERVAL_S, deadline - time.monotonic()))
         check(answered, 'did not answer')
         self.spin_for(PROBE_SETTLE_S)
         for messages in self._received.values():
             messages.clear()
+
+    def input_publisher(self, values):
+        """Return our publisher of the input the node reads with parameter values."""
+        if values['steering_joint']:
+            return self.joint_state_publisher
+        if values.get('input') == 'ackermann':
+            return self.ackermann_publisher
+        return self.angle_publishers[self.subject.angle_topic(values)]
+
+    def publish_input(self, values, angle, stamp=None):
+        """
+        Publish angle (rad) on the input the node reads with parameter values.
+
+        stamp: builtin_interfaces Time of a JointState or AckermannDriveStamped, None for zero.
+        """
+        if values['steering_joint']:
+            self.publish_joint_state([values['steering_joint']], [angle], stamp)
+        elif values.get('input') == 'ackermann':
+            self.publish_ackermann(angle, stamp)
+        else:
+            self.publish_angle(angle, self.subject.angle_topic(values))
+
+    def publish_ackermann(self, steering_angle, stamp=None):
+        """Publish an AckermannDriveStamped of this drive.steering_angle (rad, a float32)."""
+        message = AckermannDriveStamped()
+        message.drive.steering_angle = float(steering_angle)
+        if stamp is not None:
+            message.header.stamp = stamp
+        self.ackermann_publisher.publish(message)
 
     def publish_angle(self, delta, topic=None):
         """Publish a steering angle delta, rad, on steering_angle (or another angle topic)."""

@@ -14,12 +14,15 @@
 
 """steer_axle_node in its own process: outputs against the core, inputs, wrenches, parameters."""
 
+import math
 from pathlib import Path
 
+from ackermann_msgs.msg import AckermannDriveStamped
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 import pytest
+from rclpy.serialization import serialize_message
 from ros_harness import AXLE
 from ros_harness import NodeProcess
 from ros_harness import RosClient
@@ -85,21 +88,20 @@ def assert_axle_outputs_match(outputs, values, theta, wrenches=None):
     assert headers[0].frame_id == values['frame_id']
 
 
-def ask(client, values, angle):
+def ask(client, values, angle, stamp=None):
     """Publish angle on the input that values select; return the node's single answer."""
-    if values['steering_joint']:
-        client.publish_joint_state([values['steering_joint']], [angle])
-    else:
-        client.publish_angle(angle, AXLE.angle_topic(values))
+    client.publish_input(values, angle, stamp)
     (outputs,) = client.collect(1)
     return outputs
 
 
 def input_theta(values, angle):
     """Return the steering-wheel angle of an input angle, as the core solves it."""
-    if values['input'] == 'bicycle':
-        return steering_wheel_angle_from_bicycle_angle(axle_from_parameters(values), angle)
-    return angle
+    if values['input'] == 'steering_wheel':
+        return angle
+    if values['input'] == 'ackermann' and not values['steering_joint']:
+        angle = float(np.float32(angle))    # drive.steering_angle is a float32
+    return steering_wheel_angle_from_bicycle_angle(axle_from_parameters(values), angle)
 
 
 def reconfigure(process, client, changes):
@@ -189,6 +191,70 @@ def test_each_linkage_and_input_give_the_cores_outputs(axle_node, linkage, input
         assert_axle_outputs_match(ask(client, values, 0.2), values, input_theta(values, 0.2))
     finally:
         reconfigure(process, client, {'linkage': 'rack', 'input': 'steering_wheel'})
+
+
+def warn_until(process, send, text, attempts=8):
+    """Call send() until the node warns text (throttled: an earlier test may have had one)."""
+    for _ in range(attempts):
+        send()
+        if process.wait_for_output(text, timeout=0.5):
+            return
+    pytest.fail(f'no warning {text!r}')
+
+
+def test_ackermann_input_gives_the_outputs_of_the_equal_bicycle_angle(axle_node):
+    process, client = axle_node
+    # drive.steering_angle is a float32: the Float64 inputs are the same numbers.
+    angles = [float(np.float32(angle)) for angle in (-0.45, -0.05, 0.0, 0.123456789, 0.5)]
+    try:
+        bicycle = reconfigure(process, client, {'input': 'bicycle'})
+        expected = [ask(client, bicycle, angle) for angle in angles]
+        values = reconfigure(process, client, {'input': 'ackermann'})
+        # Not the input topic: steering_wheel_angle is published.
+        assert wait_for_advertised(client, {'steering_wheel_angle', 'bicycle_angle'}, set())
+        subscribed = {name for name, _ in client.node.get_subscriber_names_and_types_by_node(
+            AXLE_NODE_NAME, NAMESPACE)}
+        assert f'{NAMESPACE}/ackermann_cmd' in subscribed
+        assert not {f'{NAMESPACE}/bicycle_angle_cmd',
+                    f'{NAMESPACE}/steering_wheel_angle'} & subscribed
+        for index, (angle, of_bicycle) in enumerate(zip(angles, expected)):
+            stamp = Time(sec=1000 + index, nanosec=123456789)
+            outputs = ask(client, values, angle, stamp)
+            assert set(outputs) == set(of_bicycle)
+            for topic, message in outputs.items():
+                read = MESSAGE_TYPES[OUTPUT_ROWS[topic].msgtype].read
+                np.testing.assert_array_equal(read(message), read(of_bicycle[topic]),
+                                              err_msg=topic)
+                if hasattr(message, 'header'):
+                    # The header stamp is the outputs'.
+                    assert message.header.stamp == stamp
+                    assert message.header.frame_id == values['frame_id']
+            assert_axle_outputs_match(outputs, values, input_theta(values, angle))
+        # A zero stamp: the node clock. 0.3 is solved as the float32 it travels as.
+        before = client.node.get_clock().now().nanoseconds
+        outputs = ask(client, values, 0.3)
+        stamp = outputs['left/wheel_pose'].header.stamp
+        assert before <= stamp.sec * 10**9 + stamp.nanosec <= \
+            client.node.get_clock().now().nanoseconds
+        assert_axle_outputs_match(outputs, values, input_theta(values, 0.3))
+        assert input_theta(values, 0.3) != input_theta(bicycle, 0.3)
+        # Ignored with a warning naming the cause, and the next input answered.
+        beyond = float(np.float32(axle_from_parameters(values).bicycle_angle_reach[1] + 0.1))
+        for send, text in (
+                (lambda: client.publish_ackermann(beyond),
+                 f'ignoring bicycle angle {beyond} rad: beyond the reach'),
+                (lambda: client.publish_ackermann(math.nan),
+                 'ignoring non-finite steering angle nan on ackermann_cmd'),
+                # Its header, without the drive.
+                (lambda: client.ackermann_publisher.publish(
+                    serialize_message(AckermannDriveStamped())[:20]),
+                 'ignoring 20 bytes on ackermann_cmd that are no message of its type')):
+            warn_until(process, send, text)
+            assert_axle_outputs_match(ask(client, values, 0.2), values, input_theta(values, 0.2))
+        assert 'ackermann_cmd (ackermann_msgs/msg/AckermannDriveStamped: drive.steering_angle, ' \
+            'the bicycle angle psi_b' in process.stderr()
+    finally:
+        reconfigure(process, client, {'input': 'steering_wheel'})
 
 
 def test_joint_state_input_with_its_stamp_and_frame(axle_node):

@@ -31,6 +31,8 @@ import subprocess
 import sys
 import time
 
+from ackermann_msgs.msg import AckermannDrive
+from ackermann_msgs.msg import AckermannDriveStamped
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter as ParameterMessage
@@ -39,6 +41,7 @@ from rcl_interfaces.msg import ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rcl_interfaces.srv import SetParametersAtomically
 import rclpy
+from rclpy.serialization import serialize_message
 from rclpy.signals import SignalHandlerOptions
 from ros_harness import AXLE
 from ros_harness import NodeProcess
@@ -77,6 +80,8 @@ FLOOD_S = 10.0
 # executor only.
 AXLE_PARAMS_FILE_CASES = 10
 AXLE_FLOOD_S = 5.0
+# The TF child frames: the wheel node's, the axle node's two.
+CHILD_FRAME_PARAMETERS = ('tf_child_frame', 'left.tf_child_frame', 'right.tf_child_frame')
 # MB: how far the node's resident memory may stay above its level before the floods, after each.
 # On the EventsExecutor it rises by the high-water mark of its queue of events, which outgrows
 # the DDS queues of depth 100 while the node lags (about 30 to 50 MB after a flood here: some
@@ -113,12 +118,15 @@ def valid_messages(subject):
             effort=np.array([0.0, 0.0]))),
         **{topic: (lambda client, topic=topic: client.wrench_publishers[topic], wrench)
            for topic in subject.wrench_topics},
+        **({subject.ackermann_topic: (lambda client: client.ackermann_publisher, serialize_message(
+            AckermannDriveStamped(drive=AckermannDrive(steering_angle=0.3, speed=2.0))))}
+           if subject.ackermann_topic else {}),
     }
 
 
 # The parameters that make each node read an input topic, beside its defaults.
 INPUT_PARAMETERS = {'joint_states': {'steering_joint': JOINT}, 'bicycle_angle_cmd': {
-    'input': 'bicycle'}}
+    'input': 'bicycle'}, 'ackermann_cmd': {'input': 'ackermann'}}
 WIRE_INPUTS = [(subject, topic) for subject in SUBJECTS for topic in valid_messages(subject)]
 
 
@@ -172,7 +180,7 @@ def assert_answers(process, client, values):
         if client.subscribe_outputs(values):
             client.wait_for_node(process)
         axle = AXLE.table.build(values)
-        reach = axle.bicycle_angle_reach if values['input'] == 'bicycle' else axle.reach
+        reach = axle.reach if values['input'] == 'steering_wheel' else axle.bicycle_angle_reach
         angle = min(0.21, 0.5 * reach[1])
         assert_axle_outputs_match(ask(client, values, angle), values, input_theta(values, angle))
         assert process.returncode is None
@@ -319,7 +327,7 @@ def accepted(table, model, request):
 
     The parameter table's rule: every name is the table's and not read-only, every value of the
     type of its default and allowed by its spec, and the geometry of them all builds; and tf2's
-    for frame_id and a non-empty tf_child_frame.
+    for frame_id and each non-empty child frame (tf_child_frame, left. and right.).
     """
     for name, value in request.items():
         spec = table.specs.get(name)
@@ -336,8 +344,12 @@ def accepted(table, model, request):
 
 def frames_accepted(values):
     """Return whether tf2 takes the TF frames of these parameter values (none: tf2 has none)."""
-    child = values.get('tf_child_frame')
-    return not child or frames_problem(values['frame_id'], child, 'tf_child_frame') is None
+    children = [(name, values[name]) for name in CHILD_FRAME_PARAMETERS if values.get(name)]
+    if any(frames_problem(values['frame_id'], child, name) for name, child in children):
+        return False
+    # A TF frame has one parent: no wheel's child or contact frame is another wheel's.
+    frames = [frame for _, child in children for frame in (child, child + '_contact')]
+    return len(set(frames)) == len(frames)
 
 
 @pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)

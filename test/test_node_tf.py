@@ -15,6 +15,7 @@
 
 """The node's /tf: the wheel pose and the tyre contact frame, one TFMessage per input."""
 
+from contextlib import contextmanager
 import math
 from pathlib import Path
 import sys
@@ -26,6 +27,7 @@ from rclpy.qos import HistoryPolicy
 from rclpy.qos import ReliabilityPolicy
 from ros_harness import NodeProcess
 from ros_harness import RosClient
+from ros_harness import WHEEL
 from steer_tyre_kinematics.interface import NODE_NAME
 from steer_tyre_kinematics.interface import TF_QOS_DEPTH
 from steer_tyre_kinematics.interface import TF_TOPIC
@@ -43,18 +45,25 @@ CHILD = 'front_left_wheel'
 ANGLES = [-0.6, -0.25, 0.0, 0.1, 0.45, 0.7]
 
 
-@pytest.fixture(scope='module', params=EXECUTOR_CHOICES)
-def tf_node(request):
-    """Yield (process, client, /tf listener) of a node with tf_child_frame, on each executor."""
-    with NodeProcess(namespace=NAMESPACE, parameters={
-            'frame_id': FRAME_ID, 'tf_child_frame': CHILD, 'executor': request.param,
-            'diagnostics_period': 0.0}) as process, RosClient(NAMESPACE) as client:
-        listener = Listener(client, TFMessage, TF_TOPIC)
+@contextmanager
+def node_with_tf(namespace, parameters, subject=WHEEL, keep=None):
+    """Yield (process, client, /tf listener) of the subject's node, its /tf publisher found."""
+    with NodeProcess(namespace=namespace, parameters=parameters, subject=subject) as process, \
+            RosClient(namespace, subject=subject) as client:
+        listener = Listener(client, TFMessage, TF_TOPIC, keep=keep)
         client.wait_for_node(process)
-        assert client.spin_until(lambda: tf_publishers_in(client, NAMESPACE) == 1, 10.0)
+        assert client.spin_until(lambda: tf_publishers_in(client, namespace) == 1, 10.0)
         client.spin_for(0.2)
         listener.received.clear()
         yield process, client, listener
+
+
+@pytest.fixture(scope='module', params=EXECUTOR_CHOICES)
+def tf_node(request):
+    """Yield (process, client, /tf listener) of a node with tf_child_frame, on each executor."""
+    with node_with_tf(NAMESPACE, {'frame_id': FRAME_ID, 'tf_child_frame': CHILD,
+                                  'executor': request.param, 'diagnostics_period': 0.0}) as node:
+        yield node
 
 
 def transform_of(entry):
@@ -64,10 +73,14 @@ def transform_of(entry):
             (rotation.x, rotation.y, rotation.z, rotation.w))
 
 
-def ask(client, listener, delta):
-    """Publish delta; return the outputs and the one TFMessage of that input."""
+def ask(client, listener, delta, values=None, stamp=None):
+    """
+    Publish delta; return the outputs and the one TFMessage of that input.
+
+    On the input of parameter values (client.publish_input), the defaults' if None.
+    """
     start = len(listener.received)
-    client.publish_angle(delta)
+    client.publish_input(values or client.subject.table.defaults, delta, stamp)
     (outputs,) = client.collect(1)
     assert client.spin_until(lambda: len(listener.received) > start, 5.0)
     client.spin_for(0.05)

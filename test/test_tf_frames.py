@@ -34,6 +34,7 @@ from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.tf_frames import frames_problem
 from steer_tyre_kinematics.tf_frames import wheel_frames
 from steer_tyre_kinematics.tf_frames import wheel_transforms
+from steer_tyre_kinematics.tf_frames import wheels_frames_problem
 from tf2_msgs.msg import TFMessage
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
@@ -121,6 +122,24 @@ def test_frames_problem(frame_id, child, expected):
                                              ('front_left/body', 'front_left/wheel')])
 def test_frames_without_problem(frame_id, child):
     assert frames_problem(frame_id, child, 'tf_child_frame') is None
+
+
+@pytest.mark.parametrize('left, right, expected', [
+    ('fl', 'fr', None), ('fl', '', None), ('', 'fr', None), ('', '', None),
+    ('fl_contact_contact', 'fl', None),
+    ('w', 'w', "R 'w' collides with L 'w': both give frame 'w' a parent, and a TF frame has one"),
+    ('w', 'w_contact', "R 'w_contact' collides with L 'w': both give frame 'w_contact' a parent"),
+    ('w_contact', 'w', "R 'w' collides with L 'w_contact': both give frame 'w_contact' a parent"),
+    ('/w', 'w', "L '/w': tf2 frame ids cannot start with '/'"),
+    ('w', 'axle', "R 'axle' is frame_id"),
+])
+def test_wheels_frames_problem(left, right, expected):
+    children = [(name, child) for name, child in (('L', left), ('R', right)) if child]
+    problem = wheels_frames_problem('axle', children)
+    if expected is None:
+        assert problem is None
+    else:
+        assert expected in problem
 
 
 # Frame ids of 0 to 8 bytes give every padding before a string and before the transform.
