@@ -507,7 +507,10 @@ def _bicycle_angle(y_left, x_left, y_right, x_right):
     # atan(y / x), not atan2: in [-pi/2, pi/2] as psi_b is, and half atan2's cost.
     with np.errstate(invalid='ignore', divide='ignore'):
         angle = np.arctan(numerator / denominator)
-    return np.where(numerator == 0.0, 0.0 * denominator, angle)
+    centre = numerator == 0.0
+    if centre.any():    # rare: a wheel straight ahead
+        angle[centre] = 0.0 * denominator[centre]
+    return angle
 
 
 def ackermann_road_wheel_angles(axle, psi_b):
@@ -559,14 +562,23 @@ def _ackermann_terms(axle, psi_left, psi_right, y_left, x_left, y_right, x_right
         return psi_b, error, 100.0 * spread / (y_left * y_right * ideal)
     left_turn = psi_b > 0.0
     z = np.where(left_turn, y_left, -y_right)
-    x_inner = np.where(left_turn, x_left, x_right)
-    # atan2(z, x) = sign(z) pi/2 - atan(x / z) for z != 0, at half atan2's cost.
-    ideal_outer = np.copysign(0.5 * np.pi, z) - np.arctan((x_inner + ideal * z) / z)
-    error = np.abs(np.where(left_turn, psi_right, psi_left)) - np.abs(ideal_outer)
-    error = np.where(psi_b == 0.0, psi_b, error)
-    percentage = 100.0 * spread / (y_left * y_right * ideal)
-    return psi_b, error, np.where(np.abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE, percentage,
-                                  np.nan)
+    with np.errstate(invalid='ignore', divide='ignore'):
+        # atan2(z, x) = sign(z) pi/2 - atan(x / z) for z != 0, at half atan2's cost.
+        ratio = np.where(left_turn, x_left, x_right)
+        ratio /= z
+        ratio += ideal
+        ideal_outer = np.arctan(ratio, out=ratio)
+        np.subtract(np.copysign(0.5 * np.pi, z), ideal_outer, out=ideal_outer)
+        error = np.abs(np.where(left_turn, psi_right, psi_left))
+        error -= np.abs(ideal_outer, out=ideal_outer)
+        percentage = spread
+        percentage *= 100.0 / ideal
+        percentage /= y_left * y_right
+    centre = psi_b == 0.0
+    if centre.any():
+        error[centre] = 0.0
+    percentage[~(np.abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE)] = np.nan
+    return psi_b, error, percentage
 
 
 def rack_steering_angle(side, rack_travel):
