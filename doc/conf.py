@@ -24,10 +24,13 @@ import re
 import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..'))
-sys.path.insert(0, ROOT)
-
-with open(os.path.join(ROOT, 'package.xml'), encoding='utf-8') as package:
-    release = version = re.search(r'<version>([^<]+)</version>', package.read()).group(1)
+PACKAGE_XML = os.path.join(ROOT, 'package.xml')
+# rosdoc2 runs this file from a wrapping conf.py of its own, elsewhere, and sets the path and the
+# version itself.
+if os.path.isfile(PACKAGE_XML):
+    sys.path.insert(0, ROOT)
+    with open(PACKAGE_XML, encoding='utf-8') as package:
+        release = version = re.search(r'<version>([^<]+)</version>', package.read()).group(1)
 
 project = 'steer_tyre_kinematics'
 author = 'The steer_tyre_kinematics authors'
@@ -43,7 +46,7 @@ napoleon_numpy_docstring = True
 autodoc_member_order = 'bysource'
 autodoc_default_options = {'members': True, 'show-inheritance': False}
 html_theme = 'furo'
-html_title = f'{project} {release}'
+html_title = project
 
 
 def escape_bars(app, what, name, obj, options, lines):
