@@ -23,6 +23,7 @@ STEER_TYRE_HYPOTHESIS_PROFILE=thorough pytest test/test_properties.py.
 
 import fcntl
 import os
+import signal
 import tempfile
 
 from hypothesis import HealthCheck
@@ -49,6 +50,12 @@ DOMAIN_ID, _DOMAIN_LOCK = _claim_private_domain()
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 os.environ.pop('ROS_LOCALHOST_ONLY', None)
 os.environ['ROS_DOMAIN_ID'] = str(DOMAIN_ID)
+
+# A shell without job control starts background commands with SIGINT ignored, and ignored
+# signals stay ignored across exec: the tools the tests interrupt with SIGINT would not hear it.
+# Python's own handler is reset to the default in every program the tests start.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 settings.register_profile('ci', max_examples=200, deadline=None, derandomize=True,
                           database=None, suppress_health_check=[HealthCheck.too_slow])

@@ -30,7 +30,8 @@ from steer_tyre_kinematics.parameters import geometry_from_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = 'steer_tyre_kinematics'
-EXECUTABLES = ('steer_tyre_node', 'steer_tyre_bag', 'steer_tyre_sweep', 'steer_tyre_demo')
+EXECUTABLES = ('steer_tyre_node', 'steer_axle_node', 'steer_tyre_bag', 'steer_tyre_sweep',
+               'steer_tyre_demo')
 
 
 @pytest.fixture(scope='module')
