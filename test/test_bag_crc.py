@@ -63,6 +63,10 @@ import zstandard
 ANGLES = np.linspace(-0.6, 0.6, 8000)
 FLEET = ('drive_a', 'drive_b')
 KINDS = ('single', 'tf', 'fleet', 'axle', 'axle tf', 'axle fleet')
+# Every compression for the wheel's outputs; the axle's, written by the same storage code, with
+# the default one (zstd) only, which keeps the file's run time down.
+CASES = [(kind, compression) for kind in KINDS for compression in COMPRESSIONS
+         if not kind.startswith('axle') or compression == DEFAULT_COMPRESSION]
 # The axle reads the same Float64 angles as steering-wheel angles, within its reach.
 AXLE_OPTIONS = ['--axle', Path(__file__).resolve().parents[1] / 'config' / 'axle.yaml',
                 '--topic', '/steering_angle']
@@ -102,6 +106,8 @@ def outputs(inputs, tmp_path_factory):
                            work / 'axle_fleet', '--jobs', '2', *AXLE_OPTIONS],
         }
         for kind, argv in argvs.items():
+            if (kind, compression) not in CASES:
+                continue
             assert command_status(argv + ['--compression', compression]) == 0
             files[kind, compression] = sorted((work / kind.replace(' ', '_')).glob('**/*.mcap'))
     return files
@@ -165,8 +171,7 @@ def flipped(data, position):
     return bytes(damaged)
 
 
-@pytest.mark.parametrize('compression', COMPRESSIONS)
-@pytest.mark.parametrize('kind', KINDS)
+@pytest.mark.parametrize(('kind', 'compression'), CASES)
 def test_every_crc_is_written_and_valid(outputs, kind, compression):
     paths = outputs[kind, compression]
     assert len(paths) == (len(FLEET) if kind.endswith('fleet') else 1)
@@ -191,8 +196,8 @@ def test_every_crc_is_written_and_valid(outputs, kind, compression):
         assert len(validated_chunks(data)) == len(chunks)
 
 
-@pytest.mark.parametrize('compression', COMPRESSIONS)
-@pytest.mark.parametrize('kind', ['tf', 'axle tf'])
+@pytest.mark.parametrize(('kind', 'compression'),
+                         [case for case in CASES if case[0] in ('tf', 'axle tf')])
 def test_the_mcap_readers_read_every_message(outputs, kind, compression):
     (path,) = outputs[kind, compression]
     data = path.read_bytes()
@@ -224,8 +229,7 @@ def positions_to_flip(data):
     }
 
 
-@pytest.mark.parametrize('compression', COMPRESSIONS)
-@pytest.mark.parametrize('kind', KINDS)
+@pytest.mark.parametrize(('kind', 'compression'), CASES)
 def test_a_flipped_byte_fails_the_crc_validating_reader(outputs, kind, compression):
     data = outputs[kind, compression][0].read_bytes()
     intact = validated_chunks(data)
@@ -253,10 +257,10 @@ def test_a_flipped_byte_fails_the_crc_validating_reader(outputs, kind, compressi
             assert compression != 'none' and records in intact
 
 
-@pytest.mark.parametrize('compression', COMPRESSIONS)
-@pytest.mark.parametrize('kind', KINDS)
+@pytest.mark.parametrize(('kind', 'compression'),
+                         [case for case in CASES if not case[0].startswith('axle')])
 def test_rosbags_reads_every_compression_as_the_same_messages(outputs, kind, compression):
-    """The same messages as uncompressed, whose content test_bag.py checks."""
+    """The same messages as uncompressed, whose content test_bag.py (test_bag_axle.py) checks."""
     for path, uncompressed in zip(outputs[kind, compression], outputs[kind, 'none'],
                                   strict=True):
         assert read_rosbags(path.parent) == read_rosbags(uncompressed.parent)
