@@ -627,6 +627,8 @@ def _rack_solution(side, rack_travel):
     slack = a * a + (b - d) * (t.b1 + t.e1 + rack_travel) * rack_travel
     d_prime = t.e1 + 2.0 * rack_travel
     if isinstance(slack, float):
+        if math.isnan(slack):   # beyond the reach; max(0.0, nan) would give 0.0, a toggle
+            return math.nan, math.nan, (math.nan, math.nan)
         root = math.sqrt(max(0.0, slack)) * t.sign
         cos_d, sin_d = -b * d - a * root, -a * d + b * root
         norm = a * a + b * b

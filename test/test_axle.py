@@ -28,6 +28,7 @@ from steer_tyre_kinematics.axle import AxleGeometry
 from steer_tyre_kinematics.axle import AxleSide
 from steer_tyre_kinematics.axle import bicycle_angle
 from steer_tyre_kinematics.axle import rack_steering_angle
+from steer_tyre_kinematics.axle import rack_steering_rate
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.axle import steering_wheel_angle_from_bicycle_angle
 from steer_tyre_kinematics.axle import steering_wheel_torque
@@ -182,7 +183,9 @@ def test_toggle_bounds_the_reach():
             assert np.isnan(getattr(state, name)).all(), name
         for deltas in state.steering_angles:
             assert np.isnan(deltas).all()
-        assert np.isnan(solve_axle(axle, high * 1.0001).bicycle_angle)
+        beyond = solve_axle(axle, high * 1.0001)
+        assert math.isnan(beyond.bicycle_angle)
+        assert all(math.isnan(rate) for rate in beyond.steering_rates)
 
 
 @pytest.mark.parametrize('axle', GENERATED[::3] + GENERATED_ACKERMANN[::2],
@@ -457,3 +460,16 @@ def test_bad_sides_raise_naming_the_field():
         other = AxleSide('right', KingpinGeometry(0.0, 0.0, 0.0, 0.0, 0.31), -0.8,
                          DEFAULT_AXLE.right.tie_rod_inner, DEFAULT_AXLE.right.tie_rod_outer)
         AxleGeometry(DEFAULT_AXLE.left, other, 1.6, 2.7)
+
+
+def test_rack_steering_rate_is_the_derivative_of_rack_steering_angle():
+    side = DEFAULT_AXLE.left
+    low, high = side.rack_reach
+    racks = np.linspace(0.95 * low, 0.95 * high, 41)
+    step = 1e-7
+    numeric = (rack_steering_angle(side, racks + step)
+               - rack_steering_angle(side, racks - step)) / (2.0 * step)
+    np.testing.assert_allclose(rack_steering_rate(side, racks), numeric, rtol=1e-6)
+    assert rack_steering_rate(side, 0.01) == pytest.approx(float(numeric[np.argmin(
+        np.abs(racks - 0.01))]), rel=0.2)
+    assert math.isnan(rack_steering_rate(side, 1.01 * high))
