@@ -70,6 +70,7 @@ import numpy as np
 from .kinematics import _CHUNK
 from .kinematics import _FIELD_SHAPES
 from .kinematics import _solve_array
+from .kinematics import _steering_terms
 from .kinematics import KingpinGeometry
 from .kinematics import solve_float
 from .kinematics import steering_angle_from_road_wheel_angle
@@ -117,9 +118,9 @@ class AxleSide:
     """
     One side of the axle: the wheel's kingpin geometry in its own C, placed in A.
 
-    Duck-types the two attributes of a KingpinGeometry that kinematics.kingpin_moment_at and the
-    markers read (kingpin_axis, ground_point in A), plus wheel_radius, so that the wheel's code
-    works on it in frame A.
+    Duck-types what of a KingpinGeometry kinematics.kingpin_moment_at, the markers and the solve
+    of one wheel read (kingpin_axis, ground_point in A, wheel_radius and the steering terms), so
+    that the wheel's code works on it in frame A.
 
     Attributes
     ----------
@@ -166,6 +167,13 @@ class AxleSide:
         """P, m, in A: where the kingpin axis meets the ground (eq. 3)."""
         p_x, p_y, p_z = self.kingpin.ground_point
         return (p_x, p_y + self.offset_y, p_z)
+
+    @cached_property
+    def _terms(self):
+        """Return the kingpin's _SteeringTerms, positions in A, for solve_float(side, delta)."""
+        kingpin = self.kingpin
+        return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
+                               (0.0, self.offset_y, 0.0))
 
     @cached_property
     def tie_rod_length(self):
@@ -497,20 +505,37 @@ def bicycle_angle(psi_left, psi_right):
 
 def _bicycle_angle(y_left, x_left, y_right, x_right):
     """Return psi_b, rad, of the heading vectors of psi_L and psi_R; floats or arrays."""
+    if not isinstance(y_left * y_right, float):
+        angle, product = np.empty((2, *np.shape(y_left * y_right)))
+        with np.errstate(invalid='ignore', divide='ignore'):
+            _bicycle_angle_array(y_left, x_left, y_right, x_right, angle, product,
+                                 np.empty_like(angle))
+        return angle
     numerator = 2.0 * y_left * y_right
     denominator = y_left * x_right + x_left * y_right
-    if isinstance(denominator, float):
-        if numerator == 0.0:
-            return 0.0 * denominator    # 0 at centre, NaN for NaN
-        return math.atan(numerator / denominator) if denominator != 0.0 \
-            else math.copysign(0.5 * math.pi, numerator)
-    # atan(y / x), not atan2: in [-pi/2, pi/2] as psi_b is, and half atan2's cost.
-    with np.errstate(invalid='ignore', divide='ignore'):
-        angle = np.arctan(numerator / denominator)
-    centre = numerator == 0.0
+    if numerator == 0.0:
+        return 0.0 * denominator    # 0 at centre, NaN for NaN
+    return math.atan(numerator / denominator) if denominator != 0.0 \
+        else math.copysign(0.5 * math.pi, numerator)
+
+
+def _bicycle_angle_array(y_left, x_left, y_right, x_right, angle, product, denominator):
+    """
+    Write psi_b, y_L y_R and y_L x_R + x_L y_R of heading-vector arrays into the last three.
+
+    The float path's numbers: psi_b = atan(2 y_L y_R / (y_L x_R + x_L y_R)), 0 at centre. atan,
+    not atan2: in [-pi/2, pi/2] as psi_b is, and half atan2's cost.
+    """
+    np.multiply(y_left, y_right, out=product)
+    np.multiply(y_left, x_right, out=denominator)
+    np.multiply(x_left, y_right, out=angle)
+    denominator += angle
+    np.multiply(product, 2.0, out=angle)
+    angle /= denominator
+    np.arctan(angle, out=angle)
+    centre = product == 0.0
     if centre.any():    # rare: a wheel straight ahead
         angle[centre] = 0.0 * denominator[centre]
-    return angle
 
 
 def ackermann_road_wheel_angles(axle, psi_b):
@@ -546,39 +571,65 @@ def _ackermann_terms(axle, psi_left, psi_right, y_left, x_left, y_right, x_right
     The ideal outer angle: cot(psi_o*) = cot(psi_i) + t track / wheelbase (t = sign(psi_b)),
     |psi_o*| = |atan2(z, x_i + z track / wheelbase)| with z = t y_i.
     """
+    if not isinstance(psi_left + psi_right, float):
+        numbers = np.empty((3, *np.shape(psi_left + psi_right)))
+        with np.errstate(invalid='ignore', divide='ignore'):
+            _ackermann_terms_array(axle, psi_left, psi_right, (y_left, x_left, y_right, x_right),
+                                   numbers, np.empty((5, *numbers.shape[1:])))
+        return tuple(numbers)
     ideal = axle.track / axle.wheelbase
     psi_b = _bicycle_angle(y_left, x_left, y_right, x_right)
     spread = y_left * x_right - x_left * y_right
-    if isinstance(psi_b, float):
-        if not psi_b != 0.0:
-            error = psi_b       # 0 at centre, NaN for NaN
-        else:
-            left_turn = psi_b > 0.0
-            z, x_inner = (y_left, x_left) if left_turn else (-y_right, x_right)
-            error = (abs(psi_right if left_turn else psi_left)
-                     - abs(math.atan2(z, x_inner + ideal * z)))
-        if not abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE:
-            return psi_b, error, math.nan
-        return psi_b, error, 100.0 * spread / (y_left * y_right * ideal)
+    if not psi_b != 0.0:
+        error = psi_b       # 0 at centre, NaN for NaN
+    else:
+        left_turn = psi_b > 0.0
+        z, x_inner = (y_left, x_left) if left_turn else (-y_right, x_right)
+        error = (abs(psi_right if left_turn else psi_left)
+                 - abs(math.atan2(z, x_inner + ideal * z)))
+    if not abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE:
+        return psi_b, error, math.nan
+    return psi_b, error, 100.0 * spread / (y_left * y_right * ideal)
+
+
+def _ackermann_terms_array(axle, psi_left, psi_right, headings, out, rows):
+    """
+    Write _ackermann_terms' (psi_b, error, percentage) of arrays into out's three rows.
+
+    headings: (y_L, x_L, y_R, x_R) as _ackermann_terms takes them; rows: (5, ...) scratch.
+    The float path's formulas, but atan2(z, x) as sign(z) pi/2 - atan(x / z) (z != 0 off
+    centre), at half atan2's cost.
+    """
+    y_left, x_left, y_right, x_right = headings
+    psi_b, error, percentage = out
+    product, spread, z, ratio, ideal_outer = rows
+    ideal = axle.track / axle.wheelbase
+    _bicycle_angle_array(y_left, x_left, y_right, x_right, psi_b, product, ideal_outer)
+    np.multiply(y_left, x_right, out=spread)
+    np.multiply(x_left, y_right, out=ratio)
+    spread -= ratio
     left_turn = psi_b > 0.0
-    z = np.where(left_turn, y_left, -y_right)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        # atan2(z, x) = sign(z) pi/2 - atan(x / z) for z != 0, at half atan2's cost.
-        ratio = np.where(left_turn, x_left, x_right)
-        ratio /= z
-        ratio += ideal
-        ideal_outer = np.arctan(ratio, out=ratio)
-        np.subtract(np.copysign(0.5 * np.pi, z), ideal_outer, out=ideal_outer)
-        error = np.abs(np.where(left_turn, psi_right, psi_left))
-        error -= np.abs(ideal_outer, out=ideal_outer)
-        percentage = spread
-        percentage *= 100.0 / ideal
-        percentage /= y_left * y_right
+    np.negative(y_right, out=z)
+    np.copyto(z, y_left, where=left_turn)
+    np.copyto(ratio, x_right)
+    np.copyto(ratio, x_left, where=left_turn)
+    ratio /= z
+    ratio += ideal
+    np.arctan(ratio, out=ratio)
+    np.copysign(0.5 * np.pi, z, out=ideal_outer)
+    ideal_outer -= ratio
+    np.abs(ideal_outer, out=ideal_outer)
+    np.copyto(error, psi_left)
+    np.copyto(error, psi_right, where=left_turn)
+    np.abs(error, out=error)
+    error -= ideal_outer
+    np.multiply(spread, 100.0 / ideal, out=percentage)
+    percentage /= product
     centre = psi_b == 0.0
     if centre.any():
         error[centre] = 0.0
-    percentage[~(np.abs(psi_b) >= ACKERMANN_PERCENTAGE_MIN_ANGLE)] = np.nan
-    return psi_b, error, percentage
+    np.abs(psi_b, out=ratio)
+    np.copyto(percentage, np.nan, where=ratio < ACKERMANN_PERCENTAGE_MIN_ANGLE)   # NaN stays NaN
 
 
 def rack_steering_angle(side, rack_travel):
@@ -620,36 +671,82 @@ def _rack_solution(side, rack_travel):
     r within the side's reach (or NaN); floats or arrays.
     """
     t = side._tie_rod_terms
+    if not isinstance(rack_travel, float):
+        flat = np.asarray(rack_travel, dtype=float).reshape(-1)
+        delta, rate, cos_d, sin_d, *scratch = np.empty((9, flat.size))
+        with np.errstate(invalid='ignore', divide='ignore'):
+            _rack_solution_array(t, flat, delta, rate, (cos_d, sin_d, *scratch))
+        shape = np.shape(rack_travel)
+        return delta.reshape(shape), rate.reshape(shape), (cos_d.reshape(shape),
+                                                           sin_d.reshape(shape))
     a = t.a0 + t.a1 * rack_travel
     b = t.b0 + t.b1 * rack_travel
     d = -t.b0 + (t.e1 + rack_travel) * rack_travel
     # A^2 + B^2 - D^2 = A^2 + (B - D)(B + D): B + D vanishes at centre, where it is exact.
     slack = a * a + (b - d) * (t.b1 + t.e1 + rack_travel) * rack_travel
-    d_prime = t.e1 + 2.0 * rack_travel
-    if isinstance(slack, float):
-        if math.isnan(slack):   # beyond the reach; max(0.0, nan) would give 0.0, a toggle
-            return math.nan, math.nan, (math.nan, math.nan)
-        root = math.sqrt(max(0.0, slack)) * t.sign
-        cos_d, sin_d = -b * d - a * root, -a * d + b * root
-        norm = a * a + b * b
-        delta = math.atan2(sin_d, cos_d)
-        numerator = t.a1 * sin_d + t.b1 * cos_d + d_prime * norm
-        if root == 0.0:     # at a toggle: as IEEE division by a signed zero
-            rate = math.copysign(math.inf, numerator) * math.copysign(1.0, root)
-        else:
-            rate = numerator / (root * norm)
-        return delta, rate, (cos_d / norm, sin_d / norm)
-    with np.errstate(invalid='ignore', divide='ignore'):
-        root = np.sqrt(np.maximum(0.0, slack)) * t.sign
-        cos_d = -b * d - a * root
-        sin_d = -a * d + b * root
-        norm = a * a + b * b
-        # atan2(sin, cos) as atan(sin / cos), plus or minus pi where cos < 0: half the cost.
-        delta = np.arctan(sin_d / cos_d)
-        if not (cos_d > 0.0).all():
-            delta = np.where(cos_d < 0.0, delta + np.copysign(np.pi, sin_d), delta)
-        rate = (t.a1 * sin_d + t.b1 * cos_d + d_prime * norm) / (root * norm)
-        return delta, rate, (cos_d / norm, sin_d / norm)
+    if math.isnan(slack):   # beyond the reach; max(0.0, nan) would give 0.0, a toggle
+        return math.nan, math.nan, (math.nan, math.nan)
+    root = math.sqrt(max(0.0, slack)) * t.sign
+    cos_d, sin_d = -b * d - a * root, -a * d + b * root
+    norm = a * a + b * b
+    cos_d, sin_d, delta = cos_d / norm, sin_d / norm, math.atan2(sin_d, cos_d)
+    numerator = t.a1 * sin_d + t.b1 * cos_d + (t.e1 + 2.0 * rack_travel)
+    if root == 0.0:     # at a toggle: as IEEE division by a signed zero
+        return delta, math.copysign(math.inf, numerator) * math.copysign(1.0, root), (cos_d,
+                                                                                      sin_d)
+    return delta, numerator / root, (cos_d, sin_d)
+
+
+def _rack_solution_array(t, rack_travel, delta, rate, rows):
+    """
+    Write _rack_solution's numbers of a flat float array r (m) into delta, rate and rows.
+
+    t: the side's _TieRodTerms; rows: (7, r.size), cos(delta_i) and sin(delta_i) into the first
+    two, the rest scratch. The float path's operations in its order, but atan2(sin, cos) as
+    atan(sin / cos), plus or minus pi where cos < 0: half the cost.
+    """
+    cos_d, sin_d, a, b, d, root, scratch = rows
+    np.multiply(rack_travel, t.a1, out=a)
+    a += t.a0
+    np.multiply(rack_travel, t.b1, out=b)
+    b += t.b0
+    np.add(rack_travel, t.e1, out=scratch)
+    scratch *= rack_travel
+    np.subtract(scratch, t.b0, out=d)
+    np.subtract(b, d, out=root)
+    np.add(rack_travel, t.b1 + t.e1, out=scratch)
+    root *= scratch
+    root *= rack_travel
+    np.multiply(a, a, out=scratch)
+    root += scratch
+    np.maximum(root, 0.0, out=root)     # NaN stays NaN: beyond the reach
+    np.sqrt(root, out=root)
+    if t.sign < 0.0:
+        np.negative(root, out=root)
+    np.multiply(b, d, out=cos_d)
+    np.negative(cos_d, out=cos_d)
+    np.multiply(a, root, out=scratch)
+    cos_d -= scratch
+    np.multiply(b, root, out=sin_d)
+    np.multiply(a, d, out=scratch)
+    sin_d -= scratch
+    np.multiply(a, a, out=a)
+    np.multiply(b, b, out=b)
+    a += b                              # the norm A^2 + B^2
+    np.divide(sin_d, cos_d, out=delta)
+    np.arctan(delta, out=delta)
+    if not (cos_d > 0.0).all():
+        behind = cos_d < 0.0
+        delta[behind] += np.copysign(np.pi, sin_d[behind])
+    cos_d /= a
+    sin_d /= a
+    np.multiply(sin_d, t.a1, out=rate)
+    np.multiply(cos_d, t.b1, out=scratch)
+    rate += scratch
+    np.multiply(rack_travel, 2.0, out=scratch)
+    scratch += t.e1
+    rate += scratch
+    rate /= root
 
 
 def road_wheel_rate(kingpin, delta):
@@ -704,36 +801,29 @@ def solve_axle(axle, theta):
 
     rack: r = rack_rate * theta, each delta_i in closed form (rack_steering_angle); ackermann:
     psi_b = theta / steering_ratio, psi_i (ackermann_road_wheel_angles), delta_i from each
-    wheel's exact inverse. Then each wheel is kinematics.solve at delta_i, positions moved into
-    A. Beyond the reach every field but theta is NaN. A float theta gives floats and calls no
-    numpy per operation (its wheel states are kinematics.solve_float's tuples); an array is
-    solved _CHUNK angles at a time, so that the temporaries stay in cache.
+    wheel's exact inverse. Then each wheel is solved at delta_i by kinematics' solve, with its
+    steering terms in A (AxleSide), so that its positions are in A; the rack hands it cos(delta_i)
+    and sin(delta_i). Beyond the reach every field but theta is NaN. A float theta gives floats
+    and calls no numpy per operation (its wheel states are kinematics.solve_float's tuples); an
+    array is solved _CHUNK angles at a time into scratch rows, so that they stay in cache.
     """
     if not isinstance(theta, (int, float)):
         return _solve_axle_array(axle, np.asarray(theta, dtype=float))
     (theta_in_reach,) = _within(theta, axle.reach)
     rack, deltas, rates, _ = _linkage(axle, theta_in_reach)
-    wheels = []
-    for side, delta in zip(axle.sides, deltas):
-        state = solve_float(side.kingpin, delta)
-        wheels.append(state._replace(**{
-            name: (point[0], point[1] + side.offset_y, point[2]) for name, point in (
-                ('wheel_center', state.wheel_center), ('contact_point', state.contact_point),
-                ('original_contact_point', state.original_contact_point))}))
-    left, right = wheels
+    wheels = left, right = tuple(solve_float(side, delta)
+                                 for side, delta in zip(axle.sides, deltas))
     psi_b, error, percentage = _ackermann_terms(
         axle, left.road_wheel_angle, right.road_wheel_angle,
         left.rotation[1][0], left.rotation[0][0], right.rotation[1][0], right.rotation[0][0])
-    return AxleState(float(theta), rack, psi_b, deltas, rates, tuple(wheels),
+    return AxleState(float(theta), rack, psi_b, deltas, rates, wheels,
                      *_body_terms(axle, left.jacking_height, right.jacking_height), error,
                      percentage)
 
 
 def _body_terms(axle, height_left, height_right):
-    """Return (body lift, m, body roll, rad) of the two jacking heights (m), floats or arrays."""
-    slope = (height_left - height_right) / axle.track
-    roll = math.atan(slope) if isinstance(slope, float) else np.arctan(slope)
-    return 0.5 * (height_left + height_right), roll
+    """Return (body lift, m, body roll, rad) of the two jacking heights (floats, m)."""
+    return 0.5 * (height_left + height_right), math.atan((height_left - height_right) / axle.track)
 
 
 def _solve_axle_array(axle, theta):
@@ -742,32 +832,34 @@ def _solve_axle_array(axle, theta):
     count = flat.size
     low, high = axle.reach
     wheels = [[np.empty((count, *own)) for own in _FIELD_SHAPES] for _ in axle.sides]
-    # rack, psi_b, delta_L, delta_R, rate_L, rate_R, lift, roll, error, percentage
     numbers = np.empty((10, count))
+    scratch = np.empty((15, min(count, _CHUNK)))
     with np.errstate(invalid='ignore', divide='ignore'):
         for start in range(0, count, _CHUNK):
             stop = min(start + _CHUNK, count)
+            rows = scratch[:, :stop - start]
+            rack, psi_b, *deltas_and_rates, lift, roll, error, percentage = numbers[:, start:stop]
+            deltas, rates = deltas_and_rates[:2], deltas_and_rates[2:]
             chunk = flat[start:stop]
-            chunk = np.where((chunk >= low) & (chunk <= high), chunk, np.nan)
-            rack, deltas, rates, cosines_sines = _linkage(axle, chunk)
-            numbers[0, start:stop] = rack
-            numbers[2:4, start:stop] = deltas
-            numbers[4:6, start:stop] = rates
-            states = []
-            for side, delta, cosine_sine, fields in zip(axle.sides, deltas, cosines_sines,
-                                                        wheels):
-                state = _solve_array(side.kingpin, delta, [field[start:stop] for field in fields],
-                                     cosine_sine)
-                for point in (state[0], state[4], state[6]):   # W, T and T0 into A
-                    point[:, 1] += side.offset_y
-                states.append(state)
-            (left_rotation, left_height), (right_rotation, right_height) = (
-                (state[1], state[7]) for state in states)
-            numbers[1, start:stop], numbers[8, start:stop], numbers[9, start:stop] = \
-                _ackermann_terms(axle, states[0][8], states[1][8],
-                                 left_rotation[:, 1, 0], left_rotation[:, 0, 0],
-                                 right_rotation[:, 1, 0], right_rotation[:, 0, 0])
-            numbers[6:8, start:stop] = _body_terms(axle, left_height, right_height)
+            np.copyto(rows[14], np.nan)
+            np.copyto(rows[14], chunk, where=(chunk >= low) & (chunk <= high))
+            cosines_sines = _linkage_array(axle, rows[14], rack, deltas, rates, rows[:14])
+            states = [_solve_array(side, delta, [field[start:stop] for field in fields],
+                                   cosine_sine)
+                      for side, delta, cosine_sine, fields in zip(axle.sides, deltas,
+                                                                  cosines_sines, wheels)]
+            left, right = states
+            headings = rows[5:9]    # (r21, r11) of each wheel, contiguous: each is read often
+            for heading, column in zip(headings, (left[1][:, 1, 0], left[1][:, 0, 0],
+                                                  right[1][:, 1, 0], right[1][:, 0, 0])):
+                np.copyto(heading, column)
+            _ackermann_terms_array(axle, left[8], right[8], headings, (psi_b, error, percentage),
+                                   rows[:5])
+            np.subtract(left[7], right[7], out=roll)
+            roll /= axle.track
+            np.arctan(roll, out=roll)
+            np.add(left[7], right[7], out=lift)
+            lift *= 0.5
     shape = theta.shape
     rack, psi_b, delta_left, delta_right, rate_left, rate_right, lift, roll, error, percentage = (
         row.reshape(shape)[()] for row in numbers)
@@ -776,6 +868,25 @@ def _solve_axle_array(axle, theta):
         tuple(WheelState(*(field.reshape(shape + field.shape[1:])[()] for field in fields))
               for fields in wheels),
         lift, roll, error, percentage)
+
+
+def _linkage_array(axle, theta, rack, deltas, rates, rows):
+    """
+    Write _linkage's rack travel, deltas and rates of a flat array theta into the arrays given.
+
+    rows: (14, theta.size) scratch. Return the wheels' (cos(delta_i), sin(delta_i)) (rows of
+    rows) for the rack linkage, (None, None) for ackermann.
+    """
+    if axle.linkage != 'rack':
+        rack[...], ackermann_deltas, ackermann_rates, cosines_sines = _linkage(axle, theta)
+        for target, value in zip((*deltas, *rates), (*ackermann_deltas, *ackermann_rates)):
+            target[...] = value
+        return cosines_sines
+    np.multiply(theta, axle.rack_rate, out=rack)
+    for side, delta, rate, side_rows in zip(axle.sides, deltas, rates, (rows[:7], rows[7:])):
+        _rack_solution_array(side._tie_rod_terms, rack, delta, rate, side_rows)
+        rate *= axle.rack_rate
+    return (rows[0], rows[1]), (rows[7], rows[8])
 
 
 def steering_wheel_torque(state, moments):

@@ -186,12 +186,17 @@ class _SteeringTerms(NamedTuple):
     """(2, 4): (x, y, z, w) = (sign(c) s, |c|) @ quaternion."""
 
 
-def _steering_terms(axis, ground_point, radius):
-    """Return the _SteeringTerms of the kingpin unit vector u, P (m) and R_w (m)."""
+def _steering_terms(axis, ground_point, radius, origin=(0.0, 0.0, 0.0)):
+    """
+    Return the _SteeringTerms of the kingpin unit vector u, P (m, in C) and R_w (m).
+
+    origin: where C's origin lies, m, in the frame the positions are wanted in (C itself by
+    default; the axle's frame A for one of its wheels).
+    """
     u, p = np.array(axis), np.array(ground_point)
     skew = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
     rotation = np.stack([2.0 * (np.outer(u, u) - np.eye(3)), 2.0 * skew, np.eye(3)]).reshape(3, 9)
-    wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * (skew @ p), np.zeros(3)])
+    wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * (skew @ p), np.array(origin)])
     original_contact_point = wheel_center - radius * rotation[:, 2::3]
     linear = np.concatenate([rotation, wheel_center, original_contact_point], axis=1)
     return _SteeringTerms(
