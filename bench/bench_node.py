@@ -81,6 +81,8 @@ SEARCH_LIMIT_HZ = 20000.0
 # The sender keeps a rate if it sends at least this share of it.
 SENDER_KEPT_RATE = 0.97
 CALLBACK_INPUTS = 20000
+# The sender's wait for the acknowledgement of its last inputs, s (steering_sender.py).
+SENDER_ACK_TIMEOUT_S = 10.0
 # measure_outputs(): the subscribed sets of outputs, and the subjects that publish nothing.
 OUTPUT_SETS = ('all', 'camber', 'none')
 NULL_SUBJECTS = ('null', 'null_raw')
@@ -150,7 +152,8 @@ class SubjectProcess:
         self.process.wait(timeout=20)
 
 
-def run_trial(subject, rate, duration, subscribed='all', table='wheel'):
+def run_trial(subject, rate, duration, subscribed='all', table='wheel',
+              ack_timeout=SENDER_ACK_TIMEOUT_S):
     """
     Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz.
 
@@ -158,7 +161,8 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel'):
     'none', 'camber,...'), of its table ('wheel', 'axle'). Outputs without a header (Float64)
     are timed by their order, as reliable outputs arrive in the order of the inputs, when every
     input got one. With none subscribed there is no latency, and lost is None: sender_acked and
-    the CPU remain.
+    the CPU remain. ack_timeout: s, how long the sender waits for the acknowledgement of its
+    last inputs before it exits.
     """
     with tempfile.TemporaryDirectory(prefix='bench_node_') as directory:
         record_path = Path(directory) / 'record.json'
@@ -169,7 +173,7 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel'):
             if read_line(receiver, START_TIMEOUT_S) != 'ready':
                 raise RuntimeError('output_receiver did not get ready')
             sender = start_python('steering_sender.py', subject.namespace, rate, duration,
-                                  stamps_path)
+                                  stamps_path, ack_timeout)
             if read_line(sender, START_TIMEOUT_S) != 'sending':
                 raise RuntimeError('steering_sender did not start sending')
             cpu_start, main_start = subject.cpu_ns(), subject.main_thread_cpu_ns()
@@ -297,7 +301,7 @@ def startup(repeats):
 
 
 def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, repeats=5,
-            search_duration=5.0):
+            search_duration=5.0, ack_timeout=SENDER_ACK_TIMEOUT_S):
     """Return the node's and the relay's figures per executor; see the module docstring."""
     report = {'startup': startup(max(repeats, 3)),
               'callback_us': {'node': callback_us(SteerTyreNode), 'relay': callback_us(RelayNode)},
@@ -311,7 +315,8 @@ def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, r
                     order = SUBJECTS if (repetition + rates.index(rate)) % 2 == 0 \
                         else SUBJECTS[::-1]
                     for subject in order:
-                        trial = run_trial(subjects[subject], rate, duration)
+                        trial = run_trial(subjects[subject], rate, duration,
+                                          ack_timeout=ack_timeout)
                         trials[subject][rate].append(trial)
                         print(f'  {executor:15s} {subject:5s} {rate:6.0f} Hz: lost '
                               f'{trial["lost"]}, p50 {trial["p50_us"]:.0f} us, '
@@ -337,7 +342,7 @@ def measure(executors=EXECUTOR_CHOICES, rates=(100, 500, 1000), duration=10.0, r
 
 
 def measure_outputs(subscribed_sets=OUTPUT_SETS, rate=1000, duration=5.0, repeats=3,
-                    executor='events'):
+                    executor='events', ack_timeout=SENDER_ACK_TIMEOUT_S):
     """
     Return the figures per subject and subscribed set at rate, Hz, on one executor.
 
@@ -359,7 +364,8 @@ def measure_outputs(subscribed_sets=OUTPUT_SETS, rate=1000, duration=5.0, repeat
                 order = [cell for cell in cells if cell[1] == subscribed]
                 shift = (repetition + subscribed_sets.index(subscribed)) % len(order)
                 for cell in order[shift:] + order[:shift]:
-                    trial = run_trial(processes[cell[0]], rate, duration, subscribed)
+                    trial = run_trial(processes[cell[0]], rate, duration, subscribed,
+                                      ack_timeout=ack_timeout)
                     trials[cell].append(trial)
                     print(f'  outputs {executor} {cell[0]:8s} {subscribed:6s} {rate:.0f} Hz: '
                           f"lost {trial['lost']}, p50 {trial['p50_us']}, cpu "
@@ -385,7 +391,8 @@ AXLE_CELLS = (('wheel_all', 'node', 'all', 'wheel'), ('axle_all', 'axle', 'all',
               ('axle_torque', 'axle', 'steering_wheel_torque', 'axle'))
 
 
-def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events'):
+def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
+                 ack_timeout=SENDER_ACK_TIMEOUT_S):
     """
     Return the axle node's figures beside the wheel node's at rate, Hz, on one executor.
 
@@ -401,7 +408,8 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events'):
         try:
             shift = repetition % len(AXLE_CELLS)
             for name, subject, subscribed, table in AXLE_CELLS[shift:] + AXLE_CELLS[:shift]:
-                trial = run_trial(processes[subject], rate, duration, subscribed, table)
+                trial = run_trial(processes[subject], rate, duration, subscribed, table,
+                                  ack_timeout)
                 trials[name].append(trial)
                 print(f'  axle {executor} {name:11s} {rate:.0f} Hz: lost {trial["lost"]}, p99 '
                       f'{trial["p99_us"]} us, cpu {trial["cpu_us_per_input"]:.0f} us/input',

@@ -68,9 +68,13 @@ FULL = {
 }
 QUICK = {
     'core': {'repeats': 3, 'angles': 100_000, 'scalar_calls': 2000},
-    'node': {'rates': (1000,), 'duration': 1.0, 'repeats': 1, 'search_duration': 0.0},
-    'outputs': {'rate': 1000, 'duration': 1.0, 'repeats': 1},
-    'axle': {'rate': 1000, 'duration': 1.0, 'repeats': 1},
+    # The quick trials are short and do not wait the 3 s of Fast DDS's heartbeat for the
+    # acknowledgement of the last inputs (the sender's ack_timeout): their figures show that the
+    # benchmark runs, not what the node does.
+    'node': {'rates': (1000,), 'duration': 0.5, 'repeats': 1, 'search_duration': 0.0,
+             'ack_timeout': 0.2},
+    'outputs': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
+    'axle': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
     'bag': {'messages': 10_000, 'repeats': 1},
     'fleet': {'bags': 4, 'messages': 2_000, 'repeats': 1},
     # The full soak is make soak (bench/soak.py, 10 minutes); --quick shows that it runs.

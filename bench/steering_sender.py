@@ -19,12 +19,14 @@ Publishes sensor_msgs/msg/JointState on NAMESPACE/joint_states with the node's i
 ``steer``, header stamp = wall-clock send time (CLOCK_REALTIME, as the receiver's arrival
 times). No executor: a deadline loop sleeps until the next send time; when it has fallen behind
 it sends without sleeping until it is back on time, so the mean rate is the one asked for.
-Before it exits it waits until the subscriber has acknowledged every input. Prints 'sending' when
+Before it exits it waits until the subscriber has acknowledged every input (at most
+ACK_TIMEOUT_S, 10 s by default: Fast DDS's heartbeat, which the last acknowledgement waits for,
+comes every 3 s, so a short trial spends most of its time here). Prints 'sending' when
 it starts, then one JSON line: inputs sent, the seconds sending took, its own CPU time, and
 whether every input was acknowledged. With STAMPS_JSON it writes there the send stamps (ns), in
 order, to time outputs without a header by their order.
 
-Usage: python bench/steering_sender.py NAMESPACE RATE_HZ DURATION_S [STAMPS_JSON]
+Usage: python bench/steering_sender.py NAMESPACE RATE_HZ DURATION_S [STAMPS_JSON [ACK_TIMEOUT_S]]
 """
 
 import json
@@ -82,7 +84,8 @@ def main():
             time.sleep(pause)
     seconds = time.perf_counter() - start
     cpu_s = time.process_time() - cpu_start
-    acked = publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT_S))
+    ack_timeout = float(sys.argv[5]) if len(sys.argv) > 5 else ACK_TIMEOUT_S
+    acked = publisher.wait_for_all_acked(Duration(seconds=ack_timeout))
     if len(sys.argv) > 4:
         with open(sys.argv[4], 'w', encoding='utf-8') as stream:
             json.dump(stamps, stream)
