@@ -1,7 +1,7 @@
 # Set-up and the two everyday jobs, on a fresh machine with Python 3.11, cmake, a C/C++ compiler
 # and no ROS:
 #   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
-#   make test   builds .venv and runs the whole test suite
+#   make test   builds .venv and runs the whole test suite (on TEST_WORKERS=2 processes)
 #   make bench  builds .venv, runs the benchmark (about 20 min), writes docs/benchmark.json
 #   make soak   builds .venv, runs the node at 1 kHz for 10 minutes, writes docs/soak.json
 #   make stops  builds .venv, stops the node 40 times per executor under load (docs/stops.json)
@@ -38,8 +38,12 @@ demo: venv
 docs: venv
 	$(VENV)/bin/python -m sphinx -W --keep-going -b html doc build/docs
 
+# The suite runs on TEST_WORKERS processes (pytest-xdist), each test file on one of them so that
+# a file's fixtures are set up once; each process claims a ROS domain of its own (conftest.py).
+TEST_WORKERS ?= 2
+
 test: venv
-	$(VENV)/bin/python -m pytest test
+	$(VENV)/bin/python -m pytest -n $(TEST_WORKERS) --dist loadfile test
 
 bench: venv
 	$(VENV)/bin/python bench/run.py --output docs/benchmark.json

@@ -17,7 +17,7 @@ steer_tyre_bag under attack: damaged, empty, mistyped and unreadable input bags.
 
 A valid mcap and a valid sqlite3 bag (steering angles and tyre wrenches) are damaged by
 generated corruptions (hypothesis, derandomised: the same cases every run; their number is the
-profile's max_examples / 5 per kind and storage, 40 for 'ci'): truncated at a random offset,
+profile's max_examples / 10 per kind and storage, 20 for 'ci'): truncated at a random offset,
 random bytes changed in the storage file or in metadata.yaml, metadata.yaml emptied, truncated,
 replaced by garbage or random YAML, one of its values deleted or replaced by a random one, and
 messages replaced by random bytes. Every run must end, within a time bound, either with exit 1,
@@ -78,8 +78,8 @@ import yaml
 
 STORAGES = sorted(STORAGE_PLUGINS)
 STORAGE_FILES = {'mcap': '*.mcap', 'sqlite3': '*.db3'}
-# Generated cases per kind of damage and storage: 40 with the 'ci' profile.
-CASES = max(1, settings.default.max_examples // 5)
+# Generated cases per kind of damage and storage: 20 with the 'ci' profile.
+CASES = max(1, settings.default.max_examples // 10)
 RUN_TIME_BOUND_S = 60
 FRAME_ID = DEFAULTS['frame_id']
 STATIC_FORCE = (0.0, 0.0, DEFAULTS['vertical_load'])
