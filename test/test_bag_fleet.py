@@ -28,6 +28,7 @@ import re
 import signal
 import struct
 import subprocess
+import sys
 import threading
 import time
 
@@ -456,6 +457,50 @@ def test_a_heap_frozen_before_is_left_frozen(tmp_path, fleet_inputs):
         assert gc.get_freeze_count() > 0 and not collectable(older)
     finally:
         gc.unfreeze()
+
+
+# In a process of its own: the minor page faults of fifty 1 MiB arrays allocated and freed,
+# outside a conversion's heap settings, inside them, and outside again after.
+PAGE_FAULT_PROBE = """
+import resource
+import numpy as np
+from steer_tyre_kinematics.bag import fleet
+
+def faults():
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(50):
+        np.ones(2 ** 17)
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+
+outside = faults()
+with fleet._kept_array_memory(), fleet._kept_array_memory():
+    faults()
+    inside = faults()
+print(fleet._environment_mallopt() is not None, outside, inside, faults())
+"""
+
+
+@pytest.mark.parametrize('environment', [{'MALLOC_TRIM_THRESHOLD_': '65536'},
+                                         {'MALLOC_MMAP_THRESHOLD_': '131072'}, {}])
+def test_a_conversion_reuses_the_heap_where_the_environment_fixed_mallocs_thresholds(
+        environment):
+    """As Dask's nanny fixes them: inside, arrays reuse the heap; after, the environment's hold."""
+    variables = {name: value for name, value in os.environ.items()
+                 if not name.startswith('MALLOC_')}
+    completed = subprocess.run([sys.executable, '-c', PAGE_FAULT_PROBE], capture_output=True,
+                               text=True, env={**variables, **environment}, timeout=60)
+    assert completed.returncode == 0, completed.stderr
+    adjusted, outside, inside, after = completed.stdout.split()
+    outside, inside, after = int(outside), int(inside), int(after)
+    pages = 50 * 2 ** 20 // os.sysconf('SC_PAGE_SIZE')
+    if environment:
+        # Each array mapped and faulted in anew, but not inside; after, as before.
+        assert adjusted == 'True'
+        assert outside > pages // 2 and after > pages // 2 and inside < pages // 10
+    else:
+        # glibc's own thresholds: the heap is reused everywhere, and nothing is changed.
+        assert adjusted == 'False'
+        assert inside < pages // 10 and after < pages // 10
 
 
 def test_convert_bags_returns_results_in_input_order(tmp_path, fleet_inputs):

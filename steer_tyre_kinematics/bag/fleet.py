@@ -22,7 +22,9 @@ complete is left alone unless options.force: outputs appear only through convert
 rename, so an output directory whose metadata rosbags opens is one a run finished, and running
 the same fleet again resumes it. Arguments and results pickle, for Dask. While a bag converts,
 the objects of its process that are older than the conversion are frozen out of the garbage
-collector's reach (see _frozen_heap): a Dask worker's heap is twice to four times the tool's.
+collector's reach (see _frozen_heap): a Dask worker's heap is twice to four times the tool's;
+and where the environment fixed glibc's malloc thresholds, as Dask's nanny does for its
+workers, they are raised as glibc's own would rise (see _kept_array_memory).
 
 convert_bags() runs convert_bag over many inputs: in this process (jobs=1), in worker processes
 of this machine (jobs>1, forkserver-started, one bag at a time each), or on a Dask distributed
@@ -30,6 +32,7 @@ cluster (scheduler=ADDRESS or client=Client). main() is steer_tyre_bag's fleet f
 """
 
 from contextlib import contextmanager
+import ctypes
 from dataclasses import dataclass
 from dataclasses import field
 import gc
@@ -178,7 +181,7 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
             raise BagError(f'output bag {output} exists and is not a directory')
         output.parent.mkdir(parents=True, exist_ok=True)
         counts = {}
-        with _frozen_heap():
+        with _frozen_heap(), _kept_array_memory():
             summary = convert(input_path, output, options.values, options.steering_topic,
                               options.joint, options.storage, options.namespace,
                               progress_stream, options.wrench_topics, options.tf_child_frame,
@@ -257,6 +260,73 @@ def plan(input_paths, output_dir):
             raise BagError(f'output bag {output} is the input bag {input_path}')
         tasks.append((input_path, output))
     return tasks
+
+
+# glibc's mallopt() parameters (malloc.h), its default for both thresholds, the variables by
+# which a process's environment fixes them, and the thresholds a conversion runs with: arrays up
+# to 32 MiB come from the heap, and up to twice that of freed memory stays in it.
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+_GLIBC_DEFAULT_THRESHOLD = 128 * 1024
+_ENVIRONMENT_THRESHOLDS = {_M_TRIM_THRESHOLD: 'MALLOC_TRIM_THRESHOLD_',
+                           _M_MMAP_THRESHOLD: 'MALLOC_MMAP_THRESHOLD_'}
+_CONVERSION_THRESHOLDS = {_M_MMAP_THRESHOLD: 32 * 2 ** 20, _M_TRIM_THRESHOLD: 64 * 2 ** 20}
+# Conversions under way with the conversion's thresholds, which the last sets back.
+_kept_conversions = 0
+_kept_lock = threading.Lock()
+
+
+def _environment_mallopt():
+    """Return glibc's mallopt if the environment fixed this process's thresholds, else None."""
+    if not any(name in os.environ for name in _ENVIRONMENT_THRESHOLDS.values()):
+        return None
+    try:
+        return ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):   # not glibc
+        return None
+
+
+def _environment_threshold(parameter):
+    """Return the value, bytes, the environment gave a threshold (else glibc's default)."""
+    try:
+        return int(os.environ[_ENVIRONMENT_THRESHOLDS[parameter]])
+    except (KeyError, ValueError):
+        return _GLIBC_DEFAULT_THRESHOLD
+
+
+@contextmanager
+def _kept_array_memory():
+    """
+    Let the conversion's arrays reuse the heap where the environment fixed malloc's thresholds.
+
+    glibc raises its thresholds as a process frees large blocks, so that a conversion's chunk
+    arrays soon come from the heap and their pages stay mapped. Setting either threshold in the
+    environment turns that off, and Dask's nanny starts every worker with
+    MALLOC_TRIM_THRESHOLD_=65536 (distributed.nanny.pre-spawn-environ): every array of 128 KiB
+    or more is then mapped by its allocation and unmapped when freed, and its pages are faulted
+    in again each time. Measured on a bag of 4 * 10^5 inputs in a process of its own: 47,000
+    page faults and 2.23 to 2.40 s of CPU; with that environment, 227,000 and 2.75 to 3.37 s.
+    Where the environment fixed a threshold (on glibc), the first conversion under way sets
+    both to what glibc's own would rise to and the last sets them back to the environment's
+    (or glibc's default); elsewhere this does nothing.
+    """
+    global _kept_conversions
+    mallopt = _environment_mallopt()
+    if mallopt is None:
+        yield
+        return
+    with _kept_lock:
+        if not _kept_conversions:
+            for parameter, value in _CONVERSION_THRESHOLDS.items():
+                mallopt(parameter, value)
+        _kept_conversions += 1
+    try:
+        yield
+    finally:
+        with _kept_lock:
+            _kept_conversions -= 1
+            if not _kept_conversions:
+                for parameter in _CONVERSION_THRESHOLDS:
+                    mallopt(parameter, _environment_threshold(parameter))
 
 
 def _failed(input_path, output_dir, error, seconds=0.0):
