@@ -833,6 +833,9 @@ def _solve_axle_array(axle, theta):
     low, high = axle.reach
     wheels = [[np.empty((count, *own)) for own in _FIELD_SHAPES] for _ in axle.sides]
     numbers = np.empty((10, count))
+    # Scratch rows of a chunk: 14, theta within the reach; 0 to 13, the linkage's (7 a side,
+    # each side's cos(delta_i) and sin(delta_i) first); once the wheels are solved, 5 to 8 their
+    # headings and 0 to 4 the Ackermann terms'.
     scratch = np.empty((15, min(count, _CHUNK)))
     with np.errstate(invalid='ignore', divide='ignore'):
         for start in range(0, count, _CHUNK):
