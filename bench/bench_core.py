@@ -17,14 +17,16 @@ Time the kinematics core against a floor measured in the same run.
 
 * array: solve(geometry, delta) for an array of angles, into fresh outputs and into the outputs
   of an earlier call (out=), both against the floor np.sin(delta) + np.cos(delta) on the same
-  array into fresh outputs; the three alternate within each repetition;
+  array into fresh outputs;
 * scalar: solve(geometry, delta) for one float at a time, and solve_float(geometry, delta), what
   the node calls;
 * axle: axle.solve_axle of the default axle (config/axle.yaml) on an array of as many
   steering-wheel angles over its reach, against the one-wheel solve of the same run (two wheels
   plus the linkage), and on one float at a time.
 
-Every figure is the median of the repetitions. Results are freed outside the timed calls.
+The array timings alternate within each repetition, and all their repetitions come before the
+floats' (which alternate likewise). Every figure is the median of the repetitions. Results are
+freed outside the timed calls.
 
     python bench/bench_core.py
 """
@@ -96,16 +98,19 @@ def measure(repeats=5, angles=1_000_000, scalar_calls=20_000):
         for delta in floats:
             solve_float(GEOMETRY, delta)
 
-    timed = (solve_array, floor, solve_reused, solve_each_float, solve_float_each,
-             solve_axle_array, solve_axle_each_float)
-    for function in timed:      # warm up: the geometry's terms, the allocator, BLAS
-        function()
-    times = [[] for _ in timed]
-    for _ in range(repeats):
-        for function, function_times in zip(timed, times):
-            function_times.append(seconds(function))
-    solve_s, floor_s, reused_s, scalar_s, float_s, axle_s, axle_scalar_s = map(
-        statistics.median, times)
+    # The arrays' repetitions first, then the floats': a loop of single-float solves leaves the
+    # allocator in a state that slows the next large solve (up to a third here), whichever it is.
+    arrays = (solve_array, floor, solve_reused, solve_axle_array)
+    scalars = (solve_each_float, solve_float_each, solve_axle_each_float)
+    times = {}
+    for timed in (arrays, scalars):
+        for function in timed:      # warm up: the geometry's terms, the allocator, BLAS
+            function()
+        for _ in range(repeats):
+            for function in timed:
+                times.setdefault(function, []).append(seconds(function))
+    solve_s, floor_s, reused_s, axle_s, scalar_s, float_s, axle_scalar_s = (
+        statistics.median(times[function]) for function in arrays + scalars)
     return {
         'array': {'angles': angles, 'solve_ms': solve_s * 1e3, 'floor_ms': floor_s * 1e3,
                   'ratio': solve_s / floor_s, 'states_per_s': angles / solve_s,
