@@ -642,7 +642,7 @@ def rack_steering_angle(side, rack_travel):
     atan2(A, B) + sigma acos(-D / hypot(A, B))), so delta is one atan2 of them. NaN beyond the
     side's rack_reach (its tie rod toggles at the ends). Floats or arrays.
     """
-    return _rack_solution(side, *_within(rack_travel, side.rack_reach))[0]
+    return _rack_solution(side, _within(rack_travel, side.rack_reach))[0]
 
 
 def rack_steering_rate(side, rack_travel):
@@ -652,16 +652,21 @@ def rack_steering_rate(side, rack_travel):
     Implicit differentiation of the constraint: d(delta)/dr = -(A' sin(delta) + B' cos(delta)
     + D') / (A cos(delta) - B sin(delta)), whose denominator is -sigma s at the root.
     """
-    return _rack_solution(side, *_within(rack_travel, side.rack_reach))[1]
+    return _rack_solution(side, _within(rack_travel, side.rack_reach))[1]
+
+
+def within_reach(axle, theta):
+    """Return theta (rad, float or array), NaN where it lies beyond the axle's reach."""
+    return _within(theta, axle.reach)
 
 
 def _within(value, interval):
-    """Return (value, or NaN outside the closed interval (low, high)), floats or arrays."""
+    """Return value, NaN outside the closed interval (low, high); floats or arrays."""
     low, high = interval
     if isinstance(value, (int, float)):
-        return (float(value) if low <= value <= high else math.nan,)
+        return float(value) if low <= value <= high else math.nan
     value = np.asarray(value, dtype=float)
-    return (np.where((value >= low) & (value <= high), value, np.nan),)
+    return np.where((value >= low) & (value <= high), value, np.nan)
 
 
 def _rack_solution(side, rack_travel):
@@ -809,8 +814,7 @@ def solve_axle(axle, theta):
     """
     if not isinstance(theta, (int, float)):
         return _solve_axle_array(axle, np.asarray(theta, dtype=float))
-    (theta_in_reach,) = _within(theta, axle.reach)
-    rack, deltas, rates, _ = _linkage(axle, theta_in_reach)
+    rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
     wheels = left, right = tuple(solve_float(side, delta)
                                  for side, delta in zip(axle.sides, deltas))
     psi_b, error, percentage = _ackermann_terms(

@@ -24,11 +24,10 @@ storage, atomic output) is the same code for both. MODELS maps the tool's --axle
 class: a new axle output is a row of interface.AXLE_OUTPUTS.
 """
 
-import numpy as np
-
 from ..axle import SIDES
 from ..axle import solve_axle
 from ..axle import steering_wheel_angle_from_bicycle_angle
+from ..axle import within_reach
 from ..interface import ACKERMANN_TYPE
 from ..interface import AXLE_QUANTITIES
 from ..interface import axle_quantity_values
@@ -172,8 +171,7 @@ class AxleModel(Model):
         """Return the steering-wheel angles theta (rad) of input angles; NaN if unreachable."""
         if self.bicycle:
             return steering_wheel_angle_from_bicycle_angle(self.geometry, angles)
-        low, high = self.geometry.reach
-        return np.where((angles >= low) & (angles <= high), angles, np.nan)  # as solve_axle
+        return within_reach(self.geometry, angles)
 
     def solve(self, theta):
         """Return the axle.AxleState of steering-wheel angles theta, (n,)."""
