@@ -281,6 +281,12 @@ class RosClient:
         """Process callbacks for this many seconds."""
         self.spin_until(lambda: False, seconds)
 
+    def wait_for_wrench_subscriptions(self, timeout=10.0):
+        """Return whether the node subscribes to each of our tyre-wrench topics in timeout s."""
+        return self.spin_until(lambda: all(publisher.get_subscription_count() > 0
+                                           for publisher in self.wrench_publishers.values()),
+                               timeout)
+
     def spin_until(self, condition, timeout):
         """Process callbacks until condition() holds or timeout s pass; return whether it held."""
         deadline = time.monotonic() + timeout

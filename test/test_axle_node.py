@@ -133,9 +133,7 @@ def axle_node():
     with NodeProcess(namespace=NAMESPACE, subject=AXLE) as process, \
             RosClient(NAMESPACE, subject=AXLE) as client:
         client.wait_for_node(process)
-        assert client.spin_until(lambda: all(
-            publisher.get_subscription_count() > 0
-            for publisher in client.wrench_publishers.values()), 10.0)
+        assert client.wait_for_wrench_subscriptions()
         yield process, client
         client.set_parameters_atomically({name: value for name, value in AXLE_DEFAULTS.items()
                                           if not AXLE_SPECS[name].read_only})

@@ -205,9 +205,7 @@ def attack(subject):
     with NodeProcess(namespace=namespace, subject=subject) as process, \
             RosClient(namespace, subject=subject) as client:
         client.wait_for_node(process)
-        assert client.spin_until(lambda: all(
-            publisher.get_subscription_count() > 0
-            for publisher in client.wrench_publishers.values()), 10.0)
+        assert client.wait_for_wrench_subscriptions()
         yield process, client
 
 

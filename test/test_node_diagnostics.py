@@ -204,7 +204,7 @@ def test_warn_names_ignored_inputs_then_ok_again(diagnosed_node):
 
 def test_wrenches_ignored_and_in_force(diagnosed_node):
     _, client, reports, _ = diagnosed_node
-    assert client.spin_until(lambda: client.wrench_publisher.get_subscription_count() > 0, 10.0)
+    assert client.wait_for_wrench_subscriptions()
     before = values_of(reports.next_status())
     client.publish_wrench((0.0, 0.0, 3000.0), frame_id='elsewhere')
     client.publish_wrench((math.nan, 0.0, 3000.0))

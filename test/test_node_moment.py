@@ -45,8 +45,7 @@ def moment_node():
     """Yield the node with the default parameters in /moment, and a client there."""
     with NodeProcess(namespace=NAMESPACE) as process, RosClient(NAMESPACE) as client:
         client.wait_for_node(process)
-        assert client.spin_until(
-            lambda: client.wrench_publisher.get_subscription_count() > 0, APPLY_TIMEOUT_S)
+        assert client.wait_for_wrench_subscriptions(APPLY_TIMEOUT_S)
         yield process, client
 
 
