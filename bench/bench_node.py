@@ -22,7 +22,10 @@ send time at a fixed rate for a fixed time, then waits until the subject has ack
 all. Per input, latency is the arrival of the last of its stamped outputs (wheel_pose,
 contact_point) minus its stamp; an input is lost unless every output arrives (the Float64 ones
 are counted). The subject's CPU time is summed over its threads
-(/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the acknowledgement.
+(/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the acknowledgement, and
+so is the receiver's; the sender's is its own process time, and the machine's busy cores those
+of /proc/stat (every process, not idle nor waiting for I/O) over the same span, so that a trial
+says when the machine itself was the limit.
 
 For each executor, subject and rate the figures are the median over the repetitions (losses are
 summed); node and relay trials alternate, and as the speed of the shared machine drifts from
@@ -106,6 +109,24 @@ def start_python(script, *arguments):
                             stdout=subprocess.PIPE, text=True)
 
 
+def thread_cpu_ns(pid):
+    """Return the CPU time, ns, of each thread of process pid so far: {tid: ns}."""
+    times = {}
+    for task in Path(f'/proc/{pid}/task').iterdir():
+        try:
+            times[int(task.name)] = int((task / 'schedstat').read_text().split()[0])
+        except (FileNotFoundError, ProcessLookupError):
+            pass  # a thread that ended while being read
+    return times
+
+
+def machine_cpu_ticks():
+    """Return (busy, all) CPU time of the machine so far, in clock ticks (/proc/stat)."""
+    ticks = [int(field) for field in Path('/proc/stat').read_text().split('\n')[0].split()[1:]]
+    idle = ticks[3] + ticks[4]  # idle, iowait
+    return sum(ticks) - idle, sum(ticks)
+
+
 class SubjectProcess:
     """
     A subject in its own process and namespace, on one executor.
@@ -130,13 +151,7 @@ class SubjectProcess:
 
     def thread_cpu_ns(self):
         """Return the CPU time, ns, of each thread of the process so far: {tid: ns}."""
-        times = {}
-        for task in Path(f'/proc/{self.process.pid}/task').iterdir():
-            try:
-                times[int(task.name)] = int((task / 'schedstat').read_text().split()[0])
-            except (FileNotFoundError, ProcessLookupError):
-                pass  # a thread that ended while being read
-        return times
+        return thread_cpu_ns(self.process.pid)
 
     def cpu_ns(self):
         """Return the CPU time, ns, of all the threads of the process so far."""
@@ -177,11 +192,15 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
             if read_line(sender, START_TIMEOUT_S) != 'sending':
                 raise RuntimeError('steering_sender did not start sending')
             cpu_start, main_start = subject.cpu_ns(), subject.main_thread_cpu_ns()
+            receiver_start = sum(thread_cpu_ns(receiver.pid).values())
+            machine_start = machine_cpu_ticks()
             sent = json.loads(read_line(sender, duration * 3 + START_TIMEOUT_S))
             sender.wait()
             time.sleep(CPU_DRAIN_S)
             main_ns = subject.main_thread_cpu_ns() - main_start
             cpu_ns = subject.cpu_ns() - cpu_start
+            receiver_ns = sum(thread_cpu_ns(receiver.pid).values()) - receiver_start
+            busy, ticks = (end - start for end, start in zip(machine_cpu_ticks(), machine_start))
             time.sleep(DRAIN_S - CPU_DRAIN_S)
         finally:
             receiver.send_signal(signal.SIGINT)
@@ -210,6 +229,9 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
         'p99_us': float(np.percentile(latencies_us, 99)) if stamps else None,
         'cpu_us_per_input': cpu_ns / 1e3 / sent['sent'],
         'cpu_main_thread_us_per_input': main_ns / 1e3 / sent['sent'],
+        'receiver_cpu_us_per_input': receiver_ns / 1e3 / sent['sent'],
+        'sender_cpu_us_per_input': sent['cpu_s'] * 1e6 / sent['sent'],
+        'machine_busy_cores': os.cpu_count() * busy / ticks,
         'longest_gap_ms': float(gaps_ms.max()) if gaps_ms.size else None,
         'sender_acked': sent['acked'],
     }
@@ -218,7 +240,7 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
 def summarise(trials):
     """Return the medians of a list of trials at one rate; losses and inputs are summed."""
     def median(key):
-        values = [trial[key] for trial in trials if trial[key] is not None]
+        values = [trial[key] for trial in trials if trial.get(key) is not None]
         return statistics.median(values) if values else None
     losses = [trial['lost'] for trial in trials if trial['lost'] is not None]
     return {'rate_hz': trials[0]['rate_hz'], 'repetitions': len(trials),
@@ -227,9 +249,10 @@ def summarise(trials):
             'sender_acked': all(trial['sender_acked'] for trial in trials),
             'longest_gap_ms': max((trial['longest_gap_ms'] for trial in trials
                                    if trial['longest_gap_ms'] is not None), default=None),
-            **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input')},
-            **({'cpu_main_thread_us_per_input': median('cpu_main_thread_us_per_input')}
-               if all('cpu_main_thread_us_per_input' in trial for trial in trials) else {})}
+            **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input',
+                                            'cpu_main_thread_us_per_input',
+                                            'receiver_cpu_us_per_input',
+                                            'sender_cpu_us_per_input', 'machine_busy_cores')}}
 
 
 def paired_ratios(node_trials, relay_trials):

@@ -22,11 +22,15 @@ rclpy's EventsExecutor: to all of them, to none, or to those named (comma-separa
 SUBSCRIBED (default all). Prints
 'ready' once every subscribed topic has a publisher; on SIGINT writes a JSON file: for the
 stamped outputs the header stamps and wall-clock arrival times (ns), for the others (Float64)
-the counts and the arrival times in order.
+the counts and the arrival times in order. The times are kept in arrays of int64, not in lists
+of Python ints and tuples: the garbage collector's full passes over a million tracked tuples
+stalled the receiver for tens of milliseconds late in a 60 s trial at 23 outputs, long enough
+for reliable outputs to be lost from the node's KEEP_LAST history.
 
 Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON [all|none|TOPIC,...] [wheel|axle]
 """
 
+from array import array
 import json
 import struct
 import sys
@@ -60,9 +64,11 @@ class OutputReceiver(Node):
         qos = QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
         outputs = [output for output in table if output.topic in topics]
         stamped = {output.topic: hasattr(message_class(output), 'header') for output in outputs}
-        self.arrivals = {topic: [] for topic, has_header in stamped.items() if has_header}
-        self.counts = {topic: 0 for topic, has_header in stamped.items() if not has_header}
-        self.ordered_arrivals = {topic: [] for topic in self.counts}
+        # Per stamped topic: (header stamps, arrival times); per other topic: arrival times.
+        self.arrivals = {topic: (array('q'), array('q'))
+                         for topic, has_header in stamped.items() if has_header}
+        self.ordered_arrivals = {topic: array('q')
+                                 for topic, has_header in stamped.items() if not has_header}
         self.subscriptions_by_topic = {
             output.topic: self.create_subscription(
                 message_class(output), output.topic,
@@ -71,12 +77,13 @@ class OutputReceiver(Node):
             for output in outputs}
 
     def _stamped_callback(self, topic):
-        append = self.arrivals[topic].append
+        stamps, arrivals = self.arrivals[topic]
+        append_stamp, append_arrival = stamps.append, arrivals.append
 
         def record(data):
-            arrival = time.time_ns()
+            append_arrival(time.time_ns())
             sec, nanosec = STAMP.unpack_from(data, 4)
-            append((sec * 1_000_000_000 + nanosec, arrival))
+            append_stamp(sec * 1_000_000_000 + nanosec)
         return record
 
     def _counting_callback(self, topic):
@@ -84,8 +91,15 @@ class OutputReceiver(Node):
 
         def count(data):
             append(time.time_ns())
-            self.counts[topic] += 1
         return count
+
+    def record(self):
+        """Return the JSON record: arrivals as [stamp, arrival] pairs, the counts, in order."""
+        return {'arrivals': {topic: [list(pair) for pair in zip(stamps, arrivals)]
+                             for topic, (stamps, arrivals) in self.arrivals.items()},
+                'counts': {topic: len(times) for topic, times in self.ordered_arrivals.items()},
+                'ordered_arrivals': {topic: times.tolist()
+                                     for topic, times in self.ordered_arrivals.items()}}
 
     def ready(self):
         """Return whether every output topic has a publisher."""
@@ -124,8 +138,7 @@ def main():
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     with open(output_path, 'w', encoding='utf-8') as stream:
-        json.dump({'arrivals': node.arrivals, 'counts': node.counts,
-                   'ordered_arrivals': node.ordered_arrivals}, stream)
+        json.dump(node.record(), stream)
     executor.shutdown()
     node.destroy_node()
     rclpy.try_shutdown()

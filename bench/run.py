@@ -162,7 +162,9 @@ def axle_rows(axle):
     ratios = axle['cpu_ratio_to_wheel_all']
     rows = [f"axle {name:11s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
             f"us/input  p50 {figure(cell['p50_us']):>5s} us  p99 {figure(cell['p99_us']):>6s} "
-            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}"
+            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  receiver CPU "
+            f"{cell['receiver_cpu_us_per_input']:4.0f} us/input, machine busy "
+            f"{cell['machine_busy_cores']:.2f} of {os.cpu_count()} cores"
             for name, cell in axle['cells'].items()]
     rows.append(f"axle CPU per input / the wheel node's, all subscribed: all {ratios['all']:.2f}x "
                 f"(target <= {TARGETS['axle_cpu_ratio_all']}x), steering_wheel_torque only "
@@ -179,7 +181,9 @@ def axle_markdown_rows(axle):
                    f", p50 {cell['p50_us']:.0f} µs, p99 {cell['p99_us']:.0f} µs")
         rows.append(f"| {what}, `{axle['executor']}`, {cell['rate_hz']:.0f} Hz for "
                     f"{axle['duration_s']:g} s: CPU per input | {cell['cpu_us_per_input']:.0f} µs"
-                    f"{latency}, lost {cell['lost']} of {cell['sent']:,} | — | — | "
+                    f"{latency}, lost {cell['lost']} of {cell['sent']:,}; receiver "
+                    f"{cell['receiver_cpu_us_per_input']:.0f} µs, machine busy "
+                    f"{cell['machine_busy_cores']:.2f} cores | — | — | "
                     f"{'p99 ≤ 5 ms, none lost' if name == 'axle_all' else ''} |".replace(
                         '|  |', '| |'))
     ratios = axle['cpu_ratio_to_wheel_all']
