@@ -589,10 +589,9 @@ def test_the_valid_bag_converts_without_file_powers(tmp_path, valid_bags, modes_
 ])
 def test_damaged_bag_times_are_one_line(tmp_path, times, problem):
     """What a damaged sqlite3 index or record can return: rosbags passes it on unchecked."""
-    chunk = [(None, time, b'') for time in times]
     with pytest.raises(conversion.BagError, match=re.escape(
             f'input bag {tmp_path} is damaged: it has {problem}')):
-        conversion._check_bag_times(tmp_path, chunk, 0)
-    assert conversion._check_bag_times(tmp_path, chunk[:1], 0) == times[0]
+        conversion._check_bag_times(tmp_path, times, 0)
+    assert conversion._check_bag_times(tmp_path, times[:1], 0) == times[0]
     with pytest.raises(conversion.BagError, match='out of order'):
-        conversion._check_bag_times(tmp_path, chunk[:1], times[0] + 1)
+        conversion._check_bag_times(tmp_path, times[:1], times[0] + 1)

@@ -18,10 +18,11 @@ Offline node: turn a recorded steering bag into the bag of the outputs the node 
 The library is convert() (and BagError), and for many bags convert_bag() (one bag into a
 directory, never raising for the bag's own failure: BagOptions in, BagResult out) and
 convert_bags() (many, in processes or on a Dask cluster); the command line is steer_tyre_bag
-(bag.command.main). Split by concern as rosbags is: cdr (encoders and decoders), storage (the
-bulk writers, mcap CRCs and chunk compression, the only code on rosbags internals), models
-(what a bag is converted for: the wheel, or with --axle the steered axle), conversion (steering
-input, convert(), summary), fleet (many bags) and command (the command line). Needs the bag
+(bag.command.main). Split by concern as rosbags is: cdr (encoders and decoders), reading (the
+input's messages in bulk, in rosbags' order), storage (the bulk writers, mcap CRCs and chunk
+compression; with reading, the only code on rosbags internals), models (what a bag is
+converted for: the wheel, or with --axle the steered axle), conversion (steering input,
+convert(), summary), fleet (many bags) and command (the command line). Needs the bag
 extra: rosbags, tqdm, zstandard and lz4; on a cluster the cluster extra too: dask and
 distributed.
 """

@@ -28,7 +28,6 @@ staging directories that killed runs left beside the same output (see _remove_de
 
 from collections import Counter
 import fcntl
-from itertools import islice
 import math
 import os
 import re
@@ -50,6 +49,7 @@ from .cdr import ENCODERS
 from .cdr import TYPESTORE
 from .models import MODELS
 from .models import SIDE_PLACEHOLDER
+from .reading import message_blocks
 from .storage import BulkWriter
 from .storage import DEFAULT_COMPRESSION
 from .storage import STORAGES
@@ -318,14 +318,14 @@ def _open_input(path, topic, expected_types):
 LATEST_STAMP_NS = 2 ** 31 * NANOSECONDS_PER_SECOND
 
 
-def _check_bag_times(path, chunk, previous):
+def _check_bag_times(path, timestamps, previous):
     """
-    Return the last bag time of chunk (messages as rosbags reads them), after previous.
+    Return the last of the bag times timestamps (of a MessageBlock), after previous.
 
     Raises BagError if one is not an integer in [previous, LATEST_STAMP_NS), ns: a bag whose
     storage was damaged (sqlite3 returns what its pages hold, in its index's order).
     """
-    times = np.array([timestamp for _, timestamp, _ in chunk])
+    times = np.array(timestamps)
     problem = None
     if times.dtype != np.int64 and not all(type(time) is int for time in times.tolist()):
         problem = 'a bag time that is not an integer number of ns'
@@ -446,31 +446,38 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
             if tf_child_frame is not None:
                 tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
                                                       offered_qos_profiles=[TF_QOS])
-            messages = reader.messages(connections=connections + wrench_connections)
+            read_connections = connections + wrench_connections
+            # Per read connection, the tyre wrenches its messages are, None for steering ones.
+            wrench_of = [wrenches_of.get(connection.topic) for connection in read_connections]
+            is_wrench = np.array([wrench is not None for wrench in wrench_of])
+            blocks = message_blocks(reader, read_connections, CHUNK_MESSAGES)
             while True:
                 try:
-                    chunk = list(islice(messages, CHUNK_MESSAGES))
+                    block = next(blocks, None)
                 except Exception as error:  # noqa: B902 as in _open_input
                     raise BagError(f'cannot read input bag {input_path}: '
                                    f'{_one_line(error)}') from None
-                if not chunk:
+                if block is None:
                     break
-                latest_time = _check_bag_times(input_path, chunk, latest_time)
-                done += len(chunk)
-                progress.update(len(chunk))
+                latest_time = _check_bag_times(input_path, block.timestamps, latest_time)
+                done += len(block.raws)
+                progress.update(len(block.raws))
                 if on_progress is not None:
                     on_progress(done, total)
-                for connection, timestamp, raw in chunk:
-                    if connection.topic in wrenches_of:
-                        wrenches_of[connection.topic].add(timestamp, raw)
-                chunk = [message for message in chunk if message[0].topic not in wrenches_of]
-                if not chunk:
+                timestamps, raws = np.asarray(block.timestamps, dtype=np.int64), block.raws
+                wrench_messages = is_wrench[block.connections]
+                if wrench_messages.any():
+                    for index in np.flatnonzero(wrench_messages).tolist():
+                        wrench_of[block.connections[index]].add(int(timestamps[index]),
+                                                                raws[index])
+                    steering_messages = np.flatnonzero(~wrench_messages)
+                    timestamps = timestamps[steering_messages]
+                    raws = [raws[index] for index in steering_messages.tolist()]
+                if not raws:
                     continue
-                _, times, raws = zip(*chunk)
-                timestamps = np.array(times, dtype=np.int64)
-                read += len(chunk)
-                first_time = times[0] if first_time is None else first_time
-                last_time = times[-1]
+                read += len(raws)
+                first_time = int(timestamps[0]) if first_time is None else first_time
+                last_time = int(timestamps[-1])
                 keep, delta, sec, nanosec = steering.decode(timestamps, raws)
                 state = model.solve(delta)
                 quantities = model.quantity_values(state, [

@@ -15,9 +15,9 @@
 """
 rosbags' storage writers extended with a bulk write of fixed-size messages, and mcap CRCs.
 
-The only code on rosbags internals (0.11.9's McapWriter and Sqlite3Writer, pinned in
-requirements.txt and in the bag extra): BulkWriter.write_rows() writes many rows of messages per
-call, a row holding one message of each of several connections at one bag time.
+With reading.py, the only code on rosbags internals (0.11.9's McapWriter and Sqlite3Writer here,
+pinned in requirements.txt and in the bag extra): BulkWriter.write_rows() writes many rows of
+messages per call, a row holding one message of each of several connections at one bag time.
 
 The mcap files carry what rosbags 0.11.9 leaves at 0, "not available": every chunk's CRC-32 of
 its uncompressed records, the data section's CRC-32 (from the file's first byte to the DataEnd
