@@ -23,9 +23,9 @@ all. Per input, latency is the arrival of the last of its stamped outputs (wheel
 contact_point) minus its stamp; an input is lost unless every output arrives (the Float64 ones
 are counted). The subject's CPU time is summed over its threads
 (/proc/PID/task/*/schedstat) from the first send to CPU_DRAIN_S after the acknowledgement, and
-so is the receiver's; the sender's is its own process time, and the machine's busy cores those
-of /proc/stat (every process, not idle nor waiting for I/O) over the same span, so that a trial
-says when the machine itself was the limit.
+so is the receiver's; the sender's is its own process time. Together they say how much of the
+machine a trial used (/proc/stat's tick-sampled totals do not: here they gave a quarter of the
+subject's own CPU time at 1 kHz).
 
 For each executor, subject and rate the figures are the median over the repetitions (losses are
 summed); node and relay trials alternate, and as the speed of the shared machine drifts from
@@ -120,13 +120,6 @@ def thread_cpu_ns(pid):
     return times
 
 
-def machine_cpu_ticks():
-    """Return (busy, all) CPU time of the machine so far, in clock ticks (/proc/stat)."""
-    ticks = [int(field) for field in Path('/proc/stat').read_text().split('\n')[0].split()[1:]]
-    idle = ticks[3] + ticks[4]  # idle, iowait
-    return sum(ticks) - idle, sum(ticks)
-
-
 class SubjectProcess:
     """
     A subject in its own process and namespace, on one executor.
@@ -193,14 +186,12 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
                 raise RuntimeError('steering_sender did not start sending')
             cpu_start, main_start = subject.cpu_ns(), subject.main_thread_cpu_ns()
             receiver_start = sum(thread_cpu_ns(receiver.pid).values())
-            machine_start = machine_cpu_ticks()
             sent = json.loads(read_line(sender, duration * 3 + START_TIMEOUT_S))
             sender.wait()
             time.sleep(CPU_DRAIN_S)
             main_ns = subject.main_thread_cpu_ns() - main_start
             cpu_ns = subject.cpu_ns() - cpu_start
             receiver_ns = sum(thread_cpu_ns(receiver.pid).values()) - receiver_start
-            busy, ticks = (end - start for end, start in zip(machine_cpu_ticks(), machine_start))
             time.sleep(DRAIN_S - CPU_DRAIN_S)
         finally:
             receiver.send_signal(signal.SIGINT)
@@ -231,7 +222,6 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
         'cpu_main_thread_us_per_input': main_ns / 1e3 / sent['sent'],
         'receiver_cpu_us_per_input': receiver_ns / 1e3 / sent['sent'],
         'sender_cpu_us_per_input': sent['cpu_s'] * 1e6 / sent['sent'],
-        'machine_busy_cores': os.cpu_count() * busy / ticks,
         'longest_gap_ms': float(gaps_ms.max()) if gaps_ms.size else None,
         'sender_acked': sent['acked'],
     }
@@ -252,7 +242,7 @@ def summarise(trials):
             **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input',
                                             'cpu_main_thread_us_per_input',
                                             'receiver_cpu_us_per_input',
-                                            'sender_cpu_us_per_input', 'machine_busy_cores')}}
+                                            'sender_cpu_us_per_input')}}
 
 
 def paired_ratios(node_trials, relay_trials):

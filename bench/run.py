@@ -157,14 +157,21 @@ AXLE_CELL_WORDS = {'wheel_all': 'steer_tyre_node, all {count} outputs subscribed
                    'axle_torque': 'steer_axle_node, only steering_wheel_torque subscribed'}
 
 
+def trial_cores(cell):
+    """Return the cores a trial's subject, receiver and sender used together while it sent."""
+    per_input_us = (cell['cpu_us_per_input'] + cell['receiver_cpu_us_per_input']
+                    + cell['sender_cpu_us_per_input'])
+    return per_input_us * cell['sent_hz'] / 1e6
+
+
 def axle_rows(axle):
     """Return the printed table's rows of the axle section."""
     ratios = axle['cpu_ratio_to_wheel_all']
     rows = [f"axle {name:11s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
             f"us/input  p50 {figure(cell['p50_us']):>5s} us  p99 {figure(cell['p99_us']):>6s} "
-            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  receiver CPU "
-            f"{cell['receiver_cpu_us_per_input']:4.0f} us/input, machine busy "
-            f"{cell['machine_busy_cores']:.2f} of {os.cpu_count()} cores"
+            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  receiver "
+            f"{cell['receiver_cpu_us_per_input']:4.0f}, sender "
+            f"{cell['sender_cpu_us_per_input']:3.0f} us/input: {trial_cores(cell):.2f} cores"
             for name, cell in axle['cells'].items()]
     rows.append(f"axle CPU per input / the wheel node's, all subscribed: all {ratios['all']:.2f}x "
                 f"(target <= {TARGETS['axle_cpu_ratio_all']}x), steering_wheel_torque only "
@@ -182,8 +189,9 @@ def axle_markdown_rows(axle):
         rows.append(f"| {what}, `{axle['executor']}`, {cell['rate_hz']:.0f} Hz for "
                     f"{axle['duration_s']:g} s: CPU per input | {cell['cpu_us_per_input']:.0f} µs"
                     f"{latency}, lost {cell['lost']} of {cell['sent']:,}; receiver "
-                    f"{cell['receiver_cpu_us_per_input']:.0f} µs, machine busy "
-                    f"{cell['machine_busy_cores']:.2f} cores | — | — | "
+                    f"{cell['receiver_cpu_us_per_input']:.0f} µs, sender "
+                    f"{cell['sender_cpu_us_per_input']:.0f} µs: {trial_cores(cell):.2f} cores "
+                    '| — | — | '
                     f"{'p99 ≤ 5 ms, none lost' if name == 'axle_all' else ''} |".replace(
                         '|  |', '| |'))
     ratios = axle['cpu_ratio_to_wheel_all']

@@ -126,7 +126,8 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
         assert cell['outputs_subscribed'] == subscribed_counts[name]
         assert 0 <= cell['lost'] <= cell['sent'] and cell['cpu_us_per_input'] > 0
         assert cell['receiver_cpu_us_per_input'] > 0 and cell['sender_cpu_us_per_input'] > 0
-        assert 0 < cell['machine_busy_cores'] <= os.cpu_count()
+        # The three processes cannot have used more than the machine.
+        assert 0 < run.trial_cores(cell) <= os.cpu_count()
     # One repetition: the ratios are those of its cells.
     wheel = axle['cells']['wheel_all']['cpu_us_per_input']
     assert axle['cpu_ratio_to_wheel_all'] == pytest.approx({
