@@ -108,6 +108,10 @@ from .wire import decode_joint_state
 SPIN_TIMEOUT_S = 1.0
 # Bad input is reported at most once per cause in this many seconds (wall time).
 WARNING_THROTTLE_S = 2.0
+# The outputs' subscriber counts are asked again for an input this long (ns, steady clock)
+# after they last were (OutputPublishers): a subscriber that appears misses at most this much
+# more of the outputs than its discovery costs it anyway.
+SUBSCRIBER_COUNT_PERIOD_NS = 10_000_000
 
 INPUT_RELIABILITY = {
     'reliable': ReliabilityPolicy.RELIABLE,
@@ -173,10 +177,16 @@ class OutputPublishers:
 
     One publisher per advertised row (interface.Output), with the output QoS. publish() encodes
     each output (messages.MESSAGE_TYPES' encoder, built again when frame_id changes) and writes
-    it, but only where someone subscribes. It calls the publishers' rcl handles directly: rclpy's
-    Publisher.get_subscription_count and publish hold the handle for each call, which adds
-    0.7 us and 1.7 us per output here, to guard against a destruction that cannot come
-    meanwhile: the node's one thread destroys publishers only in advertise().
+    it, but only where someone subscribes. The subscriber counts are asked of the middleware
+    again once SUBSCRIBER_COUNT_PERIOD_NS has passed since they last were: for every input below
+    100 Hz, at 1 kHz for one in ten (23 calls of get_subscription_count cost the axle node 17 us
+    per input back to back, 33 us at 1 kHz with the caches cold). Publishers' matched events
+    would do it without asking, but rclpy 7.1.6's EventsExecutor crashes (SIGSEGV) once a
+    publisher with a matched callback is destroyed, as advertise() does. publish() calls the
+    publishers' rcl handles directly: rclpy's Publisher.get_subscription_count and publish hold
+    the handle for each call, which adds 0.7 us and 1.7 us per output here, to guard against a
+    destruction that cannot come meanwhile: the node's one thread destroys publishers only in
+    advertise().
     """
 
     def __init__(self, node, outputs, quantities):
@@ -205,6 +215,7 @@ class OutputPublishers:
 
     def publish(self, sec, nanosec, values, frame_id):
         """Publish every subscribed output of values (a tuple over quantities) in frame_id."""
+        now_ns = time.monotonic_ns()
         if frame_id != self._frame_id:
             # Per output: its publisher's handle, its encoder's encode for frame_id and the
             # positions of its quantities.
@@ -214,9 +225,14 @@ class OutputPublishers:
                  quantity_indices(output, self._quantities))
                 for output in self.outputs)
             self._frame_id = frame_id
-        for handle, encode, indices in self._encoders:
+            self._counted_ns = None
+        if self._counted_ns is None or now_ns - self._counted_ns >= SUBSCRIBER_COUNT_PERIOD_NS:
+            self._subscribed = tuple(handle.get_subscription_count() > 0
+                                     for handle, _, _ in self._encoders)
+            self._counted_ns = now_ns
+        for subscribed, (handle, encode, indices) in zip(self._subscribed, self._encoders):
             # Nobody to read it (a recorder is a subscriber too): skip its encoding and write.
-            if handle.get_subscription_count():
+            if subscribed:
                 handle.publish_raw(encode(sec, nanosec, values, indices))
 
 
