@@ -1,0 +1,84 @@
+# Copyright 2026 The steer_tyre_kinematics authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""OutputPublishers: which outputs it writes, and when it asks for their subscriber counts."""
+
+from steer_tyre_kinematics import publishing
+from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import QUANTITIES
+from steer_tyre_kinematics.interface import quantity_values
+from steer_tyre_kinematics.kinematics import KingpinGeometry
+from steer_tyre_kinematics.kinematics import solve_float
+
+PERIOD_NS = publishing.SUBSCRIBER_COUNT_PERIOD_NS
+
+
+class FakeHandle:
+    """A publisher's rcl handle: a subscriber count to report, the bytes it was given."""
+
+    def __init__(self):
+        self.subscribers = 0
+        self.count_calls = 0
+        self.published = []
+
+    def get_subscription_count(self):
+        self.count_calls += 1
+        return self.subscribers
+
+    def publish_raw(self, data):
+        self.published.append(data)
+
+
+class FakeNode:
+    """Creates and destroys FakePublishers by topic."""
+
+    def __init__(self):
+        self.handles = {}
+
+    def create_publisher(self, message_class, topic, qos):
+        self.handles[topic] = FakeHandle()
+        return type('FakePublisher', (), {'handle': self.handles[topic]})()
+
+    def destroy_publisher(self, publisher):
+        pass
+
+
+def values():
+    """Return a values tuple over QUANTITIES: the wheel's outputs at delta = 0.1 rad."""
+    geometry = KingpinGeometry(-0.087, 0.227, 0.03, -0.02, 0.3)
+    return quantity_values(geometry, solve_float(geometry, 0.1), (0.0, 0.0, 4000.0))
+
+
+def test_counts_are_asked_once_a_period_and_only_subscribed_outputs_written(monkeypatch):
+    node, clock = FakeNode(), [1_000_000_000]
+    monkeypatch.setattr(publishing.time, 'monotonic_ns', lambda: clock[0])
+    outputs = publishing.OutputPublishers(node, OUTPUTS, QUANTITIES)
+    first, second = (node.handles[output.topic] for output in OUTPUTS[:2])
+    first.subscribers = 1
+    state = values()
+    outputs.publish(1, 2, state, 'wheel_body')
+    assert [handle.count_calls for handle in node.handles.values()] == [1] * len(OUTPUTS)
+    assert len(first.published) == 1 and not second.published
+    # A subscriber that appears within the period is not asked about: its output waits.
+    second.subscribers = 1
+    clock[0] += PERIOD_NS - 1
+    outputs.publish(1, 3, state, 'wheel_body')
+    assert first.count_calls == 1 and len(first.published) == 2 and not second.published
+    clock[0] += 1
+    outputs.publish(1, 4, state, 'wheel_body')
+    assert first.count_calls == second.count_calls == 2
+    assert len(first.published) == 3 and len(second.published) == 1
+    # A new frame_id builds the encoders again and asks again.
+    outputs.publish(1, 5, state, 'other')
+    assert first.count_calls == 3 and len(second.published) == 2
