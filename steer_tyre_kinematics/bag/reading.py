@@ -26,7 +26,8 @@ struct, or, where the rest of a chunk is records of one size (a topic of fixed-s
 sliced with numpy at once. Any other bag (sqlite3, several files, message-compressed, mcap
 without chunks) is read through reader.messages(). rosbags internals used: Reader.storage,
 DirectoryReader.storages and metadata, McapReader.chunks, connections and bio, and
-storage_mcap.decompress (rosbags 0.11.9, pinned in requirements.txt and in the bag extra).
+storage_mcap's decompress and read_exact (rosbags 0.11.9, pinned in requirements.txt and in
+the bag extra).
 
 The order, as rosbags' McapReader.messages() gives it: a chunk's messages of the connections,
 those within its [message_start_time, message_end_time], sorted by bag time (stable, so in file
@@ -42,6 +43,7 @@ import numpy as np
 from rosbags.rosbag2.reader import DirectoryReader
 from rosbags.rosbag2.storage_mcap import decompress
 from rosbags.rosbag2.storage_mcap import McapReader
+from rosbags.rosbag2.storage_mcap import read_exact
 from rosbags.rosbag2.storage_mcap import ReaderError
 
 MESSAGE_OPCODE = 0x05
@@ -141,19 +143,15 @@ def _merge_before(parts, bound):
     timestamps, offsets, connections = (np.concatenate([part[field] for part in parts])
                                         for field in range(3))
     raws = [raw for part in parts for raw in part[3]]
-    # lexsort is stable: a chunk's messages of equal bag times stay in file order.
-    order = np.lexsort((offsets, timestamps))
-    if bound is not None:
-        order = order[timestamps[order] < bound]
-        kept = np.ones(timestamps.size, dtype=bool)
-        kept[order] = False
-        rest = np.flatnonzero(kept)
-        remaining = [(timestamps[rest], offsets[rest], connections[rest],
-                      [raws[index] for index in rest])] if rest.size else []
-    else:
-        remaining = []
-    if not order.size:
+    ready = np.ones(timestamps.size, dtype=bool) if bound is None else timestamps < bound
+    rest = np.flatnonzero(~ready)
+    remaining = [(timestamps[rest], offsets[rest], connections[rest],
+                  [raws[index] for index in rest])] if rest.size else []
+    ready = np.flatnonzero(ready)
+    if not ready.size:
         return None, remaining
+    # lexsort is stable: a chunk's messages of equal bag times stay in file order.
+    order = ready[np.lexsort((offsets[ready], timestamps[ready]))]
     return (timestamps[order], connections[order], [raws[index] for index in order]), remaining
 
 
@@ -168,18 +166,11 @@ def _split(messages, size):
 def _chunk_records(bio, chunk):
     """Return the uncompressed records of an mcap chunk: bytes, CRC-checked as rosbags does."""
     bio.seek(chunk.chunk_start_offset + RECORD_PREFIX_BYTES + CHUNK_CRC_OFFSET)
-    (crc,) = struct.unpack('<I', _read_exact(bio, 4))
+    (crc,) = struct.unpack('<I', read_exact(bio, 4))
     bio.seek(chunk.chunk_start_offset + RECORD_PREFIX_BYTES + CHUNK_FIXED_BYTES
              + len(chunk.compression))
-    return decompress(_read_exact(bio, chunk.compressed_size), chunk.compression,
+    return decompress(read_exact(bio, chunk.compressed_size), chunk.compression,
                       chunk.uncompressed_size, crc)
-
-
-def _read_exact(bio, count):
-    data = bio.read(count)
-    if len(data) != count:
-        raise ReaderError(f'Unexpected end of file: {count} bytes expected, {len(data)} read.')
-    return data
 
 
 def _chunk_messages(bio, chunk, channels, lookup):
