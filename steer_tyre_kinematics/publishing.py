@@ -213,9 +213,12 @@ class OutputPublishers:
         """Return the publishers, in the order of the outputs."""
         return tuple(self._by_topic.values())
 
-    def publish(self, sec, nanosec, values, frame_id):
-        """Publish every subscribed output of values (a tuple over quantities) in frame_id."""
-        now_ns = time.monotonic_ns()
+    def publish(self, sec, nanosec, values, frame_id, now_ns):
+        """
+        Publish every subscribed output of values (a tuple over quantities) in frame_id.
+
+        now_ns: time.monotonic_ns() of the input, for the subscriber counts' period.
+        """
         if frame_id != self._frame_id:
             # Per output: its publisher's handle, its encoder's encode for frame_id and the
             # positions of its quantities.
@@ -636,14 +639,15 @@ class SteeringNode(Node):
 
     def _accept(self, geometry, state, sec, nanosec, values):
         """Publish the outputs of values (a solved input); keep it for the timers and count it."""
-        self._outputs.publish(sec, nanosec, values, self._values['frame_id'])
+        steady_ns = time.monotonic_ns()
+        self._outputs.publish(sec, nanosec, values, self._values['frame_id'], steady_ns)
         if self._tf_publisher is not None:
             # With or without subscribers, as a TransformBroadcaster: TF listeners join late.
             self._tf_publisher.publish(sec, nanosec, self._tf_transforms(state))
         # For the timers: the markers' latest state, the count and time of valid inputs.
         self._latest = (geometry, state, (sec, nanosec))
         self._accepted += 1
-        self._last_input_steady_ns = time.monotonic_ns()
+        self._last_input_steady_ns = steady_ns
 
     def _publish_markers(self):
         """Publish the markers of the latest state if someone subscribes and it is not shown."""

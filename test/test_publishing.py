@@ -60,25 +60,24 @@ def values():
     return quantity_values(geometry, solve_float(geometry, 0.1), (0.0, 0.0, 4000.0))
 
 
-def test_counts_are_asked_once_a_period_and_only_subscribed_outputs_written(monkeypatch):
+def test_counts_are_asked_once_a_period_and_only_subscribed_outputs_written():
     node, clock = FakeNode(), [1_000_000_000]
-    monkeypatch.setattr(publishing.time, 'monotonic_ns', lambda: clock[0])
     outputs = publishing.OutputPublishers(node, OUTPUTS, QUANTITIES)
     first, second = (node.handles[output.topic] for output in OUTPUTS[:2])
     first.subscribers = 1
     state = values()
-    outputs.publish(1, 2, state, 'wheel_body')
+    outputs.publish(1, 2, state, 'wheel_body', clock[0])
     assert [handle.count_calls for handle in node.handles.values()] == [1] * len(OUTPUTS)
     assert len(first.published) == 1 and not second.published
     # A subscriber that appears within the period is not asked about: its output waits.
     second.subscribers = 1
     clock[0] += PERIOD_NS - 1
-    outputs.publish(1, 3, state, 'wheel_body')
+    outputs.publish(1, 3, state, 'wheel_body', clock[0])
     assert first.count_calls == 1 and len(first.published) == 2 and not second.published
     clock[0] += 1
-    outputs.publish(1, 4, state, 'wheel_body')
+    outputs.publish(1, 4, state, 'wheel_body', clock[0])
     assert first.count_calls == second.count_calls == 2
     assert len(first.published) == 3 and len(second.published) == 1
     # A new frame_id builds the encoders again and asks again.
-    outputs.publish(1, 5, state, 'other')
+    outputs.publish(1, 5, state, 'other', clock[0])
     assert first.count_calls == 3 and len(second.published) == 2
