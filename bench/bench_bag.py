@@ -36,7 +36,8 @@ about 0.2 s in either), and by the CPU time (user + system) it used:
   default frame_id, Float64 0.0, so messages of the tool's sizes. There are no kinematics and
   no per-message (de)serialisation.
 
-For mcap the tool runs once per --compression of the chunks (none, zstd, lz4) in each
+For mcap the tool runs once per --compression of the chunks (none, zstd, lz4), and once with
+--compression-mode file (the whole file compressed with zstd: 'file' below), in each
 repetition, beside the floor and the axle, in an order that rotates; its figures against the
 floor and the axle's are those of the default compression, and each compression's wall time,
 CPU time (user and system, less disturbed by other load on the machine than the wall time) and
@@ -75,6 +76,7 @@ from steer_tyre_kinematics.bag.conversion import OUTPUT_QOS
 from steer_tyre_kinematics.bag.conversion import output_topics
 from steer_tyre_kinematics.bag.storage import COMPRESSIONS
 from steer_tyre_kinematics.bag.storage import DEFAULT_COMPRESSION
+from steer_tyre_kinematics.bag.storage import FILE_COMPRESSION
 from steer_tyre_kinematics.bag.storage import STORAGES
 from steer_tyre_kinematics.files import find_executable
 from steer_tyre_kinematics.interface import OUTPUTS
@@ -164,10 +166,16 @@ def timed_run(command, output_bag):
     return seconds, cpu_seconds, description, size
 
 
+# The mcap compressions timed: the chunks' and 'file', --compression-mode file.
+MCAP_COMPRESSIONS = (*COMPRESSIONS, 'file')
+
+
 def tool_command(input_bag, output_bag, storage, compression):
-    """Return the command line of the installed tool writing output_bag."""
+    """Return the command line of the installed tool writing output_bag; compression: a label."""
+    options = (['--compression', FILE_COMPRESSION, '--compression-mode', 'file']
+               if compression == 'file' else ['--compression', compression])
     return [find_executable('steer_tyre_bag'), str(input_bag), str(output_bag), '--storage',
-            storage, '--compression', compression]
+            storage, *options]
 
 
 def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
@@ -181,11 +189,11 @@ def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
     (size of the output bag); axle: the same of the tool on the axle (s, runs_s, cpu_s,
     msgs_per_s, cpu_msgs_per_s (inputs per CPU second), output_msgs_per_s, outputs_per_input,
     bytes) with wheel_ratio = its s / tool_s and wheel_cpu_ratio = its cpu_s / tool_cpu_s.
-    mcap's tool and axle figures are those of compression, the default; its compressions:
-    {compression: tool_s, tool_runs_s, tool_msgs_per_s, bytes, time_ratio (tool_s over
-    none's), tool_cpu_s, tool_cpu_runs_s, cpu_ratio (tool_cpu_s over none's), size_ratio
-    (none's bytes over bytes)}. Raises RuntimeError if a run fails or writes another output
-    than the other runs of the wheel (of the axle).
+    mcap's tool and axle figures are those of compression, the default; its compressions (of
+    MCAP_COMPRESSIONS): {compression: tool_s, tool_runs_s, tool_msgs_per_s, bytes, time_ratio
+    (tool_s over none's), tool_cpu_s, tool_cpu_runs_s, cpu_ratio (tool_cpu_s over none's),
+    size_ratio (none's bytes over bytes)}. Raises RuntimeError if a run fails or writes another
+    output than the other runs of the wheel (of the axle).
     """
     results = {}
     with tempfile.TemporaryDirectory(prefix='bench_bag_') as directory:
@@ -197,7 +205,8 @@ def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
             # The tool's run of each compression: 'tool' that of the default.
             compressions = {'tool': DEFAULT_COMPRESSION}
             if storage == 'mcap':
-                compressions.update({compression: compression for compression in COMPRESSIONS
+                compressions.update({compression: compression
+                                     for compression in MCAP_COMPRESSIONS
                                      if compression != DEFAULT_COMPRESSION})
             commands = {name: tool_command(input_bag, output_bag, storage, compression)
                         for name, compression in compressions.items()}
@@ -263,7 +272,7 @@ def measure(messages=1_000_000, repeats=3, storages=('mcap', 'sqlite3')):
                         'tool_cpu_runs_s': cpu_runs[name[compression]],
                         'cpu_ratio': cpu_medians[name[compression]] / cpu_medians[none],
                         'size_ratio': sizes[none] / sizes[name[compression]]}
-                    for compression in COMPRESSIONS}
+                    for compression in MCAP_COMPRESSIONS}
     return results
 
 
@@ -299,8 +308,9 @@ def main():
               f'{figures["floor_msgs_per_s"]:10,.0f} {figures["tool_output_msgs_per_s"]:10,.0f} '
               f'{axle["s"]:7.2f} {axle["msgs_per_s"]:10,.0f} {axle["cpu_msgs_per_s"]:10,.0f} '
               f'{axle["wheel_ratio"]:7.2f} {axle["wheel_cpu_ratio"]:6.2f}')
-    print(f'mcap chunks (the tool above: {DEFAULT_COMPRESSION}); time and size against none')
-    print(f'{"chunks":8s} {"tool s":>7s} {"tool in/s":>10s} {"MB":>9s} {"time":>10s} '
+    print(f'mcap chunks (the tool above: {DEFAULT_COMPRESSION}) and file (the whole file, zstd); '
+          'time and size against none')
+    print(f'{"compress":8s} {"tool s":>7s} {"tool in/s":>10s} {"MB":>9s} {"time":>10s} '
           f'{"CPU s":>7s} {"CPU":>10s} {"smaller":>10s}')
     print('\n'.join(compression_rows(results['mcap'])))
 

@@ -243,7 +243,7 @@ def table(report):
                          f"per CPU s), {axle['wheel_ratio']:.2f}x the wheel's time (target >= "
                          f"{TARGETS['bag_axle_msgs_per_s']:,} msg/s)")
     if 'compressions' in report['bag'].get('mcap', {}):
-        rows.append('bag, mcap chunks ' + '; '.join(
+        rows.append('bag, mcap compressions ' + '; '.join(
             f"{compression} {each['tool_msgs_per_s']:,.0f} msg/s {each['bytes'] / 1e6:.1f} MB "
             f"({each['time_ratio']:.2f}x the time, {each['cpu_ratio']:.2f}x the CPU, "
             f"{each['size_ratio']:.2f}x smaller than none)"
@@ -339,9 +339,11 @@ def markdown_table(report):
     for compression, each in compressions.items():
         if compression != 'none':
             target = (f" ≥ {TARGETS['bag_zstd_size_ratio']:g}× smaller |"
-                      if compression == 'zstd' else ' |')
+                      if compression in ('zstd', 'file') else ' |')
+            option = ('--compression-mode file' if compression == 'file'
+                      else f'--compression {compression}')
             rows.append(
-                f'| `steer_tyre_bag`, 10⁶ Float64, mcap, `--compression {compression}` | '
+                f'| `steer_tyre_bag`, 10⁶ Float64, mcap, `{option}` | '
                 f"{each['tool_msgs_per_s']:,.0f} msg/s, {each['bytes'] / 1e6:.1f} MB | "
                 f"`--compression none`: {compressions['none']['tool_msgs_per_s']:,.0f} msg/s, "
                 f"{compressions['none']['bytes'] / 1e6:.1f} MB | {each['time_ratio']:.2f}× the "

@@ -18,7 +18,10 @@ steer_tyre_bag's mcap outputs: CRCs and chunk compression, checked by an indepen
 The reader is the mcap library's, with CRC validation.
 
 Each output kind (a single bag, a single bag with /tf, a fleet converted in worker processes,
-and the same three for the steered axle, --axle) is written with each --compression. The mcap
+and the same three for the steered axle, --axle) is written with each --compression of the
+chunks, and with --compression-mode file (the whole file compressed with zstd, its chunks not:
+the checks below then read the file decompressed, and a byte flipped in the compressed file
+must fail its decompression or the CRCs of what it decompresses to). The mcap
 library checks the chunk CRCs as its readers do when they open a chunk, and the data section's
 CRC as its streaming reader does; the summary's CRC, which it does not check, is computed here
 from the spec. A byte flipped in each kind of record of the data section must fail these
@@ -63,14 +66,18 @@ import zstandard
 ANGLES = np.linspace(-0.6, 0.6, 8000)
 FLEET = ('drive_a', 'drive_b')
 KINDS = ('single', 'tf', 'fleet', 'axle', 'axle tf', 'axle fleet')
+# The outputs' compressions: each of the chunks', and 'file', --compression-mode file.
+LABELS = (*COMPRESSIONS, 'file')
 # Every compression for the wheel's outputs; the axle's, written by the same storage code, with
-# the default one (zstd) only, which keeps the file's run time down.
-CASES = [(kind, compression) for kind in KINDS for compression in COMPRESSIONS
-         if not kind.startswith('axle') or compression == DEFAULT_COMPRESSION]
+# the default one (zstd) and file only, which keeps the file's run time down.
+CASES = [(kind, compression) for kind in KINDS for compression in LABELS
+         if not kind.startswith('axle') or compression in (DEFAULT_COMPRESSION, 'file')]
 # The axle reads the same Float64 angles as steering-wheel angles, within its reach.
 AXLE_OPTIONS = ['--axle', Path(__file__).resolve().parents[1] / 'config' / 'axle.yaml',
                 '--topic', '/steering_angle']
-CHUNK_FIELD = {'none': '', 'zstd': 'zstd', 'lz4': 'lz4'}
+CHUNK_FIELD = {'none': '', 'zstd': 'zstd', 'lz4': 'lz4', 'file': ''}
+OPTIONS = {'none': ['--compression', 'none'], 'zstd': ['--compression', 'zstd'],
+           'lz4': ['--compression', 'lz4'], 'file': ['--compression-mode', 'file']}
 CHUNK_OPCODE, MESSAGE_INDEX_OPCODE, METADATA_OPCODE, DATA_END_OPCODE = 0x06, 0x07, 0x0C, 0x0F
 # What a reader raises on damaged chunks besides the mcap library's errors: zstandard's, and
 # lz4.frame's RuntimeError.
@@ -89,10 +96,14 @@ def inputs(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def outputs(inputs, tmp_path_factory):
-    """Return {(kind, compression): the mcap files of that output}, each written by the tool."""
+    """
+    Return {(kind, compression): the mcap files of that output}, each written by the tool.
+
+    With the compression mode file, the files are <name>.mcap.zstd; mcap_data decompresses them.
+    """
     directory, _ = inputs
     files = {}
-    for compression in COMPRESSIONS:
+    for compression in LABELS:
         work = tmp_path_factory.mktemp(compression)
         argvs = {
             'single': [directory / 'drive', work / 'single'],
@@ -108,14 +119,23 @@ def outputs(inputs, tmp_path_factory):
         for kind, argv in argvs.items():
             if (kind, compression) not in CASES:
                 continue
-            assert command_status(argv + ['--compression', compression]) == 0
-            files[kind, compression] = sorted((work / kind.replace(' ', '_')).glob('**/*.mcap'))
+            assert command_status(argv + OPTIONS[compression]) == 0
+            files[kind, compression] = sorted((work / kind.replace(' ', '_')).glob(
+                '**/*.mcap.zstd' if compression == 'file' else '**/*.mcap'))
     return files
 
 
 def command_status(argv):
     """Run steer_tyre_bag in-process; return its exit status."""
     return command.main([str(argument) for argument in argv])
+
+
+def mcap_data(path):
+    """Return the mcap bytes of an output's file, decompressed if it is a .zstd one."""
+    if path.suffix != '.zstd':
+        return path.read_bytes()
+    with open(path, 'rb') as stream:
+        return zstandard.ZstdDecompressor().stream_reader(stream).read()
 
 
 def records(data):
@@ -176,9 +196,8 @@ def test_every_crc_is_written_and_valid(outputs, kind, compression):
     paths = outputs[kind, compression]
     assert len(paths) == (len(FLEET) if kind.endswith('fleet') else 1)
     for path in paths:
-        data = path.read_bytes()
-        with open(path, 'rb') as stream:
-            stream_records = list(StreamReader(stream, emit_chunks=True).records)
+        data = mcap_data(path)
+        stream_records = list(StreamReader(BytesIO(data), emit_chunks=True).records)
         chunks = [record for record in stream_records if isinstance(record, Chunk)]
         assert len(chunks) >= 3
         for chunk in chunks:
@@ -200,7 +219,7 @@ def test_every_crc_is_written_and_valid(outputs, kind, compression):
                          [case for case in CASES if case[0] in ('tf', 'axle tf')])
 def test_the_mcap_readers_read_every_message(outputs, kind, compression):
     (path,) = outputs[kind, compression]
-    data = path.read_bytes()
+    data = mcap_data(path)
     messages = read_all(data, NonSeekingReader)
     assert messages == read_rosbags(path.parent)
     assert sorted(messages) == sorted(read_all(data, SeekingReader))
@@ -231,10 +250,10 @@ def positions_to_flip(data):
 
 @pytest.mark.parametrize(('kind', 'compression'), CASES)
 def test_a_flipped_byte_fails_the_crc_validating_reader(outputs, kind, compression):
-    data = outputs[kind, compression][0].read_bytes()
+    data = mcap_data(outputs[kind, compression][0])
     intact = validated_chunks(data)
     # Compressed, damaged chunk data may fail to decompress before its CRC is checked.
-    chunk_errors = CRCValidationError if compression == 'none' else (
+    chunk_errors = CRCValidationError if not CHUNK_FIELD[compression] else (
         CRCValidationError, *DECOMPRESSION_ERRORS)
     for what, position in positions_to_flip(data).items():
         damaged = flipped(data, position)
@@ -254,16 +273,86 @@ def test_a_flipped_byte_fails_the_crc_validating_reader(outputs, kind, compressi
                 records = read_chunk(damaged, chunk)
             except chunk_errors:
                 continue
-            assert compression != 'none' and records in intact
+            assert CHUNK_FIELD[compression] and records in intact
+
+
+def reference_case(kind):
+    """Return the case whose messages every compression of kind must give: uncompressed."""
+    return (kind, 'none') if (kind, 'none') in CASES else (kind, DEFAULT_COMPRESSION)
 
 
 @pytest.mark.parametrize(('kind', 'compression'),
-                         [case for case in CASES if not case[0].startswith('axle')])
+                         [case for case in CASES if case != reference_case(case[0])])
 def test_rosbags_reads_every_compression_as_the_same_messages(outputs, kind, compression):
     """The same messages as uncompressed, whose content test_bag.py (test_bag_axle.py) checks."""
-    for path, uncompressed in zip(outputs[kind, compression], outputs[kind, 'none'],
-                                  strict=True):
-        assert read_rosbags(path.parent) == read_rosbags(uncompressed.parent)
+    for path, reference in zip(outputs[kind, compression], outputs[reference_case(kind)],
+                               strict=True):
+        assert read_rosbags(path.parent) == read_rosbags(reference.parent)
+
+
+@pytest.mark.parametrize('kind', ['single', 'axle tf'])
+def test_a_byte_flipped_in_a_compressed_file_fails_its_reader(outputs, kind):
+    """
+    Flipped anywhere, a byte fails the decompression or the CRCs of the mcap it decompresses to.
+
+    The zstd frame has no checksum of its own (rosbags and rosbag2 write none), and a flip in a
+    block of raw literals decompresses to other bytes: the mcap CRCs must catch those.
+    """
+    (path,) = outputs[kind, 'file']
+    compressed = path.read_bytes()
+    intact = mcap_data(path)
+    altered = 0
+    for position in np.linspace(0, len(compressed) - 1, 41).astype(int):
+        try:
+            data = zstandard.ZstdDecompressor().stream_reader(
+                BytesIO(flipped(compressed, position))).read()
+        except zstandard.ZstdError:
+            continue
+        if data == intact:
+            continue
+        altered += 1
+        with pytest.raises((CRCValidationError, InvalidMagic, *DECOMPRESSION_ERRORS)):
+            validated_chunks(data)
+    assert altered > 0
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_file_compression_writes_what_rosbag2_writes(inputs, outputs, tmp_path, capsys,
+                                                     storage):
+    """compression_mode file, format zstd, <name>.<suffix>.zstd: rosbag2's file compression."""
+    directory, _ = inputs
+    status, _, _ = run_main([directory / 'drive', tmp_path / 'out', '--storage', storage,
+                             '--compression-mode', 'file'], capsys)
+    assert status == 0
+    info = yaml.safe_load((tmp_path / 'out' / 'metadata.yaml').read_text())[
+        'rosbag2_bagfile_information']
+    assert (info['compression_format'], info['compression_mode']) == ('zstd', 'file')
+    suffix = {'mcap': '.mcap', 'sqlite3': '.db3'}[storage]
+    assert info['relative_file_paths'] == [f'out{suffix}.zstd']
+    assert sorted(path.name for path in (tmp_path / 'out').iterdir()) == [
+        'metadata.yaml', f'out{suffix}.zstd']
+    with open(tmp_path / 'out' / f'out{suffix}.zstd', 'rb') as stream:
+        assert stream.read(4) == b'\x28\xb5\x2f\xfd'    # a zstd frame
+    assert read_rosbags(tmp_path / 'out') == read_rosbags(outputs['single', 'none'][0].parent)
+
+
+@pytest.mark.parametrize('compression', ['none', 'lz4'])
+def test_file_compression_is_zstd_only(inputs, tmp_path, capsys, compression):
+    directory, _ = inputs
+    with pytest.raises(SystemExit) as exit_info:
+        run_main([directory / 'drive', tmp_path / 'out', '--compression', compression,
+                  '--compression-mode', 'file'], capsys)
+    assert exit_info.value.code == 2
+    out, err = capsys.readouterr()
+    assert out == '' and err.count('\n') == 1
+    assert err.splitlines()[-1] == (
+        f'steer_tyre_bag: error: --compression {compression} --compression-mode file: '
+        f'compression mode file compresses with zstd only (as rosbag2 does), not {compression} '
+        '(see steer_tyre_bag --help)')
+    assert not (tmp_path / 'out').exists()
+    with pytest.raises(ValueError, match='zstd only'):
+        BulkWriter(tmp_path / 'direct', version=9, storage_plugin=STORAGE_PLUGINS['mcap'],
+                   compression=compression, compression_mode='file')
 
 
 def test_the_default_is_zstd_and_sqlite3_is_not_compressed(inputs, outputs, tmp_path, capsys):
@@ -287,20 +376,22 @@ def test_the_default_is_zstd_and_sqlite3_is_not_compressed(inputs, outputs, tmp_
             outputs['single', 'none'][0].parent)
 
 
-@pytest.mark.parametrize('compression', COMPRESSIONS)
+@pytest.mark.parametrize('compression', LABELS)
 def test_compressed_input_bags_convert(tmp_path, capsys, compression):
-    """An input bag with compressed chunks, as ros2 bag record writes them, converts alike."""
+    """An input bag compressed as ros2 bag record compresses it, chunks or file, converts alike."""
     angles = ANGLES[:300]
     times = float64_bag(tmp_path / 'plain', angles)
+    file_mode = compression == 'file'
     with BulkWriter(tmp_path / 'in', version=9, storage_plugin=STORAGE_PLUGINS['mcap'],
-                    compression=compression) as writer:
+                    compression='zstd' if file_mode else compression,
+                    compression_mode='file' if file_mode else 'chunk') as writer:
         connection = writer.add_connection('/steering_angle', FLOAT64, typestore=TYPESTORE)
         for timestamp, angle in zip(times, angles):
             writer.write(connection, timestamp, float64_cdr(angle))
-    (path,) = (tmp_path / 'in').glob('*.mcap')
-    with open(path, 'rb') as stream:
-        assert {record.compression for record in StreamReader(stream, emit_chunks=True).records
-                if isinstance(record, Chunk)} == {CHUNK_FIELD[compression]}
+    (path,) = (tmp_path / 'in').glob('*.mcap.zstd' if file_mode else '*.mcap')
+    assert {record.compression for record in StreamReader(BytesIO(mcap_data(path)),
+                                                          emit_chunks=True).records
+            if isinstance(record, Chunk)} == {CHUNK_FIELD[compression]}
     assert run_main([tmp_path / 'in', tmp_path / 'out'], capsys)[0] == 0
     assert_outputs(tmp_path / 'out', angles, times, [stamp_of(t) for t in times])
 

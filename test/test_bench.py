@@ -143,7 +143,7 @@ def test_bag_figures_are_against_the_floor(quick_run):
         assert figures['ratio'] == pytest.approx(figures['tool_s'] / figures['floor_s'])
     mcap = report['bag']['mcap']
     compressions = mcap['compressions']
-    assert list(compressions) == list(COMPRESSIONS)
+    assert list(compressions) == [*COMPRESSIONS, 'file']
     assert compressions[mcap['compression']]['tool_s'] == mcap['tool_s']
     for each in compressions.values():
         assert each['time_ratio'] == pytest.approx(each['tool_s'] / compressions['none']['tool_s'])
@@ -153,6 +153,7 @@ def test_bag_figures_are_against_the_floor(quick_run):
         assert each['size_ratio'] == pytest.approx(compressions['none']['bytes'] / each['bytes'])
     # Even the quick run's bag is large enough for compression to shrink it.
     assert compressions['zstd']['bytes'] < compressions['none']['bytes']
+    assert compressions['file']['bytes'] < compressions['zstd']['bytes']
 
 
 def test_markdown_table_has_compression_rows_only_with_compression_figures(quick_run):
@@ -161,7 +162,7 @@ def test_markdown_table_has_compression_rows_only_with_compression_figures(quick
     without = {**report, 'bag': {**report['bag'], 'mcap': mcap}}
     rows = set(run.markdown_table(report).splitlines())
     added = rows - set(run.markdown_table(without).splitlines())
-    assert len(added) == len(COMPRESSIONS) - 1
+    assert len(added) == len(COMPRESSIONS)    # all but none's, and the file mode's
     assert all('--compression' in row for row in added)
 
 

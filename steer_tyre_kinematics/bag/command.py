@@ -47,8 +47,11 @@ from .models import AxleModel
 from .models import MODELS
 from .models import SIDE_PLACEHOLDER
 from .models import WheelModel
+from .storage import check_compression
+from .storage import COMPRESSION_MODES
 from .storage import COMPRESSIONS
 from .storage import DEFAULT_COMPRESSION
+from .storage import DEFAULT_COMPRESSION_MODE
 from .storage import STORAGES
 from ..cli import ArgumentParser
 from ..interface import ACKERMANN_TYPE
@@ -113,7 +116,14 @@ def _argument_parser():
                         help='output storage (default mcap)')
     parser.add_argument('--compression', choices=COMPRESSIONS, default=DEFAULT_COMPRESSION,
                         help='compression of the chunks of an mcap output (default '
-                             f'{DEFAULT_COMPRESSION}; sqlite3 outputs are not compressed)')
+                             f'{DEFAULT_COMPRESSION}; sqlite3 outputs are not compressed), or '
+                             'with --compression-mode file of the whole file')
+    parser.add_argument('--compression-mode', choices=COMPRESSION_MODES,
+                        default=DEFAULT_COMPRESSION_MODE,
+                        help='chunk: compress each mcap chunk (default; readers seek in the '
+                             'bag); file: compress the whole storage file with zstd, as '
+                             "rosbag2's --compression-mode file (mcap or sqlite3; smaller, but "
+                             'read only after decompressing all of it)')
     axle = parser.add_argument_group(
         'the steered axle', 'with --axle the bag is converted for the steer_axle_kinematics '
                             'node: every output of both wheels (left/, right/) and of the axle; '
@@ -253,6 +263,11 @@ def main(argv=None):
     parser = _argument_parser()
     arguments = parser.parse_args(argv)
     _split_bags(parser, arguments)
+    try:
+        check_compression(arguments.compression, arguments.compression_mode)
+    except ValueError as error:
+        parser.error(f'--compression {arguments.compression} --compression-mode '
+                     f'{arguments.compression_mode}: {error}')
     kind = _model_of(parser, arguments)
     wrench_topics = _wrench_topics(arguments, kind)
     previous_sigterm = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
@@ -265,7 +280,8 @@ def main(argv=None):
         summary = convert(arguments.input_bag, arguments.output_bag, values, topic,
                           arguments.joint, arguments.storage, arguments.namespace, sys.stderr,
                           wrench_topics, tf_child_frame=arguments.tf, model=kind,
-                          compression=arguments.compression)
+                          compression=arguments.compression,
+                          compression_mode=arguments.compression_mode)
     except (BagError, ParameterError) as error:
         print(f'{PROGRAM}: error: {error}', file=sys.stderr)
         return 1

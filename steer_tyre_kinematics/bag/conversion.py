@@ -52,6 +52,7 @@ from .models import SIDE_PLACEHOLDER
 from .reading import message_blocks
 from .storage import BulkWriter
 from .storage import DEFAULT_COMPRESSION
+from .storage import DEFAULT_COMPRESSION_MODE
 from .storage import STORAGES
 from ..interface import ACKERMANN_TYPE
 from ..interface import JOINT_STATES_TYPE
@@ -378,7 +379,8 @@ def _open_wrenches(input_path, reader, model, wrench_topics):
 
 def convert(input_path, output_path, values, topic, joint, storage, namespace, progress_stream,
             wrench_topics=None, tf_child_frame=None, *, model='wheel',
-            compression=DEFAULT_COMPRESSION, on_progress=None, counts=None):
+            compression=DEFAULT_COMPRESSION, compression_mode=DEFAULT_COMPRESSION_MODE,
+            on_progress=None, counts=None):
     """
     Write the output bag of the input bag; return the summary paragraph.
 
@@ -399,7 +401,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     axle's bicycle angle psi_b whatever values' input), or of sensor_msgs/msg/JointState when
     joint is given.
 
-    compression: of the chunks of an mcap output, one of storage.COMPRESSIONS.
+    compression: of the chunks of an mcap output, one of storage.COMPRESSIONS; compression_mode:
+    one of storage.COMPRESSION_MODES, 'file' for the whole storage file compressed with zstd.
 
     progress_stream: where a tqdm bar is drawn when it is a terminal (None: nowhere).
     on_progress(done, total): called after each chunk with the input messages read so far and
@@ -438,7 +441,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
         lock = _lock_scratch(scratch, output_path.name)
         with progress_bar(total, progress_stream) as progress, \
                 BulkWriter(staged, version=9, storage_plugin=STORAGES[storage],
-                           compression=compression) as writer:
+                           compression=compression,
+                           compression_mode=compression_mode) as writer:
             connections_out = [writer.add_connection(name, output_type, typestore=TYPESTORE,
                                                      offered_qos_profiles=[OUTPUT_QOS])
                                for name, output_type in output_topics(namespace,

@@ -56,6 +56,7 @@ from .conversion import convert
 from .conversion import progress_bar
 from .models import MODELS
 from .storage import DEFAULT_COMPRESSION
+from .storage import DEFAULT_COMPRESSION_MODE
 from ..parameters import DEFAULTS
 from ..parameters import ParameterError
 
@@ -79,8 +80,9 @@ class BagOptions:
     defaults. topic: the steering topic (default: the model's, models.Model.input_topic).
     wrench_topics: the tyre wrench topic of each wheel (default: the model's). tf_child_frame:
     also write /tf with the wheel poses and tyre contact frames to this frame (--tf).
-    compression: of the chunks of mcap outputs, one of storage.COMPRESSIONS. force: replace
-    complete outputs too.
+    compression: of the chunks of mcap outputs, one of storage.COMPRESSIONS; compression_mode:
+    one of storage.COMPRESSION_MODES ('file': each whole storage file). force: replace complete
+    outputs too.
     """
 
     values: dict = field(default_factory=lambda: dict(DEFAULTS))
@@ -91,6 +93,7 @@ class BagOptions:
     wrench_topics: tuple | None = None
     tf_child_frame: str | None = None
     compression: str = DEFAULT_COMPRESSION
+    compression_mode: str = DEFAULT_COMPRESSION_MODE
     force: bool = False
     model: str = 'wheel'
 
@@ -186,6 +189,7 @@ def convert_bag(input_path, output_dir, options=None, *, progress_stream=None,
                               options.joint, options.storage, options.namespace,
                               progress_stream, options.wrench_topics, options.tf_child_frame,
                               model=options.model, compression=options.compression,
+                              compression_mode=options.compression_mode,
                               on_progress=on_progress, counts=counts)
         return result(WRITTEN, summary=summary, **counts)
     except (BagError, ParameterError) as error:
@@ -682,7 +686,9 @@ def main(arguments, values, topic, model, wrench_topics):
     options = BagOptions(values=values, topic=topic, joint=arguments.joint,
                          storage=arguments.storage, namespace=arguments.namespace,
                          wrench_topics=wrench_topics, tf_child_frame=arguments.tf,
-                         compression=arguments.compression, force=arguments.force, model=model)
+                         compression=arguments.compression,
+                         compression_mode=arguments.compression_mode, force=arguments.force,
+                         model=model)
     written = []
     start = time.perf_counter()
     try:

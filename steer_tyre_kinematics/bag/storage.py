@@ -22,7 +22,10 @@ messages per call, a row holding one message of each of several connections at o
 The mcap files carry what rosbags 0.11.9 leaves at 0, "not available": every chunk's CRC-32 of
 its uncompressed records, the data section's CRC-32 (from the file's first byte to the DataEnd
 record) and the summary's (from the summary's start through the footer's summary_offset_start),
-as the mcap specification defines them. Their chunks are compressed with one of COMPRESSIONS.
+as the mcap specification defines them. Their chunks are compressed with one of COMPRESSIONS, or,
+in the compression mode 'file', the whole storage file (mcap or sqlite3) is, with zstd, as
+rosbag2's file compression does it: <name>.mcap.zstd, which rosbags and rosbag2 decompress
+before they read it.
 """
 
 from collections import defaultdict
@@ -33,6 +36,8 @@ import zlib
 
 import lz4.frame
 import numpy as np
+from rosbags.rosbag2 import CompressionFormat
+from rosbags.rosbag2 import CompressionMode
 from rosbags.rosbag2 import StoragePlugin
 from rosbags.rosbag2 import Writer
 from rosbags.rosbag2.storage_mcap import McapWriter
@@ -52,6 +57,14 @@ STORAGES = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}
 COMPRESSIONS = ('none', 'zstd', 'lz4')
 DEFAULT_COMPRESSION = 'zstd'
 ZSTD_LEVEL = 1
+# --compression-mode: 'chunk', each mcap chunk compressed (readers seek and read chunk by chunk);
+# 'file', the whole storage file compressed with zstd (rosbag2's compression_mode file; mcap
+# chunks then uncompressed): smaller, because MCAP never compresses the message index that
+# follows each chunk, 16 bytes per message, but a reader must decompress the whole file first.
+# rosbags writes the file at zstd's default level, 3.
+COMPRESSION_MODES = ('chunk', 'file')
+DEFAULT_COMPRESSION_MODE = 'chunk'
+FILE_COMPRESSION = 'zstd'
 
 # rosbags' McapWriter closes a chunk once it holds this many bytes.
 MCAP_CHUNK_BYTES = 2 ** 20
@@ -77,6 +90,17 @@ def _chunk_compressor(compression):
         return '', bytes
     raise ValueError(f'unknown chunk compression {compression!r}: expected one of '
                      f'{", ".join(COMPRESSIONS)}')
+
+
+def check_compression(compression, compression_mode):
+    """Raise ValueError unless compression and compression_mode make a valid pair."""
+    _chunk_compressor(compression)
+    if compression_mode not in COMPRESSION_MODES:
+        raise ValueError(f'unknown compression mode {compression_mode!r}: expected one of '
+                         f'{", ".join(COMPRESSION_MODES)}')
+    if compression_mode == 'file' and compression != FILE_COMPRESSION:
+        raise ValueError(f'compression mode file compresses with {FILE_COMPRESSION} only (as '
+                         f'rosbag2 does), not {compression}')
 
 
 class _Crc32File:
@@ -276,16 +300,20 @@ class BulkWriter(Writer):
     """
     rosbags Writer with write_rows(): many fixed-size messages per call; mcap with CRCs.
 
-    compression: of the mcap chunks, one of COMPRESSIONS (ignored by sqlite3).
+    compression: of the mcap chunks, one of COMPRESSIONS (ignored by sqlite3), or, with
+    compression_mode 'file', of the whole file (mcap or sqlite3), which must be zstd.
     """
 
     STORAGE_PLUGINS = {StoragePlugin.SQLITE3: _Sqlite3BulkStorage,
                        StoragePlugin.MCAP: _McapBulkStorage}
 
-    def __init__(self, path, *, version, storage_plugin, compression=DEFAULT_COMPRESSION):
+    def __init__(self, path, *, version, storage_plugin, compression=DEFAULT_COMPRESSION,
+                 compression_mode=DEFAULT_COMPRESSION_MODE):
         super().__init__(path, version=version, storage_plugin=storage_plugin)
-        _chunk_compressor(compression)  # raises ValueError before anything is written
-        self.chunk_compression = compression
+        check_compression(compression, compression_mode)  # before anything is written
+        self.chunk_compression = compression if compression_mode == 'chunk' else 'none'
+        if compression_mode == 'file':
+            self.set_compression(CompressionMode.FILE, CompressionFormat.ZSTD)
 
     def open(self):  # noqa: A003 the name of rosbags' Writer.open
         """Open as rosbags does; mcap chunks are compressed with the writer's compression."""
