@@ -58,7 +58,6 @@ from steer_tyre_kinematics.parameters import SPECS
 from steer_tyre_kinematics.publishing import spin
 from steer_tyre_kinematics.publishing import StopRequest
 from steer_tyre_kinematics.tf_frames import frames_problem
-from test_axle_node import ask
 from test_axle_node import assert_axle_outputs_match
 from test_axle_node import input_theta
 from test_node import assert_outputs_match
@@ -158,40 +157,64 @@ def wire_cases(valid, rng):
         yield kind, bytes(data)
 
 
-def drain(client, quiet_s=0.3, timeout=10.0):
-    """Spin until no output arrives for quiet_s, then drop everything received."""
-    deadline = time.monotonic() + timeout
-    last = sum(client.pending().values())
-    quiet_since = time.monotonic()
-    while time.monotonic() < deadline and time.monotonic() - quiet_since < quiet_s:
-        client.spin_for(0.05)
-        now = sum(client.pending().values())
-        if now != last:
-            last, quiet_since = now, time.monotonic()
-    client.collect(min(client.pending().values()), timeout=0.1)
-    client.spin_for(0.05)
+def drain(client, values, quiet_s=0.3, timeout=10.0):
+    """
+    Let the node's backlog end, answer one input of values, then drop everything received.
+
+    Under a flood DDS loses samples of some outputs and repairs them only when the node
+    publishes again (a lost sample is resent at the writer's next heartbeat, before newer
+    ones): the answer's input makes those repairs arrive, ahead of its own outputs, and
+    they are dropped with it.
+    """
+    for sync in (False, True):
+        if sync:
+            publish_answer_input(client, values)
+        deadline = time.monotonic() + timeout
+        last = sum(client.pending().values())
+        quiet_since = time.monotonic()
+        while time.monotonic() < deadline and (
+                time.monotonic() - quiet_since < quiet_s
+                or sync and min(client.pending().values()) == 0):
+            client.spin_for(0.05)
+            now = sum(client.pending().values())
+            if now != last:
+                last, quiet_since = now, time.monotonic()
     for messages in client._received.values():
         messages.clear()
 
 
-def assert_answers(process, client, values):
-    """Ask the node (on the input its values select) and check the answer against the core."""
+def answer_angle(subject, values):
+    """Return the input angle assert_answers asks the node with, rad."""
+    if subject is not AXLE:
+        return 0.21
+    axle = AXLE.table.build(values)
+    reach = axle.reach if values['input'] == 'steering_wheel' else axle.bicycle_angle_reach
+    return min(0.21, 0.5 * reach[1])
+
+
+def publish_answer_input(client, values):
+    """Publish answer_angle on the input that values select."""
+    angle = answer_angle(client.subject, values)
     if client.subject is AXLE:
-        if client.subscribe_outputs(values):
-            client.wait_for_node(process)
-        axle = AXLE.table.build(values)
-        reach = axle.reach if values['input'] == 'steering_wheel' else axle.bicycle_angle_reach
-        angle = min(0.21, 0.5 * reach[1])
-        assert_axle_outputs_match(ask(client, values, angle), values, input_theta(values, angle))
-        assert process.returncode is None
-        return
-    geometry = geometry_from_parameters(values)
-    angle = 0.21
-    if values['steering_joint']:
+        client.publish_input(values, angle)
+    elif values['steering_joint']:
         client.publish_joint_state([values['steering_joint']], [angle])
     else:
         client.publish_angle(angle)
+
+
+def assert_answers(process, client, values):
+    """Ask the node (on the input its values select) and check the answer against the core."""
+    if client.subject is AXLE and client.subscribe_outputs(values):
+        client.wait_for_node(process)
+    publish_answer_input(client, values)
     (outputs,) = client.collect(1)
+    angle = answer_angle(client.subject, values)
+    if client.subject is AXLE:
+        assert_axle_outputs_match(outputs, values, input_theta(values, angle))
+        assert process.returncode is None
+        return
+    geometry = geometry_from_parameters(values)
     delta = (steering_angle_from_road_wheel_angle(geometry, angle)
              if values['input_angle'] == 'road_wheel' else angle)
     assert_outputs_match(outputs, geometry, delta, values['frame_id'],
@@ -257,7 +280,7 @@ def test_malformed_wire_data_on_every_input(attacked_node, topic, capsys):
             print(f'\nwire ({subject.program}, {topic}): {sent} malformed messages sent, '
                   f'{refused} refused by rmw')
         client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.3)  # fuzzed wrenches expire
-        drain(client)
+        drain(client, values)
         assert process.returncode is None
         assert_answers(process, client, values)
     finally:
@@ -489,7 +512,7 @@ def flood_once(process, client, namespace, seconds):
         peak = max(peak, resident_mb(process.process.pid))
         client.spin_for(0.2)
     published = int(flood.stdout.read().split()[-1])
-    drain(client)
+    drain(client, client.subject.table.defaults)
     start = time.monotonic()
     assert_answers(process, client, client.subject.table.defaults)
     return published, peak, time.monotonic() - start
@@ -507,7 +530,7 @@ def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executo
         client.wait_for_node(process)
         for _ in range(200):  # warm up: caches, allocator pools
             client.publish_angle(0.1, subject.angle_topics[0])
-        drain(client)
+        drain(client, subject.table.defaults)
         levels = [resident_mb(process.process.pid)]
         for _ in range(floods):
             published, peak, answer_s = flood_once(process, client, namespace, seconds)
