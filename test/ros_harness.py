@@ -420,6 +420,25 @@ class RosClient:
             return [WheelOutputs(*group) for group in groups]
         return [dict(zip(topics, group, strict=True)) for group in groups]
 
+    def latest(self):
+        """
+        Return the newest message of every output, grouped as collect groups them; keep all.
+
+        Reliable outputs arrive in order on each topic, so once every topic has its message of
+        the last input published, the newest messages are that input's answer, whatever
+        outputs of earlier inputs DDS resent late (after a flood) are queued before them.
+        """
+        topics = [output.topic for output in self.outputs]
+        group = [self._received[topic][-1] for topic in topics]
+        if self.subject is WHEEL:
+            return WheelOutputs(*group)
+        return dict(zip(topics, group, strict=True))
+
+    def clear(self):
+        """Drop every output received and not yet collected."""
+        for messages in self._received.values():
+            messages.clear()
+
     def _call(self, client, request, timeout):
         """
         Call a service; return the first response, resending the request every RESEND_S.

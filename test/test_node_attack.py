@@ -45,6 +45,7 @@ from rclpy.serialization import serialize_message
 from rclpy.signals import SignalHandlerOptions
 from ros_harness import AXLE
 from ros_harness import NodeProcess
+from ros_harness import REPLY_TIMEOUT_S
 from ros_harness import RosClient
 from ros_harness import run_node
 from ros_harness import WHEEL
@@ -157,68 +158,66 @@ def wire_cases(valid, rng):
         yield kind, bytes(data)
 
 
-def drain(client, values, quiet_s=0.3, timeout=10.0):
+def drain(client, quiet_s=0.3, timeout=10.0):
+    """Spin until no output arrives for quiet_s, then drop everything received."""
+    deadline = time.monotonic() + timeout
+    last = sum(client.pending().values())
+    quiet_since = time.monotonic()
+    while time.monotonic() < deadline and time.monotonic() - quiet_since < quiet_s:
+        client.spin_for(0.05)
+        now = sum(client.pending().values())
+        if now != last:
+            last, quiet_since = now, time.monotonic()
+    client.clear()
+
+
+def assert_answers(process, client, values, timeout=REPLY_TIMEOUT_S):
     """
-    Let the node's backlog end, answer one input of values, then drop everything received.
+    Ask the node (on the input its values select) and check the answer against the core.
 
-    Under a flood DDS loses samples of some outputs and repairs them only when the node
-    publishes again (a lost sample is resent at the writer's next heartbeat, before newer
-    ones): the answer's input makes those repairs arrive, ahead of its own outputs, and
-    they are dropped with it.
+    The answer is the newest message of every output (RosClient.latest): under a flood DDS
+    loses outputs and resends them only when the node publishes again, so they can arrive
+    after the drain, ahead of the answer. Until timeout, s, a mismatch is taken for such an
+    output and the check repeated as more arrive; then it fails.
     """
-    for sync in (False, True):
-        if sync:
-            publish_answer_input(client, values)
-        deadline = time.monotonic() + timeout
-        last = sum(client.pending().values())
-        quiet_since = time.monotonic()
-        while time.monotonic() < deadline and (
-                time.monotonic() - quiet_since < quiet_s
-                or sync and min(client.pending().values()) == 0):
-            client.spin_for(0.05)
-            now = sum(client.pending().values())
-            if now != last:
-                last, quiet_since = now, time.monotonic()
-    for messages in client._received.values():
-        messages.clear()
-
-
-def answer_angle(subject, values):
-    """Return the input angle assert_answers asks the node with, rad."""
-    if subject is not AXLE:
-        return 0.21
-    axle = AXLE.table.build(values)
-    reach = axle.reach if values['input'] == 'steering_wheel' else axle.bicycle_angle_reach
-    return min(0.21, 0.5 * reach[1])
-
-
-def publish_answer_input(client, values):
-    """Publish answer_angle on the input that values select."""
-    angle = answer_angle(client.subject, values)
     if client.subject is AXLE:
+        if client.subscribe_outputs(values):
+            client.wait_for_node(process)
+        axle = AXLE.table.build(values)
+        reach = axle.reach if values['input'] == 'steering_wheel' else axle.bicycle_angle_reach
+        angle = min(0.21, 0.5 * reach[1])
         client.publish_input(values, angle)
-    elif values['steering_joint']:
-        client.publish_joint_state([values['steering_joint']], [angle])
+        theta = input_theta(values, angle)
+
+        def check(outputs):
+            assert_axle_outputs_match(outputs, values, theta)
     else:
-        client.publish_angle(angle)
+        geometry = geometry_from_parameters(values)
+        angle = 0.21
+        if values['steering_joint']:
+            client.publish_joint_state([values['steering_joint']], [angle])
+        else:
+            client.publish_angle(angle)
+        delta = (steering_angle_from_road_wheel_angle(geometry, angle)
+                 if values['input_angle'] == 'road_wheel' else angle)
 
-
-def assert_answers(process, client, values):
-    """Ask the node (on the input its values select) and check the answer against the core."""
-    if client.subject is AXLE and client.subscribe_outputs(values):
-        client.wait_for_node(process)
-    publish_answer_input(client, values)
-    (outputs,) = client.collect(1)
-    angle = answer_angle(client.subject, values)
-    if client.subject is AXLE:
-        assert_axle_outputs_match(outputs, values, input_theta(values, angle))
-        assert process.returncode is None
-        return
-    geometry = geometry_from_parameters(values)
-    delta = (steering_angle_from_road_wheel_angle(geometry, angle)
-             if values['input_angle'] == 'road_wheel' else angle)
-    assert_outputs_match(outputs, geometry, delta, values['frame_id'],
-                         force=(0.0, 0.0, values['vertical_load']))
+        def check(outputs):
+            assert_outputs_match(outputs, geometry, delta, values['frame_id'],
+                                 force=(0.0, 0.0, values['vertical_load']))
+    deadline = time.monotonic() + timeout
+    while True:
+        if not client.spin_until(lambda: min(client.pending().values()) > 0,
+                                 max(0.0, deadline - time.monotonic())):
+            raise TimeoutError(f'no answer on every output within {timeout} s: '
+                               f'{client.pending()}')
+        try:
+            check(client.latest())
+            break
+        except AssertionError:
+            if time.monotonic() > deadline:
+                raise
+            client.spin_for(0.05)
+    client.clear()
     assert process.returncode is None
 
 
@@ -280,7 +279,7 @@ def test_malformed_wire_data_on_every_input(attacked_node, topic, capsys):
             print(f'\nwire ({subject.program}, {topic}): {sent} malformed messages sent, '
                   f'{refused} refused by rmw')
         client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.3)  # fuzzed wrenches expire
-        drain(client, values)
+        drain(client)
         assert process.returncode is None
         assert_answers(process, client, values)
     finally:
@@ -512,7 +511,7 @@ def flood_once(process, client, namespace, seconds):
         peak = max(peak, resident_mb(process.process.pid))
         client.spin_for(0.2)
     published = int(flood.stdout.read().split()[-1])
-    drain(client, client.subject.table.defaults)
+    drain(client)
     start = time.monotonic()
     assert_answers(process, client, client.subject.table.defaults)
     return published, peak, time.monotonic() - start
@@ -530,7 +529,7 @@ def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executo
         client.wait_for_node(process)
         for _ in range(200):  # warm up: caches, allocator pools
             client.publish_angle(0.1, subject.angle_topics[0])
-        drain(client, subject.table.defaults)
+        drain(client)
         levels = [resident_mb(process.process.pid)]
         for _ in range(floods):
             published, peak, answer_s = flood_once(process, client, namespace, seconds)
