@@ -342,8 +342,7 @@ class RosClient:
                                        min(PROBE_INTERVAL_S, deadline - time.monotonic()))
         check(answered, 'did not answer')
         self.spin_for(PROBE_SETTLE_S)
-        for messages in self._received.values():
-            messages.clear()
+        self.clear()
 
     def input_publisher(self, values):
         """Return our publisher of the input the node reads with parameter values."""

@@ -186,7 +186,6 @@ def assert_answers(process, client, values, timeout=REPLY_TIMEOUT_S):
         axle = AXLE.table.build(values)
         reach = axle.reach if values['input'] == 'steering_wheel' else axle.bicycle_angle_reach
         angle = min(0.21, 0.5 * reach[1])
-        client.publish_input(values, angle)
         theta = input_theta(values, angle)
 
         def check(outputs):
@@ -194,29 +193,28 @@ def assert_answers(process, client, values, timeout=REPLY_TIMEOUT_S):
     else:
         geometry = geometry_from_parameters(values)
         angle = 0.21
-        if values['steering_joint']:
-            client.publish_joint_state([values['steering_joint']], [angle])
-        else:
-            client.publish_angle(angle)
         delta = (steering_angle_from_road_wheel_angle(geometry, angle)
                  if values['input_angle'] == 'road_wheel' else angle)
 
         def check(outputs):
             assert_outputs_match(outputs, geometry, delta, values['frame_id'],
                                  force=(0.0, 0.0, values['vertical_load']))
-    deadline = time.monotonic() + timeout
-    while True:
-        if not client.spin_until(lambda: min(client.pending().values()) > 0,
-                                 max(0.0, deadline - time.monotonic())):
-            raise TimeoutError(f'no answer on every output within {timeout} s: '
-                               f'{client.pending()}')
+
+    def answered():
+        if min(client.pending().values()) == 0:
+            return False
         try:
             check(client.latest())
-            break
         except AssertionError:
-            if time.monotonic() > deadline:
-                raise
-            client.spin_for(0.05)
+            return False
+        return True
+
+    client.publish_input(values, angle)
+    if not client.spin_until(answered, timeout):
+        if min(client.pending().values()) == 0:
+            raise TimeoutError(f'no answer on every output within {timeout} s: '
+                               f'{client.pending()}')
+        check(client.latest())  # fails with the mismatch
     client.clear()
     assert process.returncode is None
 
