@@ -68,8 +68,9 @@ from typing import NamedTuple
 import numpy as np
 
 from .kinematics import _CHUNK
+from .kinematics import _chunk_rows
 from .kinematics import _FIELD_SHAPES
-from .kinematics import _solve_array
+from .kinematics import _solve_chunk
 from .kinematics import _steering_terms
 from .kinematics import KingpinGeometry
 from .kinematics import solve_float
@@ -174,6 +175,11 @@ class AxleSide:
         kingpin = self.kingpin
         return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
                                (0.0, self.offset_y, 0.0))
+
+    @cached_property
+    def _heading_terms(self):
+        """Return (2, 3): the (ss, sc, 1) coefficients of r21 and r11 (see _SteeringTerms)."""
+        return np.ascontiguousarray(self._terms.linear[:, [3, 0]].T)
 
     @cached_property
     def tie_rod_length(self):
@@ -597,8 +603,8 @@ def _ackermann_terms_array(axle, psi_left, psi_right, headings, out, rows):
     Write _ackermann_terms' (psi_b, error, percentage) of arrays into out's three rows.
 
     headings: (y_L, x_L, y_R, x_R) as _ackermann_terms takes them; rows: (5, ...) scratch.
-    The float path's formulas, but atan2(z, x) as sign(z) pi/2 - atan(x / z) (z != 0 off
-    centre), at half atan2's cost.
+    The float path's formulas, atan2 by _atan2_into: its ratio z / (x_i + z track / wheelbase)
+    is small near centre, where atan is fastest.
     """
     y_left, x_left, y_right, x_right = headings
     psi_b, error, percentage = out
@@ -613,11 +619,9 @@ def _ackermann_terms_array(axle, psi_left, psi_right, headings, out, rows):
     np.copyto(z, y_left, where=left_turn)
     np.copyto(ratio, x_right)
     np.copyto(ratio, x_left, where=left_turn)
-    ratio /= z
-    ratio += ideal
-    np.arctan(ratio, out=ratio)
-    np.copysign(0.5 * np.pi, z, out=ideal_outer)
-    ideal_outer -= ratio
+    np.multiply(z, ideal, out=ideal_outer)
+    ratio += ideal_outer
+    _atan2_into(z, ratio, ideal_outer)
     np.abs(ideal_outer, out=ideal_outer)
     np.copyto(error, psi_left)
     np.copyto(error, psi_right, where=left_turn)
@@ -707,8 +711,7 @@ def _rack_solution_array(t, rack_travel, delta, rate, rows):
     Write _rack_solution's numbers of a flat float array r (m) into delta, rate and rows.
 
     t: the side's _TieRodTerms; rows: (7, r.size), cos(delta_i) and sin(delta_i) into the first
-    two, the rest scratch. The float path's operations in its order, but atan2(sin, cos) as
-    atan(sin / cos), plus or minus pi where cos < 0: half the cost.
+    two, the rest scratch. The float path's operations in its order, atan2 by _atan2_into.
     """
     cos_d, sin_d, a, b, d, root, scratch = rows
     np.multiply(rack_travel, t.a1, out=a)
@@ -738,11 +741,7 @@ def _rack_solution_array(t, rack_travel, delta, rate, rows):
     np.multiply(a, a, out=a)
     np.multiply(b, b, out=b)
     a += b                              # the norm A^2 + B^2
-    np.divide(sin_d, cos_d, out=delta)
-    np.arctan(delta, out=delta)
-    if not (cos_d > 0.0).all():
-        behind = cos_d < 0.0
-        delta[behind] += np.copysign(np.pi, sin_d[behind])
+    _atan2_into(sin_d, cos_d, delta)
     cos_d /= a
     sin_d /= a
     np.multiply(sin_d, t.a1, out=rate)
@@ -835,12 +834,17 @@ def _solve_axle_array(axle, theta):
     flat = theta.reshape(-1)
     count = flat.size
     low, high = axle.reach
-    wheels = [[np.empty((count, *own)) for own in _FIELD_SHAPES] for _ in axle.sides]
-    numbers = np.empty((10, count))
-    # Scratch rows of a chunk: 14, theta within the reach; 0 to 13, the linkage's (7 a side,
-    # each side's cos(delta_i) and sin(delta_i) first); once the wheels are solved, 5 to 8 their
-    # headings and 0 to 4 the Ackermann terms'.
+    # The axle's ten numbers and each wheel field of both wheels (left, then right) in one
+    # allocation, which the kernel backs with huge pages: fewer page faults than 19 arrays.
+    shapes = ((10, count), *((2, count, *own) for own in _FIELD_SHAPES))
+    sizes = [math.prod(shape) for shape in shapes]
+    numbers, *wheels = (part.reshape(shape) for part, shape in zip(
+        np.split(np.empty(sum(sizes)), np.cumsum(sizes)[:-1]), shapes))
+    # Scratch rows of a chunk: 14, theta within the reach where some of it is not; 0 to 13, the
+    # linkage's (7 a side, each side's cos(delta_i) and sin(delta_i) first); once the wheels are
+    # solved, 5 to 8 their headings, 0 to 4 the Ackermann terms' and then 0 and 1 the roll's.
     scratch = np.empty((15, min(count, _CHUNK)))
+    wheel_rows = [_chunk_rows(count) for _ in axle.sides]
     with np.errstate(invalid='ignore', divide='ignore'):
         for start in range(0, count, _CHUNK):
             stop = min(start + _CHUNK, count)
@@ -848,23 +852,26 @@ def _solve_axle_array(axle, theta):
             rack, psi_b, *deltas_and_rates, lift, roll, error, percentage = numbers[:, start:stop]
             deltas, rates = deltas_and_rates[:2], deltas_and_rates[2:]
             chunk = flat[start:stop]
-            np.copyto(rows[14], np.nan)
-            np.copyto(rows[14], chunk, where=(chunk >= low) & (chunk <= high))
-            cosines_sines = _linkage_array(axle, rows[14], rack, deltas, rates, rows[:14])
-            states = [_solve_array(side, delta, [field[start:stop] for field in fields],
-                                   cosine_sine)
-                      for side, delta, cosine_sine, fields in zip(axle.sides, deltas,
-                                                                  cosines_sines, wheels)]
-            left, right = states
+            if not low <= chunk.min() <= chunk.max() <= high:     # NaN fails too
+                within = rows[14]
+                np.copyto(within, np.nan)
+                np.copyto(within, chunk, where=(chunk >= low) & (chunk <= high))
+                chunk = within
+            cosines_sines = _linkage_array(axle, chunk, rack, deltas, rates, rows[:14])
+            left, right = ([field[index, start:stop] for field in wheels] for index in range(2))
             headings = rows[5:9]    # (r21, r11) of each wheel, contiguous: each is read often
-            for heading, column in zip(headings, (left[1][:, 1, 0], left[1][:, 0, 0],
-                                                  right[1][:, 1, 0], right[1][:, 0, 0])):
-                np.copyto(heading, column)
+            for side, delta, cosine_sine, own_rows, fields, heading in zip(
+                    axle.sides, deltas, cosines_sines, wheel_rows, (left, right),
+                    (headings[:2], headings[2:])):
+                own_rows = own_rows[:, :stop - start]
+                _solve_chunk(side._terms, side.wheel_radius, delta, own_rows, fields, cosine_sine)
+                # (r21, r11) = (their columns of linear) @ (ss, sc, 1), the rows solve left
+                np.matmul(side._heading_terms, own_rows[:3], out=heading)
             _ackermann_terms_array(axle, left[8], right[8], headings, (psi_b, error, percentage),
                                    rows[:5])
             np.subtract(left[7], right[7], out=roll)
             roll /= axle.track
-            np.arctan(roll, out=roll)
+            _small_atan_into(roll, rows[:2])
             np.add(left[7], right[7], out=lift)
             lift *= 0.5
     shape = theta.shape
@@ -872,9 +879,52 @@ def _solve_axle_array(axle, theta):
         row.reshape(shape)[()] for row in numbers)
     return AxleState(
         theta[()], rack, psi_b, (delta_left, delta_right), (rate_left, rate_right),
-        tuple(WheelState(*(field.reshape(shape + field.shape[1:])[()] for field in fields))
-              for fields in wheels),
+        tuple(WheelState(*(field[index].reshape(shape + field.shape[2:])[()]
+                           for field in wheels)) for index in range(2)),
         lift, roll, error, percentage)
+
+
+def _atan2_into(y, x, out):
+    """
+    Write atan2(y, x), rad, of float arrays into out, as atan(y / x) plus copysign(pi, y).
+
+    The pi is added where x's sign bit is set (x < 0, or -0); two thirds of np.arctan2's cost.
+    y = x = 0 gives NaN, where atan2 gives 0 or +-pi; the callers' x and y never both vanish.
+    """
+    np.divide(y, x, out=out)
+    np.arctan(out, out=out)
+    behind = np.signbit(x)
+    if behind.any():    # rare: an angle beyond 90 degrees either way
+        np.add(out, np.copysign(np.pi, y), out=out, where=behind)
+
+
+# atan(x) = x - x^3/3 + x^5/5 - ... : where |x| <= this, the terms to x^9 leave an error below
+# x^11 / 11, under a hundredth of an ulp of x.
+_ATAN_SERIES_LIMIT = 0.02
+
+
+def _small_atan_into(x, rows):
+    """
+    Replace a float array x by atan(x), rad; rows: (2, x.size) scratch.
+
+    By its series where every |x| <= _ATAN_SERIES_LIMIT (as a body roll of rigid tyres, h / track
+    with h a few mm): exact to round-off at a third of np.arctan's cost. Else np.arctan.
+    """
+    square, series = rows
+    np.abs(x, out=square)
+    if not square.max() <= _ATAN_SERIES_LIMIT:
+        np.arctan(x, out=x)
+        return
+    np.multiply(x, x, out=square)
+    np.multiply(square, 1.0 / 9.0, out=series)
+    series -= 1.0 / 7.0
+    series *= square
+    series += 1.0 / 5.0
+    series *= square
+    series -= 1.0 / 3.0
+    series *= square
+    series *= x
+    x += series
 
 
 def _linkage_array(axle, theta, rack, deltas, rates, rows):

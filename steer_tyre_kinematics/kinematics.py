@@ -298,27 +298,20 @@ def _check_out(out, shape):
                              f'out.{WheelState._fields[second]} share memory')
 
 
-def _solve_array(geometry, delta, out=None, cosine_sine=None):
-    """
-    Return the WheelState for a float array delta, rad, _CHUNK angles at a time, into out.
-
-    cosine_sine: None, or (cos(delta), sin(delta)) as flat arrays, which a caller that has them
-    (the axle's linkage) passes to save the half angle's sine and cosine.
-    """
+def _solve_array(geometry, delta, out=None):
+    """Return the WheelState for a float array delta, rad, _CHUNK angles at a time, into out."""
     flat = delta.reshape(-1)
     count = flat.size
     if out is None:
         state = [np.empty((count, *own)) for own in _FIELD_SHAPES]
     else:
         state = [field.reshape(count, *own) for field, own in zip(out, _FIELD_SHAPES)]
-    rows = np.empty((18, min(count, _CHUNK)))
-    rows[2] = 1.0       # the term 1
+    rows = _chunk_rows(count)
     with np.errstate(invalid='ignore', divide='ignore'):
         for start in range(0, count, _CHUNK):
             stop = min(start + _CHUNK, count)
             _solve_chunk(geometry._terms, geometry.wheel_radius, flat[start:stop],
-                         rows[:, :stop - start], [field[start:stop] for field in state],
-                         cosine_sine and tuple(part[start:stop] for part in cosine_sine))
+                         rows[:, :stop - start], [field[start:stop] for field in state])
     if out is not None:
         return out
     state = WheelState(*(field.reshape(delta.shape + field.shape[1:]) for field in state))
@@ -329,9 +322,16 @@ def _solve_array(geometry, delta, out=None, cosine_sine=None):
     return state
 
 
+def _chunk_rows(count):
+    """Return _solve_chunk's scratch rows for count angles (at most _CHUNK), the term 1 set."""
+    rows = np.empty((18, min(count, _CHUNK)))
+    rows[2] = 1.0
+    return rows
+
+
 def _solve_chunk(terms, radius, delta, rows, out, cosine_sine=None):
     """
-    Solve delta, rad, into out (slices of the fields); rows: (18, len(delta)) scratch.
+    Solve delta, rad, into out (slices of the fields); rows: _chunk_rows' first len(delta) columns.
 
     With cosine_sine = (cos(delta), sin(delta)) the half-angle terms come from them:
     s^2 = (1 - cos(delta)) / 2, s c = sin(delta) / 2, |c| = sqrt((1 + cos(delta)) / 2) and

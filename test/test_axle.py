@@ -401,6 +401,30 @@ def test_arrays_around_the_chunk_length():
                                       whole.wheels[0].contact_point[start:start + 2])
 
 
+def test_atan2_of_the_array_paths_is_atan2_in_every_quadrant():
+    values = np.array([-3.0, -1.0, -1e-300, -0.0, 0.0, 1e-300, 0.5, 1.0, 7e5])
+    y, x = (grid.reshape(-1) for grid in np.meshgrid(values, values))
+    both_zero = (y == 0.0) & (x == 0.0)
+    y, x = np.append(y[~both_zero], [np.nan, 1.0]), np.append(x[~both_zero], [1.0, np.nan])
+    angle = np.empty_like(y)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        axle_module._atan2_into(y, x, angle)
+    np.testing.assert_array_max_ulp(angle, np.arctan2(y, x), maxulp=2)
+    assert np.all(np.signbit(angle) == np.signbit(np.arctan2(y, x)))
+
+
+def test_atan_by_series_is_arctan_to_round_off_and_arctan_beyond_its_limit():
+    limit = axle_module._ATAN_SERIES_LIMIT
+    small = np.concatenate([np.linspace(-limit, limit, 100_001), [1e-300, -5e-324, 3e-9]])
+    angle = small.copy()
+    axle_module._small_atan_into(angle, np.empty((2, small.size)))
+    np.testing.assert_array_max_ulp(angle, np.arctan(small), maxulp=1)
+    for beyond in (np.append(small, 2.0 * limit), np.append(small, np.nan)):
+        angle = beyond.copy()
+        axle_module._small_atan_into(angle, np.empty((2, beyond.size)))
+        np.testing.assert_array_equal(angle, np.arctan(beyond))
+
+
 VALID = {spec_name: AXLE_DEFAULTS[spec_name] for spec_name in AXLE_DEFAULTS}
 
 
