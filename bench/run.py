@@ -80,7 +80,8 @@ QUICK = {
     # The full soak is make soak (bench/soak.py, 10 minutes); --quick shows that it runs.
     'soak': {'rate': 1000.0, 'duration': 3.0},
 }
-TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'node_p50_ratio': 1.05,
+TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'core_axle_ratio': 2.5,
+           'core_axle_scalar_us': 30.0, 'node_p50_ratio': 1.05,
            'node_cpu_ratio': 1.05, 'axle_p99_us': 5000.0, 'axle_cpu_ratio_all': 1.8,
            'axle_cpu_ratio_torque': 0.8, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
            'bag_zstd_size_ratio': 3.0, 'bag_axle_msgs_per_s': 100_000,
@@ -215,7 +216,7 @@ def table(report):
     """Return the printed table of a report."""
     if 'core' not in report:  # --only axle
         return '\n'.join(axle_rows(report['axle']))
-    array, scalar = report['core']['array'], report['core']['scalar']
+    array, scalar, axle = (report['core'][part] for part in ('array', 'scalar', 'axle'))
     startup = report['node']['startup']
     rows = [f"core, arrays   solve {array['angles']} angles {array['solve_ms']:.1f} ms / floor "
             f"{array['floor_ms']:.1f} ms = {array['ratio']:.2f}x; into reused out= "
@@ -223,6 +224,10 @@ def table(report):
             f"{TARGETS['core_array_ratio']}x)",
             f"core, scalar   solve one float {scalar['us_per_call']:.2f} us per call, solve_float "
             f"{scalar['solve_float_us']:.2f} us (target <= {TARGETS['core_scalar_us']} us)",
+            f"core, axle     solve_axle {axle['angles']} angles {axle['solve_axle_ms']:.1f} ms = "
+            f"{axle['ratio_to_wheel']:.2f}x the one-wheel solve (target <= "
+            f"{TARGETS['core_axle_ratio']}x); one float {axle['us_per_call']:.2f} us per call "
+            f"(target <= {TARGETS['core_axle_scalar_us']} us)",
             f"node           callback in process: {report['node']['callback_us']['node']:.1f} us"
             f", relay {report['node']['callback_us']['relay']:.1f} us",
             f"start-up       import kinematics {startup['import_kinematics_ms']:.0f} ms, node "
@@ -289,7 +294,7 @@ def markdown_table(report):
     rows = ['| what | figure | floor, same run | ratio | target |', '|---|---|---|---|---|']
     if 'core' not in report:  # --only axle
         return '\n'.join(rows + axle_markdown_rows(report['axle']))
-    array, scalar = report['core']['array'], report['core']['scalar']
+    array, scalar, axle = (report['core'][part] for part in ('array', 'scalar', 'axle'))
     rows += [
             f"| core: `solve`, 10⁶ angles | {array['solve_ms']:.1f} ms | np.sin + np.cos: "
             f"{array['floor_ms']:.1f} ms | {array['ratio']:.2f}× | ≤ 4× |",
@@ -298,7 +303,12 @@ def markdown_table(report):
             f"| core: `solve`, one float | {scalar['us_per_call']:.2f} µs per call | — | — | "
             '≤ 10 µs |',
             f"| core: `solve_float`, one float | {scalar['solve_float_us']:.2f} µs per call | — "
-            '| — | |']
+            '| — | |',
+            f"| core: `solve_axle`, 10⁶ steering-wheel angles | {axle['solve_axle_ms']:.1f} ms | "
+            f"`solve`, 10⁶ angles: {array['solve_ms']:.1f} ms | {axle['ratio_to_wheel']:.2f}× | "
+            '≤ 2.5× |',
+            f"| core: `solve_axle`, one float | {axle['us_per_call']:.2f} µs per call | — | — | "
+            '≤ 30 µs |']
     for executor, subjects in report['node']['executors'].items():
         node, relay = subjects['node'], subjects['relay']
         top, relay_top = node['rates'][-1], relay['rates'][-1]

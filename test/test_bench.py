@@ -213,7 +213,7 @@ def test_table_has_a_row_per_figure(quick_run):
     report, table, _ = quick_run
     assert table.strip() == run.table(report)
     assert len(table.strip().splitlines()) == (
-        4 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag']) + 1
+        5 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag']) + 1
         + len(run.axle_rows(report['axle'])) + len(bench_fleet.table_rows(report['fleet'])))
 
 
