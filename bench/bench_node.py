@@ -41,7 +41,9 @@ nothing (bench/null_node.py), with the main (Python) thread's share of the CPU; 
 Fast DDS' threads. measure_axle() runs steer_axle_node (JointState input, rack linkage) beside
 the wheel node at one rate: the wheel node and the axle node with every output subscribed and
 the axle node with only steering_wheel_torque, interleaved, with the ratios of their CPU per
-input in each repetition.
+input in each repetition. Its receiver is the native one (bench/native_receiver.c, C on rcl),
+which leaves the node more of the 2 cores than the Python receiver, as a stack's C++ consumers
+would; one more cell has the axle node's outputs all received by the Python receiver.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -161,7 +163,7 @@ class SubjectProcess:
 
 
 def run_trial(subject, rate, duration, subscribed='all', table='wheel',
-              ack_timeout=SENDER_ACK_TIMEOUT_S):
+              ack_timeout=SENDER_ACK_TIMEOUT_S, receiver='python'):
     """
     Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz.
 
@@ -170,13 +172,14 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
     are timed by their order, as reliable outputs arrive in the order of the inputs, when every
     input got one. With none subscribed there is no latency, and lost is None: sender_acked and
     the CPU remain. ack_timeout: s, how long the sender waits for the acknowledgement of its
-    last inputs before it exits.
+    last inputs before it exits. receiver: 'python' (rclpy) or 'native' (C on rcl), as
+    output_receiver.py takes it.
     """
     with tempfile.TemporaryDirectory(prefix='bench_node_') as directory:
         record_path = Path(directory) / 'record.json'
         stamps_path = Path(directory) / 'stamps.json'
         receiver = start_python('output_receiver.py', subject.namespace, record_path, subscribed,
-                                table)
+                                table, receiver)
         try:
             if read_line(receiver, START_TIMEOUT_S) != 'ready':
                 raise RuntimeError('output_receiver did not get ready')
@@ -399,9 +402,11 @@ def measure_outputs(subscribed_sets=OUTPUT_SETS, rate=1000, duration=5.0, repeat
                               for subscribed in subscribed_sets]}
 
 
-# measure_axle(): (name, subject, subscribed outputs, receiver table) of each cell.
-AXLE_CELLS = (('wheel_all', 'node', 'all', 'wheel'), ('axle_all', 'axle', 'all', 'axle'),
-              ('axle_torque', 'axle', 'steering_wheel_torque', 'axle'))
+# measure_axle(): (name, subject, subscribed outputs, receiver table, receiver) of each cell.
+AXLE_CELLS = (('wheel_all', 'node', 'all', 'wheel', 'native'),
+              ('axle_all', 'axle', 'all', 'axle', 'native'),
+              ('axle_torque', 'axle', 'steering_wheel_torque', 'axle', 'native'),
+              ('axle_all_python', 'axle', 'all', 'axle', 'python'))
 
 
 def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
@@ -410,9 +415,11 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
     Return the axle node's figures beside the wheel node's at rate, Hz, on one executor.
 
     Per repetition, the cells of AXLE_CELLS in an order that turns from one repetition to the
-    next: the wheel node with all its outputs subscribed, the axle node with all of its and
-    with only steering_wheel_torque. Ratios: the axle's CPU per input over the wheel's with all
-    subscribed, the median over repetitions of the two in the same repetition.
+    next: with the native receiver, the wheel node with all its outputs subscribed, the axle
+    node with all of its and with only steering_wheel_torque; and the axle node with all
+    subscribed by the Python receiver, as the rest of the benchmark receives. Ratios: the axle's
+    CPU per input over the wheel's with all subscribed (native receivers), the median over
+    repetitions of the two in the same repetition.
     """
     trials = {name: [] for name, *_ in AXLE_CELLS}
     ratios = {'all': [], 'torque': []}
@@ -420,11 +427,12 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
         processes = {subject: SubjectProcess(subject, executor) for subject in ('node', 'axle')}
         try:
             shift = repetition % len(AXLE_CELLS)
-            for name, subject, subscribed, table in AXLE_CELLS[shift:] + AXLE_CELLS[:shift]:
+            for name, subject, subscribed, table, receiver in (AXLE_CELLS[shift:]
+                                                               + AXLE_CELLS[:shift]):
                 trial = run_trial(processes[subject], rate, duration, subscribed, table,
-                                  ack_timeout)
+                                  ack_timeout, receiver)
                 trials[name].append(trial)
-                print(f'  axle {executor} {name:11s} {rate:.0f} Hz: lost {trial["lost"]}, p99 '
+                print(f'  axle {executor} {name:15s} {rate:.0f} Hz: lost {trial["lost"]}, p99 '
                       f'{trial["p99_us"]} us, cpu {trial["cpu_us_per_input"]:.0f} us/input',
                       file=sys.stderr)
         finally:
@@ -434,10 +442,10 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
         ratios['all'].append(trials['axle_all'][-1]['cpu_us_per_input'] / wheel_cpu)
         ratios['torque'].append(trials['axle_torque'][-1]['cpu_us_per_input'] / wheel_cpu)
     return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
-            'cells': {name: {'subject': subject, 'subscribed': subscribed,
+            'cells': {name: {'subject': subject, 'subscribed': subscribed, 'receiver': receiver,
                              'outputs_subscribed': trials[name][0]['subscribed'],
                              **summarise(trials[name])}
-                      for name, subject, subscribed, _ in AXLE_CELLS},
+                      for name, subject, subscribed, _, receiver in AXLE_CELLS},
             'cpu_ratio_to_wheel_all': {key: statistics.median(values)
                                        for key, values in ratios.items()}}
 

@@ -27,13 +27,23 @@ of Python ints and tuples: the garbage collector's full passes over a million tr
 stalled the receiver for tens of milliseconds late in a 60 s trial at 23 outputs, long enough
 for reliable outputs to be lost from the node's KEEP_LAST history.
 
+With RECEIVER native, the same subscriptions, 'ready' line and record come from
+bench/native_receiver.c on rcl instead, which this script compiles against the environment's rcl
+(once, into the environment's lib/) and then runs in its place: a C receiver costs the machine a
+fraction of the Python one's CPU time per message, as a stack's C++ consumers would.
+
 Usage: python bench/output_receiver.py NAMESPACE OUTPUT_JSON [all|none|TOPIC,...] [wheel|axle]
+           [python|native]
 """
 
 from array import array
 import json
+import os
+from pathlib import Path
 import struct
+import subprocess
 import sys
+import sysconfig
 import time
 
 import rclpy
@@ -54,6 +64,8 @@ TABLES = {'wheel': OUTPUTS,
                                      'rack')}
 # CDR: a 4-byte encapsulation header, then header.stamp as int32 sec, uint32 nanosec.
 STAMP = struct.Struct('<iI')
+NATIVE_SOURCE = Path(__file__).with_name('native_receiver.c')
+NATIVE_RECEIVER = Path(sys.prefix) / 'lib' / 'steer_tyre_bench' / 'native_receiver'
 
 
 class OutputReceiver(Node):
@@ -120,11 +132,51 @@ def subscribed_topics(argument='all', table=OUTPUTS):
     return topics
 
 
+def built_native_receiver():
+    """
+    Return the path of the native receiver, compiled first if its source is newer.
+
+    It links the environment's rcl (the ROS wheels' libraries in sys.prefix, or a ROS
+    installation's) and, as the wheels' librcl needs it, the interpreter's libpython; the
+    library directories are its RPATH, so that it runs without LD_LIBRARY_PATH.
+    """
+    if (NATIVE_RECEIVER.exists()
+            and NATIVE_RECEIVER.stat().st_mtime >= NATIVE_SOURCE.stat().st_mtime):
+        return NATIVE_RECEIVER
+    prefix = Path(sys.prefix)
+    includes = [f'-I{directory}' for directory in sorted((prefix / 'include').iterdir())
+                if directory.is_dir()]
+    library_directories = [prefix / 'lib',
+                           *sorted(Path(sysconfig.get_path('platlib')).glob('ros_*.libs')),
+                           Path(sysconfig.get_config_var('LIBDIR'))]
+    libraries = [flag for directory in library_directories
+                 for flag in (f'-L{directory}', f'-Wl,-rpath,{directory}')]
+    NATIVE_RECEIVER.parent.mkdir(parents=True, exist_ok=True)
+    partial = NATIVE_RECEIVER.with_name(f'.{NATIVE_RECEIVER.name}.{os.getpid()}')
+    subprocess.run([os.environ.get('CC', 'cc'), '-O2', '-o', str(partial), str(NATIVE_SOURCE),
+                    *includes, *libraries, '-Wl,--disable-new-dtags', '-lrcl', '-lrmw',
+                    '-lrcutils', '-Wl,--no-as-needed',
+                    f'-lpython{sysconfig.get_config_var("LDVERSION")}', '-ldl'], check=True)
+    os.replace(partial, NATIVE_RECEIVER)
+    return NATIVE_RECEIVER
+
+
+def native_arguments(namespace, output_path, topics, table):
+    """Return the native receiver's command line: each topic with its type and whether stamped."""
+    return [str(built_native_receiver()), namespace, str(output_path),
+            *(argument for output in table if output.topic in topics
+              for argument in (output.topic, output.msgtype,
+                               '1' if hasattr(message_class(output), 'header') else '0'))]
+
+
 def main():
     """Receive until SIGINT, then write the record."""
     namespace, output_path = sys.argv[1], sys.argv[2]
     table = TABLES[sys.argv[4] if len(sys.argv) > 4 else 'wheel']
     topics = subscribed_topics(*sys.argv[3:4], table=table)
+    if sys.argv[5:6] == ['native']:
+        arguments = native_arguments(namespace, output_path, topics, table)
+        os.execv(arguments[0], arguments)
     rclpy.init()
     node = OutputReceiver(namespace, topics, table)
     executor = EventsExecutor()

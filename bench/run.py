@@ -27,7 +27,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
   (deserialised and raw, bench/null_node.py): the cost per subscribed output
   (bench_node.measure_outputs);
 * axle: at 1 kHz on the events executor, steer_axle_node with every output subscribed and with
-  only steering_wheel_torque, beside steer_tyre_node with every output subscribed
+  only steering_wheel_torque, beside steer_tyre_node with every output subscribed, received in
+  C (bench/native_receiver.c), and the axle node's outputs all received in Python as above
   (bench_node.measure_axle);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics, for mcap each --compression of the chunks
@@ -155,7 +156,8 @@ def outputs_rows(outputs):
 
 AXLE_CELL_WORDS = {'wheel_all': 'steer_tyre_node, all {count} outputs subscribed',
                    'axle_all': 'steer_axle_node, all {count} outputs subscribed',
-                   'axle_torque': 'steer_axle_node, only steering_wheel_torque subscribed'}
+                   'axle_torque': 'steer_axle_node, only steering_wheel_torque subscribed',
+                   'axle_all_python': 'steer_axle_node, all {count} outputs subscribed'}
 
 
 def trial_cores(cell):
@@ -165,12 +167,17 @@ def trial_cores(cell):
     return per_input_us * cell['sent_hz'] / 1e6
 
 
+def receiver(cell):
+    """Return the receiver of an axle cell: 'native' or 'python' (reports before 2026-12-22)."""
+    return cell.get('receiver', 'python')
+
+
 def axle_rows(axle):
     """Return the printed table's rows of the axle section."""
     ratios = axle['cpu_ratio_to_wheel_all']
-    rows = [f"axle {name:11s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
+    rows = [f"axle {name:15s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
             f"us/input  p50 {figure(cell['p50_us']):>5s} us  p99 {figure(cell['p99_us']):>6s} "
-            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  receiver "
+            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  {receiver(cell)} receiver "
             f"{cell['receiver_cpu_us_per_input']:4.0f}, sender "
             f"{cell['sender_cpu_us_per_input']:3.0f} us/input: {trial_cores(cell):.2f} cores"
             for name, cell in axle['cells'].items()]
@@ -189,7 +196,8 @@ def axle_markdown_rows(axle):
                    f", p50 {cell['p50_us']:.0f} µs, p99 {cell['p99_us']:.0f} µs")
         rows.append(f"| {what}, `{axle['executor']}`, {cell['rate_hz']:.0f} Hz for "
                     f"{axle['duration_s']:g} s: CPU per input | {cell['cpu_us_per_input']:.0f} µs"
-                    f"{latency}, lost {cell['lost']} of {cell['sent']:,}; receiver "
+                    f"{latency}, lost {cell['lost']} of {cell['sent']:,}; {receiver(cell)} "
+                    'receiver '
                     f"{cell['receiver_cpu_us_per_input']:.0f} µs, sender "
                     f"{cell['sender_cpu_us_per_input']:.0f} µs: {trial_cores(cell):.2f} cores "
                     '| — | — | '

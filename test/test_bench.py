@@ -118,9 +118,14 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
     report, _, _ = quick_run
     axle, settings = report['axle'], run.QUICK['axle']
     assert list(axle['cells']) == [name for name, *_ in bench_node.AXLE_CELLS]
-    subscribed_counts = {'wheel_all': len(OUTPUTS),
-                         'axle_all': len(output_receiver.TABLES['axle']), 'axle_torque': 1}
+    axle_outputs = len(output_receiver.TABLES['axle'])
+    subscribed_counts = {'wheel_all': len(OUTPUTS), 'axle_all': axle_outputs, 'axle_torque': 1,
+                         'axle_all_python': axle_outputs}
+    receivers = {name: receiver for name, *_, receiver in bench_node.AXLE_CELLS}
+    assert set(receivers.values()) == {'native', 'python'}
     for name, cell in axle['cells'].items():
+        # outputs_subscribed counts the topics of the receiver's record, native or not.
+        assert cell['receiver'] == receivers[name]
         assert cell['rate_hz'] == settings['rate'] and cell['repetitions'] == settings['repeats']
         assert cell['sent'] == round(settings['rate'] * settings['duration'])
         assert cell['outputs_subscribed'] == subscribed_counts[name]
