@@ -157,7 +157,8 @@ def outputs_rows(outputs):
 AXLE_CELL_WORDS = {'wheel_all': 'steer_tyre_node, all {count} outputs subscribed',
                    'axle_all': 'steer_axle_node, all {count} outputs subscribed',
                    'axle_torque': 'steer_axle_node, only steering_wheel_torque subscribed',
-                   'axle_all_python': 'steer_axle_node, all {count} outputs subscribed'}
+                   'axle_all_python': 'steer_axle_node, all {count} outputs subscribed, received '
+                                      'in Python'}
 
 
 def trial_cores(cell):
