@@ -18,17 +18,25 @@ import json
 import math
 import os
 from pathlib import Path
+import signal
 import subprocess
 import sys
+import time
 
 BENCH = Path(__file__).resolve().parents[1] / 'bench'
 sys.path.insert(0, str(BENCH))
 
 import bench_fleet  # noqa: E402
 import bench_node  # noqa: E402
+from geometry_msgs.msg import PoseStamped  # noqa: E402
 import output_receiver  # noqa: E402
 import pytest  # noqa: E402
+import rclpy  # noqa: E402
+from rclpy.duration import Duration  # noqa: E402
+from rclpy.qos import QoSProfile  # noqa: E402
+from rclpy.qos import ReliabilityPolicy  # noqa: E402
 import run  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
 from steer_tyre_kinematics.bag.storage import COMPRESSIONS  # noqa: E402
 from steer_tyre_kinematics.interface import AXLE_OUTPUTS  # noqa: E402
 from steer_tyre_kinematics.interface import OUTPUTS  # noqa: E402
@@ -139,6 +147,46 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
         'all': axle['cells']['axle_all']['cpu_us_per_input'] / wheel,
         'torque': axle['cells']['axle_torque']['cpu_us_per_input'] / wheel})
     assert len(run.axle_markdown_rows(axle)) == len(axle['cells']) + 2
+
+
+@pytest.mark.parametrize('receiver', ['python', 'native'])
+def test_receivers_record_every_published_stamp_and_count(tmp_path, receiver):
+    # Both receivers, on the same publications: the header stamps of a stamped output in order,
+    # and the count and ordered arrival times of a Float64 one.
+    namespace, record_path = f'/receiver_{receiver}', tmp_path / 'record.json'
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('publisher', namespace=namespace, context=context)
+    qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    poses = node.create_publisher(PoseStamped, 'wheel_pose', qos)
+    cambers = node.create_publisher(Float64, 'camber', qos)
+    process = bench_node.start_python('output_receiver.py', namespace, record_path,
+                                      'wheel_pose,camber', 'wheel', receiver)
+    try:
+        assert bench_node.read_line(process, 30.0) == 'ready'
+        while poses.get_subscription_count() == 0 or cambers.get_subscription_count() == 0:
+            time.sleep(0.01)
+        stamps = [(index + 1, 1000 * index + 7) for index in range(50)]
+        for sec, nanosec in stamps:
+            pose = PoseStamped()
+            pose.header.stamp.sec, pose.header.stamp.nanosec = sec, nanosec
+            poses.publish(pose)
+            cambers.publish(Float64(data=float(sec)))
+            time.sleep(0.002)
+        for publisher in (poses, cambers):
+            assert publisher.wait_for_all_acked(Duration(seconds=10.0))
+    finally:
+        process.send_signal(signal.SIGINT)
+        process.wait(timeout=20)
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    assert process.returncode == 0
+    record = json.loads(record_path.read_text())
+    assert [stamp for stamp, _ in record['arrivals']['wheel_pose']] == [
+        sec * 1_000_000_000 + nanosec for sec, nanosec in stamps]
+    assert record['counts'] == {'camber': len(stamps)}
+    arrivals = record['ordered_arrivals']['camber']
+    assert len(arrivals) == len(stamps) and arrivals == sorted(arrivals)
 
 
 def test_bag_figures_are_against_the_floor(quick_run):
