@@ -36,6 +36,8 @@
 #define QUEUE_DEPTH 10000
 #define WAIT_TIMEOUT RCL_MS_TO_NS(200)
 #define READY_POLL_NS 50000000L
+// After every topic has a publisher, the time the publishers get to match this receiver too.
+#define SETTLE_S 1
 #define INITIAL_CAPACITY 65536
 // CDR: a 4-byte encapsulation header, then header.stamp as int32 sec, uint32 nanosec.
 #define STAMP_OFFSET 4
@@ -246,6 +248,13 @@ int main(int argc, char ** argv)
   while (!stop_requested && !every_topic_has_a_publisher(outputs, count)) {
     nanosleep(&ready_poll, NULL);
   }
+  // The arrays' pages faulted in now, not under the first inputs.
+  for (int i = 0; i < count; ++i) {
+    memset(outputs[i].arrivals, 0, outputs[i].capacity * sizeof(int64_t));
+    memset(outputs[i].stamps, 0, outputs[i].capacity * sizeof(int64_t));
+  }
+  const struct timespec settle = {SETTLE_S, 0};
+  nanosleep(&settle, NULL);
   if (!stop_requested) {
     printf("ready\n");
     fflush(stdout);

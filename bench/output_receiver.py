@@ -19,13 +19,16 @@ Subscribes raw (no deserialisation) to output topics of interface.OUTPUTS (or, w
 axle, of the axle node's AXLE_OUTPUTS as it publishes them with a steering_joint and the rack
 linkage) under NAMESPACE with a deep reliable queue, so that it is not the bottleneck, on
 rclpy's EventsExecutor: to all of them, to none, or to those named (comma-separated) by
-SUBSCRIBED (default all). Prints
-'ready' once every subscribed topic has a publisher; on SIGINT writes a JSON file: for the
-stamped outputs the header stamps and wall-clock arrival times (ns), for the others (Float64)
-the counts and the arrival times in order. The times are kept in arrays of int64, not in lists
-of Python ints and tuples: the garbage collector's full passes over a million tracked tuples
-stalled the receiver for tens of milliseconds late in a 60 s trial at 23 outputs, long enough
-for reliable outputs to be lost from the node's KEEP_LAST history.
+SUBSCRIBED (default all). Prints 'ready' SETTLE_S after every subscribed topic has a publisher:
+that count says the receiver has matched the node's writers, not that they have matched it, and
+without the wait (and with the native receiver's arrays not yet faulted in) a receiver of all
+23 axle outputs lost up to 227 of a trial's first inputs, which a receiver started earlier got.
+On SIGINT writes a JSON file: for the stamped outputs the header stamps and wall-clock arrival
+times (ns), for the others (Float64) the counts and the arrival times in order. The times
+are kept in arrays of int64, not in lists of Python ints and tuples: the garbage collector's
+full passes over a million tracked tuples stalled the receiver for tens of milliseconds late in
+a 60 s trial at 23 outputs, long enough for reliable outputs to be lost from the node's
+KEEP_LAST history.
 
 With RECEIVER native, the same subscriptions, 'ready' line and record come from
 bench/native_receiver.c on rcl instead, which this script compiles against the environment's rcl
@@ -57,6 +60,8 @@ from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.messages import message_class
 
 QUEUE_DEPTH = 10000
+# After every topic has a publisher, the time the publishers get to match this receiver too, s.
+SETTLE_S = 1.0
 # The outputs of each node the benchmark runs: the axle node reads a joint (steering_wheel_angle
 # is then an output too) on the rack linkage.
 TABLES = {'wheel': OUTPUTS,
@@ -183,6 +188,9 @@ def main():
     executor.add_node(node)
     try:
         while not node.ready():
+            executor.spin_once(timeout_sec=0.05)
+        settled = time.monotonic() + SETTLE_S
+        while time.monotonic() < settled:
             executor.spin_once(timeout_sec=0.05)
         print('ready', flush=True)
         while rclpy.ok():
