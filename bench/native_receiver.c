@@ -13,11 +13,12 @@
 // limitations under the License.
 
 // Benchmark receiver in C on rcl, the native counterpart of output_receiver.py: the same
-// subscriptions (raw, reliable, KEEP_LAST 10000), the same 'ready' line and the same JSON record,
-// at a fraction of the Python receiver's CPU time per message. output_receiver.py builds it and
-// runs it with its topics (output_receiver.py --native); by hand:
+// subscriptions (raw, reliable, KEEP_LAST DEPTH), the same 'ready' line SETTLE_S seconds after
+// every topic has a publisher, and the same JSON record, at a fraction of the Python receiver's
+// CPU time per message. output_receiver.py builds it and runs it with its topics and its
+// QUEUE_DEPTH and SETTLE_S (output_receiver.py ... native); by hand:
 //
-//   native_receiver NAMESPACE OUTPUT_JSON [TOPIC TYPE STAMPED]...
+//   native_receiver NAMESPACE OUTPUT_JSON DEPTH SETTLE_S [TOPIC TYPE STAMPED]...
 //
 // TYPE: 'std_msgs/msg/Float64'; STAMPED: 1 if the message starts with a std_msgs/Header.
 
@@ -33,11 +34,8 @@
 #include "rcl/error_handling.h"
 #include "rmw/serialized_message.h"
 
-#define QUEUE_DEPTH 10000
 #define WAIT_TIMEOUT RCL_MS_TO_NS(200)
 #define READY_POLL_NS 50000000L
-// After every topic has a publisher, the time the publishers get to match this receiver too.
-#define SETTLE_S 1
 #define INITIAL_CAPACITY 65536
 // CDR: a 4-byte encapsulation header, then header.stamp as int32 sec, uint32 nanosec.
 #define STAMP_OFFSET 4
@@ -174,7 +172,9 @@ static int every_topic_has_a_publisher(Output * outputs, int count)
 {
   for (int i = 0; i < count; ++i) {
     size_t publishers = 0;
-    if (rcl_subscription_get_publisher_count(&outputs[i].subscription, &publishers) != RCL_RET_OK) {
+    if (rcl_subscription_get_publisher_count(
+        &outputs[i].subscription, &publishers) != RCL_RET_OK)
+    {
       fail("publisher count");
     }
     if (publishers == 0) {
@@ -186,13 +186,19 @@ static int every_topic_has_a_publisher(Output * outputs, int count)
 
 int main(int argc, char ** argv)
 {
-  if (argc < 3 || (argc - 3) % 3 != 0) {
-    fprintf(stderr, "usage: native_receiver NAMESPACE OUTPUT_JSON [TOPIC TYPE STAMPED]...\n");
+  if (argc < 5 || (argc - 5) % 3 != 0) {
+    fprintf(
+      stderr,
+      "usage: native_receiver NAMESPACE OUTPUT_JSON DEPTH SETTLE_S [TOPIC TYPE STAMPED]...\n");
     return 2;
   }
   const char * namespace_ = argv[1];
   const char * output_path = argv[2];
-  const int count = (argc - 3) / 3;
+  const size_t depth = strtoul(argv[3], NULL, 10);
+  // The time the publishers get to match this receiver after it has matched them all.
+  const double settle_s = strtod(argv[4], NULL);
+  char ** topics = argv + 5;
+  const int count = (argc - 5) / 3;
   signal(SIGINT, request_stop);
   signal(SIGTERM, request_stop);
 
@@ -214,19 +220,23 @@ int main(int argc, char ** argv)
   Output * outputs = calloc(count > 0 ? count : 1, sizeof(Output));
   for (int i = 0; i < count; ++i) {
     Output * output = &outputs[i];
-    output->topic = argv[3 + 3 * i];
-    output->stamped = atoi(argv[5 + 3 * i]) != 0;
+    output->topic = topics[3 * i];
+    output->stamped = atoi(topics[3 * i + 2]) != 0;
     output->capacity = INITIAL_CAPACITY;
     output->arrivals = malloc(output->capacity * sizeof(int64_t));
     output->stamps = malloc(output->capacity * sizeof(int64_t));
-    const rosidl_message_type_support_t * support = type_support(argv[4 + 3 * i]);
-    if (support == NULL || output->arrivals == NULL || output->stamps == NULL) {
-      fprintf(stderr, "native_receiver: no C type support for %s\n", argv[4 + 3 * i]);
+    if (output->arrivals == NULL || output->stamps == NULL) {
+      fprintf(stderr, "native_receiver: out of memory\n");
+      return 1;
+    }
+    const rosidl_message_type_support_t * support = type_support(topics[3 * i + 1]);
+    if (support == NULL) {
+      fprintf(stderr, "native_receiver: no C type support for %s\n", topics[3 * i + 1]);
       return 1;
     }
     rcl_subscription_options_t options = rcl_subscription_get_default_options();
     options.qos.history = RMW_QOS_POLICY_HISTORY_KEEP_LAST;
-    options.qos.depth = QUEUE_DEPTH;
+    options.qos.depth = depth;
     options.qos.reliability = RMW_QOS_POLICY_RELIABILITY_RELIABLE;
     output->subscription = rcl_get_zero_initialized_subscription();
     if (rcl_subscription_init(
@@ -253,7 +263,8 @@ int main(int argc, char ** argv)
     memset(outputs[i].arrivals, 0, outputs[i].capacity * sizeof(int64_t));
     memset(outputs[i].stamps, 0, outputs[i].capacity * sizeof(int64_t));
   }
-  const struct timespec settle = {SETTLE_S, 0};
+  const time_t settle_whole_s = (time_t)settle_s;
+  const struct timespec settle = {settle_whole_s, (long)((settle_s - settle_whole_s) * 1e9)};
   nanosleep(&settle, NULL);
   if (!stop_requested) {
     printf("ready\n");

@@ -80,7 +80,7 @@ class OutputReceiver(Node):
         super().__init__('output_receiver', namespace=namespace)
         qos = QoSProfile(depth=QUEUE_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
         outputs = [output for output in table if output.topic in topics]
-        stamped = {output.topic: hasattr(message_class(output), 'header') for output in outputs}
+        stamped = {output.topic: is_stamped(output) for output in outputs}
         # Per stamped topic: (header stamps, arrival times); per other topic: arrival times.
         self.arrivals = {topic: (array('q'), array('q'))
                          for topic, has_header in stamped.items() if has_header}
@@ -137,6 +137,11 @@ def subscribed_topics(argument='all', table=OUTPUTS):
     return topics
 
 
+def is_stamped(output):
+    """Return whether an output's message starts with a std_msgs/Header (its stamp)."""
+    return hasattr(message_class(output), 'header')
+
+
 def built_native_receiver():
     """
     Return the path of the native receiver, compiled first if its source is newer.
@@ -167,11 +172,11 @@ def built_native_receiver():
 
 
 def native_arguments(namespace, output_path, topics, table):
-    """Return the native receiver's command line: each topic with its type and whether stamped."""
-    return [str(built_native_receiver()), namespace, str(output_path),
+    """Return the native receiver's command line: queue and wait as here, each topic's type."""
+    return [str(built_native_receiver()), namespace, str(output_path), str(QUEUE_DEPTH),
+            str(SETTLE_S),
             *(argument for output in table if output.topic in topics
-              for argument in (output.topic, output.msgtype,
-                               '1' if hasattr(message_class(output), 'header') else '0'))]
+              for argument in (output.topic, output.msgtype, str(int(is_stamped(output)))))]
 
 
 def main():
