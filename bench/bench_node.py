@@ -41,9 +41,10 @@ nothing (bench/null_node.py), with the main (Python) thread's share of the CPU; 
 Fast DDS' threads. measure_axle() runs steer_axle_node (JointState input, rack linkage) beside
 the wheel node at one rate: the wheel node and the axle node with every output subscribed and
 the axle node with only steering_wheel_torque, interleaved, with the ratios of their CPU per
-input in each repetition. Its receiver is the native one (bench/native_receiver.c, C on rcl),
-which leaves the node more of the 2 cores than the Python receiver, as a stack's C++ consumers
-would; one more cell has the axle node's outputs all received by the Python receiver.
+input in each repetition, each on Fast DDS' defaults and with the package's Fast DDS profile
+(config/fastdds.xml). Its receiver is the native one (bench/native_receiver.c, C on rcl), which
+leaves the node more of the 2 cores than the Python receiver, as a stack's C++ consumers would;
+one more cell has the axle node's outputs all received by the Python receiver.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -74,6 +75,9 @@ from steer_tyre_kinematics.node import SteerTyreNode  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 
 BENCH = Path(__file__).resolve().parent
+# The package's Fast DDS profile, and the variable that makes a process load it (Fast DDS 2.14).
+FASTDDS_PROFILE = BENCH.parent / 'config' / 'fastdds.xml'
+PROFILES_FILE_VARIABLE = 'FASTRTPS_DEFAULT_PROFILES_FILE'
 SUBJECTS = ('node', 'relay')
 JOINT = 'steer'
 # After the last send: the subject's CPU time is read after CPU_DRAIN_S, the receiver is
@@ -122,17 +126,34 @@ def thread_cpu_ns(pid):
     return times
 
 
+def middleware_environment(middleware):
+    """
+    Return the environment of a subject on Fast DDS' defaults ('default') or the profile.
+
+    'profile': FASTRTPS_DEFAULT_PROFILES_FILE names config/fastdds.xml, as its comment says to
+    start a node with it; 'default': that variable is unset, whatever this process has.
+    """
+    environment = dict(os.environ)
+    environment.pop(PROFILES_FILE_VARIABLE, None)
+    if middleware == 'profile':
+        environment[PROFILES_FILE_VARIABLE] = str(FASTDDS_PROFILE)
+    return environment
+
+
 class SubjectProcess:
     """
     A subject in its own process and namespace, on one executor.
 
     'node', the relay floor 'relay', the subscription that does nothing, 'null' (deserialised)
     and 'null_raw' (raw bytes) of bench/null_node.py, or steer_axle_node, 'axle'; in namespace
-    /bench_<subject> unless told another, its stderr where told (a file), else this process's.
+    /bench_<subject> (/bench_<subject>_profile with the profile) unless told another, its stderr
+    where told (a file), else this process's; on Fast DDS' defaults, or with the package's
+    profile, config/fastdds.xml, for middleware 'profile' (middleware_environment).
     """
 
-    def __init__(self, subject, executor, namespace=None, stderr=None):
-        self.namespace = namespace or f'/bench_{subject}'
+    def __init__(self, subject, executor, namespace=None, stderr=None, middleware='default'):
+        self.namespace = namespace or f'/bench_{subject}' + (
+            '' if middleware == 'default' else f'_{middleware}')
         ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}']
         if subject in ('node', 'axle'):
             program = 'steer_tyre_node' if subject == 'node' else 'steer_axle_node'
@@ -142,7 +163,8 @@ class SubjectProcess:
         else:
             command = [sys.executable, str(BENCH / 'null_node.py'), *ros_args,
                        '-p', f"raw:={'true' if subject == 'null_raw' else 'false'}"]
-        self.process = subprocess.Popen(command, stderr=stderr)
+        self.process = subprocess.Popen(command, stderr=stderr,
+                                        env=middleware_environment(middleware))
 
     def thread_cpu_ns(self):
         """Return the CPU time, ns, of each thread of the process so far: {tid: ns}."""
@@ -402,11 +424,21 @@ def measure_outputs(subscribed_sets=OUTPUT_SETS, rate=1000, duration=5.0, repeat
                               for subscribed in subscribed_sets]}
 
 
-# measure_axle(): (name, subject, subscribed outputs, receiver table, receiver) of each cell.
-AXLE_CELLS = (('wheel_all', 'node', 'all', 'wheel', 'native'),
-              ('axle_all', 'axle', 'all', 'axle', 'native'),
-              ('axle_torque', 'axle', 'steering_wheel_torque', 'axle', 'native'),
-              ('axle_all_python', 'axle', 'all', 'axle', 'python'))
+# measure_axle(): (name, subject, subscribed outputs, receiver table, receiver, middleware) of
+# each cell, in the order of a repetition; middleware as SubjectProcess takes it.
+AXLE_CELLS = (('wheel_all', 'node', 'all', 'wheel', 'native', 'default'),
+              ('wheel_all_profile', 'node', 'all', 'wheel', 'native', 'profile'),
+              ('axle_all', 'axle', 'all', 'axle', 'native', 'default'),
+              ('axle_all_profile', 'axle', 'all', 'axle', 'native', 'profile'),
+              ('axle_torque', 'axle', 'steering_wheel_torque', 'axle', 'native', 'default'),
+              ('axle_torque_profile', 'axle', 'steering_wheel_torque', 'axle', 'native',
+               'profile'),
+              ('axle_all_python', 'axle', 'all', 'axle', 'python', 'default'))
+# measure_axle()'s ratios: name -> (the axle cell, the wheel cell of its denominator).
+AXLE_RATIOS = {'all': ('axle_all', 'wheel_all'),
+               'torque': ('axle_torque', 'wheel_all'),
+               'all_profile': ('axle_all_profile', 'wheel_all_profile'),
+               'torque_profile': ('axle_torque_profile', 'wheel_all_profile')}
 
 
 def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
@@ -416,38 +448,44 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
 
     Per repetition, the cells of AXLE_CELLS in an order that turns from one repetition to the
     next: with the native receiver, the wheel node with all its outputs subscribed, the axle
-    node with all of its and with only steering_wheel_torque; and the axle node with all
-    subscribed by the Python receiver, as the rest of the benchmark receives. Ratios: the axle's
-    CPU per input over the wheel's with all subscribed (native receivers), the median over
-    repetitions of the two in the same repetition.
+    node with all of its and with only steering_wheel_torque, each on Fast DDS' defaults and
+    with config/fastdds.xml; and the axle node with all subscribed by the Python receiver, as
+    the rest of the benchmark receives. Ratios (AXLE_RATIOS): the axle's CPU per input over the
+    wheel's with all subscribed (native receivers) on the same middleware settings, the median
+    over repetitions of the two in the same repetition.
     """
     trials = {name: [] for name, *_ in AXLE_CELLS}
-    ratios = {'all': [], 'torque': []}
+    ratios = {name: [] for name in AXLE_RATIOS}
     for repetition in range(repeats):
-        processes = {subject: SubjectProcess(subject, executor) for subject in ('node', 'axle')}
+        processes = {}
+        for _, subject, *_, middleware in AXLE_CELLS:
+            if (subject, middleware) not in processes:
+                processes[subject, middleware] = SubjectProcess(subject, executor,
+                                                                middleware=middleware)
         try:
             shift = repetition % len(AXLE_CELLS)
-            for name, subject, subscribed, table, receiver in (AXLE_CELLS[shift:]
-                                                               + AXLE_CELLS[:shift]):
-                trial = run_trial(processes[subject], rate, duration, subscribed, table,
-                                  ack_timeout, receiver)
+            for name, subject, subscribed, table, receiver, middleware in (
+                    AXLE_CELLS[shift:] + AXLE_CELLS[:shift]):
+                trial = run_trial(processes[subject, middleware], rate, duration, subscribed,
+                                  table, ack_timeout, receiver)
                 trials[name].append(trial)
-                print(f'  axle {executor} {name:15s} {rate:.0f} Hz: lost {trial["lost"]}, p99 '
+                print(f'  axle {executor} {name:19s} {rate:.0f} Hz: lost {trial["lost"]}, p99 '
                       f'{trial["p99_us"]} us, cpu {trial["cpu_us_per_input"]:.0f} us/input',
                       file=sys.stderr)
         finally:
             for process in processes.values():
                 process.stop()
-        wheel_cpu = trials['wheel_all'][-1]['cpu_us_per_input']
-        ratios['all'].append(trials['axle_all'][-1]['cpu_us_per_input'] / wheel_cpu)
-        ratios['torque'].append(trials['axle_torque'][-1]['cpu_us_per_input'] / wheel_cpu)
+        for name, (axle, wheel) in AXLE_RATIOS.items():
+            ratios[name].append(trials[axle][-1]['cpu_us_per_input']
+                                / trials[wheel][-1]['cpu_us_per_input'])
     return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
             'cells': {name: {'subject': subject, 'subscribed': subscribed, 'receiver': receiver,
+                             'middleware': middleware,
                              'outputs_subscribed': trials[name][0]['subscribed'],
                              **summarise(trials[name])}
-                      for name, subject, subscribed, _, receiver in AXLE_CELLS},
-            'cpu_ratio_to_wheel_all': {key: statistics.median(values)
-                                       for key, values in ratios.items()}}
+                      for name, subject, subscribed, _, receiver, middleware in AXLE_CELLS},
+            'cpu_ratio_to_wheel_all': {name: statistics.median(values)
+                                       for name, values in ratios.items()}}
 
 
 def main():

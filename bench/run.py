@@ -28,8 +28,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
   (bench_node.measure_outputs);
 * axle: at 1 kHz on the events executor, steer_axle_node with every output subscribed and with
   only steering_wheel_torque, beside steer_tyre_node with every output subscribed, received in
-  C (bench/native_receiver.c), and the axle node's outputs all received in Python as above
-  (bench_node.measure_axle);
+  C (bench/native_receiver.c), each on Fast DDS' defaults and with config/fastdds.xml, and the
+  axle node's outputs all received in Python as above (bench_node.measure_axle);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics, for mcap each --compression of the chunks
   against none, in time and in output size, and steer_tyre_bag --axle on as many
@@ -159,6 +159,12 @@ AXLE_CELL_WORDS = {'wheel_all': 'steer_tyre_node, all {count} outputs subscribed
                    'axle_torque': 'steer_axle_node, only steering_wheel_torque subscribed',
                    'axle_all_python': 'steer_axle_node, all {count} outputs subscribed, received '
                                       'in Python'}
+# The words of an axle cell on the package's Fast DDS profile, after those of its name.
+PROFILE_WORDS = 'with `config/fastdds.xml`'
+# The cells whose p99 and losses have targets, and the words of each ratio of measure_axle().
+AXLE_TARGET_CELLS = ('axle_all', 'axle_all_profile')
+AXLE_RATIO_WORDS = {'all': ('all subscribed', 'axle_cpu_ratio_all'),
+                    'torque': ('steering_wheel_torque only', 'axle_cpu_ratio_torque')}
 
 
 def trial_cores(cell):
@@ -173,44 +179,55 @@ def receiver(cell):
     return cell.get('receiver', 'python')
 
 
+def cell_words(name, cell):
+    """Return what an axle cell measures, for the Performance table."""
+    words = AXLE_CELL_WORDS[name.removesuffix('_profile')].format(
+        count=cell['outputs_subscribed'])
+    return f'{words}, {PROFILE_WORDS}' if cell.get('middleware') == 'profile' else words
+
+
+def ratio_rows(axle):
+    """Return (ratio name, words, target key, on the profile) of each ratio an axle report has."""
+    return [(name, *AXLE_RATIO_WORDS[name.removesuffix('_profile')], name.endswith('_profile'))
+            for name in axle['cpu_ratio_to_wheel_all']]
+
+
 def axle_rows(axle):
     """Return the printed table's rows of the axle section."""
-    ratios = axle['cpu_ratio_to_wheel_all']
-    rows = [f"axle {name:15s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
+    rows = [f"axle {name:19s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
             f"us/input  p50 {figure(cell['p50_us']):>5s} us  p99 {figure(cell['p99_us']):>6s} "
             f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  {receiver(cell)} receiver "
             f"{cell['receiver_cpu_us_per_input']:4.0f}, sender "
             f"{cell['sender_cpu_us_per_input']:3.0f} us/input: {trial_cores(cell):.2f} cores"
             for name, cell in axle['cells'].items()]
-    rows.append(f"axle CPU per input / the wheel node's, all subscribed: all {ratios['all']:.2f}x "
-                f"(target <= {TARGETS['axle_cpu_ratio_all']}x), steering_wheel_torque only "
-                f"{ratios['torque']:.2f}x (target <= {TARGETS['axle_cpu_ratio_torque']}x)")
+    rows += [f"axle CPU per input / the wheel node's, all subscribed"
+             f"{', both with config/fastdds.xml' if profile else ''}: {words} "
+             f"{axle['cpu_ratio_to_wheel_all'][name]:.2f}x (target <= {TARGETS[target]}x)"
+             for name, words, target, profile in ratio_rows(axle)]
     return rows
 
 
 def axle_markdown_rows(axle):
-    """Return the Performance table's rows of the axle section: each cell, then the two ratios."""
+    """Return the Performance table's rows of the axle section: each cell, then the ratios."""
     rows = []
     for name, cell in axle['cells'].items():
-        what = AXLE_CELL_WORDS[name].format(count=cell['outputs_subscribed'])
         latency = ('' if cell['p50_us'] is None else
                    f", p50 {cell['p50_us']:.0f} µs, p99 {cell['p99_us']:.0f} µs")
-        rows.append(f"| {what}, `{axle['executor']}`, {cell['rate_hz']:.0f} Hz for "
-                    f"{axle['duration_s']:g} s: CPU per input | {cell['cpu_us_per_input']:.0f} µs"
+        rows.append(f"| {cell_words(name, cell)}, `{axle['executor']}`, {cell['rate_hz']:.0f} "
+                    f"Hz for {axle['duration_s']:g} s: CPU per input | "
+                    f"{cell['cpu_us_per_input']:.0f} µs"
                     f"{latency}, lost {cell['lost']} of {cell['sent']:,}; {receiver(cell)} "
                     'receiver '
                     f"{cell['receiver_cpu_us_per_input']:.0f} µs, sender "
                     f"{cell['sender_cpu_us_per_input']:.0f} µs: {trial_cores(cell):.2f} cores "
                     '| — | — | '
-                    f"{'p99 ≤ 5 ms, none lost' if name == 'axle_all' else ''} |".replace(
+                    f"{'p99 ≤ 5 ms, none lost' if name in AXLE_TARGET_CELLS else ''} |".replace(
                         '|  |', '| |'))
-    ratios = axle['cpu_ratio_to_wheel_all']
-    rows += [f"| steer_axle_node, all subscribed: CPU per input against steer_tyre_node's | — | "
-             f"steer_tyre_node, all subscribed | {ratios['all']:.2f}× | "
-             f"≤ {TARGETS['axle_cpu_ratio_all']}× |",
-             f'| steer_axle_node, steering_wheel_torque only: CPU per input against '
-             f"steer_tyre_node's | — | steer_tyre_node, all subscribed | {ratios['torque']:.2f}× "
-             f"| ≤ {TARGETS['axle_cpu_ratio_torque']}× |"]
+    for name, words, target, profile in ratio_rows(axle):
+        both = f', {PROFILE_WORDS}' if profile else ''
+        rows.append(f'| steer_axle_node, {words}{both}: CPU per input against '
+                    f"steer_tyre_node's | — | steer_tyre_node, all subscribed{both} | "
+                    f"{axle['cpu_ratio_to_wheel_all'][name]:.2f}× | ≤ {TARGETS[target]}× |")
     return rows
 
 

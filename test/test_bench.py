@@ -129,11 +129,16 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
     axle_outputs = len(output_receiver.TABLES['axle'])
     subscribed_counts = {'wheel_all': len(OUTPUTS), 'axle_all': axle_outputs, 'axle_torque': 1,
                          'axle_all_python': axle_outputs}
-    receivers = {name: receiver for name, *_, receiver in bench_node.AXLE_CELLS}
+    receivers = {name: receiver for name, *_, receiver, _ in bench_node.AXLE_CELLS}
+    middlewares = {name: middleware for name, *_, middleware in bench_node.AXLE_CELLS}
     assert set(receivers.values()) == {'native', 'python'}
+    assert set(middlewares.values()) == {'default', 'profile'}
     for name, cell in axle['cells'].items():
         # outputs_subscribed counts the topics of the receiver's record, native or not.
         assert cell['receiver'] == receivers[name]
+        assert cell['middleware'] == middlewares[name]
+        assert name.endswith('_profile') == (cell['middleware'] == 'profile')
+        name = name.removesuffix('_profile')
         assert cell['rate_hz'] == settings['rate'] and cell['repetitions'] == settings['repeats']
         assert cell['sent'] == round(settings['rate'] * settings['duration'])
         assert cell['outputs_subscribed'] == subscribed_counts[name]
@@ -141,12 +146,25 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
         assert cell['receiver_cpu_us_per_input'] > 0 and cell['sender_cpu_us_per_input'] > 0
         # The three processes cannot have used more than the machine.
         assert 0 < run.trial_cores(cell) <= os.cpu_count()
-    # One repetition: the ratios are those of its cells.
-    wheel = axle['cells']['wheel_all']['cpu_us_per_input']
+    # One repetition: the ratios are those of its cells, each over the wheel node's on the
+    # same middleware settings.
+    cpu = {name: cell['cpu_us_per_input'] for name, cell in axle['cells'].items()}
     assert axle['cpu_ratio_to_wheel_all'] == pytest.approx({
-        'all': axle['cells']['axle_all']['cpu_us_per_input'] / wheel,
-        'torque': axle['cells']['axle_torque']['cpu_us_per_input'] / wheel})
-    assert len(run.axle_markdown_rows(axle)) == len(axle['cells']) + 2
+        'all': cpu['axle_all'] / cpu['wheel_all'],
+        'torque': cpu['axle_torque'] / cpu['wheel_all'],
+        'all_profile': cpu['axle_all_profile'] / cpu['wheel_all_profile'],
+        'torque_profile': cpu['axle_torque_profile'] / cpu['wheel_all_profile']})
+    rows = run.axle_markdown_rows(axle)
+    assert len(rows) == len(axle['cells']) + 4
+    assert sum(run.PROFILE_WORDS in row for row in rows) == 3 + 2
+    assert sum('p99 ≤ 5 ms, none lost' in row for row in rows) == 2
+
+
+def test_subjects_run_on_fast_dds_defaults_or_the_package_profile(monkeypatch):
+    monkeypatch.setenv(bench_node.PROFILES_FILE_VARIABLE, '/elsewhere/profile.xml')
+    assert bench_node.PROFILES_FILE_VARIABLE not in bench_node.middleware_environment('default')
+    profile = bench_node.middleware_environment('profile')[bench_node.PROFILES_FILE_VARIABLE]
+    assert Path(profile) == BENCH.parent / 'config' / 'fastdds.xml' and Path(profile).is_file()
 
 
 @pytest.mark.parametrize('receiver', ['python', 'native'])

@@ -16,17 +16,21 @@
 
 import os
 from pathlib import Path
+import re
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from ros_harness import AXLE
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
+from test_axle_node import assert_axle_outputs_match
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = 'steer_tyre_kinematics'
@@ -57,7 +61,7 @@ def test_executables_and_config_are_installed(install):
     for executable in EXECUTABLES:
         path = prefix / 'lib' / PACKAGE / executable
         assert path.is_file() and os.access(path, os.X_OK), path
-    for config in sorted((ROOT / 'config').glob('*.yaml')):
+    for config in sorted((ROOT / 'config').iterdir()):
         installed = prefix / 'share' / PACKAGE / 'config' / config.name
         assert installed.read_bytes() == config.read_bytes()
     assert (prefix / 'share' / PACKAGE / 'package.xml').is_file()
@@ -110,3 +114,41 @@ def test_installed_node_with_installed_front_left_yaml_publishes_correct_outputs
             assert outputs.contact_drift.data == state.contact_drift
             assert [point.x, point.y, point.z] == state.contact_point.tolist()
         assert process.stop() == 0
+
+
+def test_installed_axle_node_with_the_installed_fast_dds_profile_publishes_correct_outputs(
+        install):
+    base, environment = install
+    prefix = base / PACKAGE
+    profile = prefix / 'share' / PACKAGE / 'config' / 'fastdds.xml'
+    with NodeProcess(executable=str(prefix / 'lib' / PACKAGE / 'steer_axle_node'),
+                     env={**environment, 'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)},
+                     subject=AXLE) as process, RosClient(subject=AXLE) as client:
+        client.wait_for_node(process)
+        thetas = [-7.5, -0.25, 0.0, 1.0, 9.0]
+        for theta in thetas:
+            client.publish_input(AXLE_DEFAULTS, theta)
+        for theta, outputs in zip(thetas, client.collect(len(thetas))):
+            assert_axle_outputs_match(outputs, AXLE_DEFAULTS, theta)
+        assert process.stop() == 0
+        # Fast DDS reports a profile it cannot parse, or cannot find, and goes on without it.
+        assert 'XMLPARSER' not in process.stdout() + process.stderr()
+
+
+def test_fast_dds_reports_a_profile_it_cannot_parse(tmp_path):
+    # What the test above looks for: an element Fast DDS does not know in the profile.
+    broken = tmp_path / 'fastdds.xml'
+    broken.write_text((ROOT / 'config' / 'fastdds.xml').read_text().replace(
+        'nackSupressionDuration', 'nackSuppressionDuration'))
+    probe = ('import rclpy\n'
+             'from std_msgs.msg import Float64\n'
+             'rclpy.init()\n'
+             'rclpy.create_node("probe").create_publisher(Float64, "probe", 1)\n'
+             'rclpy.shutdown()\n')
+    result = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
+                            env={**os.environ, 'FASTRTPS_DEFAULT_PROFILES_FILE': str(broken)},
+                            timeout=60)
+    assert result.returncode == 0
+    # Without the colours of Fast DDS' log lines:
+    printed = re.sub('\x1b\\[[0-9;]*m', '', result.stdout + result.stderr)
+    assert "[XMLPARSER Error] Invalid element found into 'writerTimesType'" in printed
