@@ -231,8 +231,10 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
     stamps = set.intersection(*(set(by_stamp) for by_stamp in arrivals)) if arrivals else set()
     latencies_us = np.array([max(by_stamp[stamp] for by_stamp in arrivals) - stamp
                              for stamp in stamps]) / 1e3
-    # Lost inputs in one run leave one long gap between the send stamps of delivered ones.
+    # Lost inputs in one run leave one long gap between the send stamps of delivered ones; a
+    # sender that paused sends the inputs it missed back to back when it resumes.
     gaps_ms = np.diff(np.sort(np.fromiter(stamps, dtype=np.int64, count=len(stamps)))) / 1e6
+    send_gaps_ms = np.diff(np.array(send_stamps, dtype=np.int64)) / 1e6
     delivered = min([*([len(stamps)] if record['arrivals'] else []), *record['counts'].values()],
                     default=None)
     return {
@@ -248,6 +250,7 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
         'receiver_cpu_us_per_input': receiver_ns / 1e3 / sent['sent'],
         'sender_cpu_us_per_input': sent['cpu_s'] * 1e6 / sent['sent'],
         'longest_gap_ms': float(gaps_ms.max()) if gaps_ms.size else None,
+        'longest_send_gap_ms': float(send_gaps_ms.max()) if send_gaps_ms.size else None,
         'sender_acked': sent['acked'],
     }
 
@@ -262,8 +265,8 @@ def summarise(trials):
             'sent': sum(trial['sent'] for trial in trials),
             'lost': sum(losses) if losses else None,
             'sender_acked': all(trial['sender_acked'] for trial in trials),
-            'longest_gap_ms': max((trial['longest_gap_ms'] for trial in trials
-                                   if trial['longest_gap_ms'] is not None), default=None),
+            **{key: max((trial[key] for trial in trials if trial.get(key) is not None),
+                        default=None) for key in ('longest_gap_ms', 'longest_send_gap_ms')},
             **{key: median(key) for key in ('sent_hz', 'p50_us', 'p99_us', 'cpu_us_per_input',
                                             'cpu_main_thread_us_per_input',
                                             'receiver_cpu_us_per_input',

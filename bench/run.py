@@ -192,12 +192,18 @@ def ratio_rows(axle):
             for name in axle['cpu_ratio_to_wheel_all']]
 
 
+def sender_pause(cell):
+    """Return the words of the sender's longest pause in a cell ('' in reports without it)."""
+    pause = cell.get('longest_send_gap_ms')
+    return '' if pause is None else f' (the sender paused {pause:.1f} ms at most)'
+
+
 def axle_rows(axle):
     """Return the printed table's rows of the axle section."""
     rows = [f"axle {name:19s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
             f"us/input  p50 {figure(cell['p50_us']):>5s} us  p99 {figure(cell['p99_us']):>6s} "
-            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}  {receiver(cell)} receiver "
-            f"{cell['receiver_cpu_us_per_input']:4.0f}, sender "
+            f"us  lost {figure(cell['lost'], 'd')}/{cell['sent']}{sender_pause(cell)}  "
+            f"{receiver(cell)} receiver {cell['receiver_cpu_us_per_input']:4.0f}, sender "
             f"{cell['sender_cpu_us_per_input']:3.0f} us/input: {trial_cores(cell):.2f} cores"
             for name, cell in axle['cells'].items()]
     rows += [f"axle CPU per input / the wheel node's, all subscribed"
@@ -216,7 +222,8 @@ def axle_markdown_rows(axle):
         rows.append(f"| {cell_words(name, cell)}, `{axle['executor']}`, {cell['rate_hz']:.0f} "
                     f"Hz for {axle['duration_s']:g} s: CPU per input | "
                     f"{cell['cpu_us_per_input']:.0f} µs"
-                    f"{latency}, lost {cell['lost']} of {cell['sent']:,}; {receiver(cell)} "
+                    f"{latency}, lost {cell['lost']} of {cell['sent']:,}{sender_pause(cell)}; "
+                    f'{receiver(cell)} '
                     'receiver '
                     f"{cell['receiver_cpu_us_per_input']:.0f} µs, sender "
                     f"{cell['sender_cpu_us_per_input']:.0f} µs: {trial_cores(cell):.2f} cores "

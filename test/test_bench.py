@@ -144,6 +144,8 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
         assert cell['outputs_subscribed'] == subscribed_counts[name]
         assert 0 <= cell['lost'] <= cell['sent'] and cell['cpu_us_per_input'] > 0
         assert cell['receiver_cpu_us_per_input'] > 0 and cell['sender_cpu_us_per_input'] > 0
+        # The longest pause between two sends is at least their mean interval.
+        assert cell['longest_send_gap_ms'] >= 0.9 * 1e3 / settings['rate']
         # The three processes cannot have used more than the machine.
         assert 0 < run.trial_cores(cell) <= os.cpu_count()
     # One repetition: the ratios are those of its cells, each over the wheel node's on the
@@ -158,6 +160,7 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
     assert len(rows) == len(axle['cells']) + 4
     assert sum(run.PROFILE_WORDS in row for row in rows) == 3 + 2
     assert sum('p99 ≤ 5 ms, none lost' in row for row in rows) == 2
+    assert sum('(the sender paused ' in row for row in rows) == len(axle['cells'])
 
 
 def test_subjects_run_on_fast_dds_defaults_or_the_package_profile(monkeypatch):
