@@ -2,7 +2,7 @@
 # and no ROS:
 #   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
 #   make test   builds .venv and runs the whole test suite (on TEST_WORKERS=2 processes)
-#   make bench  builds .venv, runs the benchmark (about 20 min), writes docs/benchmark.json
+#   make bench  builds .venv, runs the benchmark (about 45 min), writes docs/benchmark.json
 #   make soak   builds .venv, runs the node at 1 kHz for 10 minutes, writes docs/soak.json
 #   make stops  builds .venv, stops the node 40 times per executor under load (docs/stops.json)
 #   make docs   builds .venv, builds the documentation site (doc/) into build/docs with Sphinx
