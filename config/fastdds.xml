@@ -10,9 +10,11 @@
   wakes Fast DDS' event thread (dds.ev): at 1 kHz with all outputs subscribed, 46 us per input
   of the wheel node's CPU and 109 to 135 us of the axle node's went to that thread. With 10 ms
   the timer is still running when the next sample is sent, so it wakes the thread once in 10 ms
-  per writer. A lost sample is then sent again at most 10 ms later than without this profile;
-  the outputs' KEEP_LAST history of 100 holds 100 ms of them at 1 kHz. Measured in
-  doc/performance.md ("Steered axle node").
+  per writer. What it costs: a reader's request to resend a lost sample within 10 ms of its
+  sending is ignored, and the sample is sent again when the reader asks again, after a later
+  heartbeat of the writer (at the latest its periodic one, every 3 s); the outputs' KEEP_LAST
+  history of 100 holds 100 ms of them at 1 kHz. Measured in doc/performance.md ("Steered axle
+  node").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
