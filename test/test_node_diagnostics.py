@@ -304,10 +304,17 @@ def test_sim_time_without_clock_then_with_clock():
             message.clock.sec, message.clock.nanosec = int(sim[0]), int(sim[0] % 1 * 1e9)
             clock.publish(message)
             client.publish_angle(0.1)
-        for _ in range(3):
+        # Until a report finds the clock running: the node's /clock subscription has to match
+        # the new publisher first, which took more than three reports in a loaded test run.
+        for _ in range(10):
             status = reports.next_status(while_doing=tick)
-        assert status.level == DiagnosticStatus.OK, status.message
+            if reports.received[-1][1].header.stamp.sec >= 1000:
+                break
         assert reports.received[-1][1].header.stamp.sec >= 1000
+        # Its period began with the clock at 0: no rate over it. The next one has one.
+        assert values_of(status)['input rate (Hz)'] == 'unknown'
+        status = reports.next_status(while_doing=tick)
+        assert status.level == DiagnosticStatus.OK, status.message
         # About 50 inputs per simulated second: the rate is on the node clock, sim time here.
         assert float(values_of(status)['input rate (Hz)']) < 20.0
         assert process.returncode is None
