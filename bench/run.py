@@ -179,17 +179,26 @@ def receiver(cell):
     return cell.get('receiver', 'python')
 
 
+def on_defaults(name):
+    """Return (the name of an axle cell or ratio on Fast DDS' defaults, whether name's is not)."""
+    base = name.removesuffix('_profile')
+    return base, base != name
+
+
 def cell_words(name, cell):
     """Return what an axle cell measures, for the Performance table."""
-    words = AXLE_CELL_WORDS[name.removesuffix('_profile')].format(
-        count=cell['outputs_subscribed'])
-    return f'{words}, {PROFILE_WORDS}' if cell.get('middleware') == 'profile' else words
+    base, profile = on_defaults(name)
+    words = AXLE_CELL_WORDS[base].format(count=cell['outputs_subscribed'])
+    return f'{words}, {PROFILE_WORDS}' if profile else words
 
 
 def ratio_rows(axle):
     """Return (ratio name, words, target key, on the profile) of each ratio an axle report has."""
-    return [(name, *AXLE_RATIO_WORDS[name.removesuffix('_profile')], name.endswith('_profile'))
-            for name in axle['cpu_ratio_to_wheel_all']]
+    rows = []
+    for name in axle['cpu_ratio_to_wheel_all']:
+        base, profile = on_defaults(name)
+        rows.append((name, *AXLE_RATIO_WORDS[base], profile))
+    return rows
 
 
 def sender_pause(cell):
@@ -223,9 +232,8 @@ def axle_markdown_rows(axle):
                     f"Hz for {axle['duration_s']:g} s: CPU per input | "
                     f"{cell['cpu_us_per_input']:.0f} µs"
                     f"{latency}, lost {cell['lost']} of {cell['sent']:,}{sender_pause(cell)}; "
-                    f'{receiver(cell)} '
-                    'receiver '
-                    f"{cell['receiver_cpu_us_per_input']:.0f} µs, sender "
+                    f"{receiver(cell)} receiver {cell['receiver_cpu_us_per_input']:.0f} µs, "
+                    'sender '
                     f"{cell['sender_cpu_us_per_input']:.0f} µs: {trial_cores(cell):.2f} cores "
                     '| — | — | '
                     f"{'p99 ≤ 5 ms, none lost' if name in AXLE_TARGET_CELLS else ''} |".replace(

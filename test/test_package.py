@@ -34,6 +34,8 @@ from test_axle_node import assert_axle_outputs_match
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = 'steer_tyre_kinematics'
+# The variable that makes Fast DDS 2.14 load a profile (bench_node.PROFILES_FILE_VARIABLE).
+PROFILES_FILE_VARIABLE = 'FASTRTPS_DEFAULT_PROFILES_FILE'
 EXECUTABLES = ('steer_tyre_node', 'steer_axle_node', 'steer_tyre_bag', 'steer_tyre_sweep',
                'steer_tyre_demo')
 
@@ -122,7 +124,7 @@ def test_installed_axle_node_with_the_installed_fast_dds_profile_publishes_corre
     prefix = base / PACKAGE
     profile = prefix / 'share' / PACKAGE / 'config' / 'fastdds.xml'
     with NodeProcess(executable=str(prefix / 'lib' / PACKAGE / 'steer_axle_node'),
-                     env={**environment, 'FASTRTPS_DEFAULT_PROFILES_FILE': str(profile)},
+                     env={**environment, PROFILES_FILE_VARIABLE: str(profile)},
                      subject=AXLE) as process, RosClient(subject=AXLE) as client:
         client.wait_for_node(process)
         thetas = [-7.5, -0.25, 0.0, 1.0, 9.0]
@@ -146,7 +148,7 @@ def test_fast_dds_reports_a_profile_it_cannot_parse(tmp_path):
              'rclpy.create_node("probe").create_publisher(Float64, "probe", 1)\n'
              'rclpy.shutdown()\n')
     result = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True,
-                            env={**os.environ, 'FASTRTPS_DEFAULT_PROFILES_FILE': str(broken)},
+                            env={**os.environ, PROFILES_FILE_VARIABLE: str(broken)},
                             timeout=60)
     assert result.returncode == 0
     # Without the colours of Fast DDS' log lines:
