@@ -153,12 +153,12 @@ class AxleSide:
             object.__setattr__(self, field_name, _vector(f'{self.name}.{field_name}',
                                                          getattr(self, field_name)))
 
-    @property
+    @cached_property
     def kingpin_axis(self):
         """Kingpin unit vector u, the same in A as in C_i (eq. 2)."""
         return self.kingpin.kingpin_axis
 
-    @property
+    @cached_property
     def wheel_radius(self):
         """R_w, m."""
         return self.kingpin.wheel_radius
@@ -326,7 +326,7 @@ class AxleGeometry:
                 raise ValueError('right.tie_rod_inner: the tie rods steer the two wheels opposite '
                                  'ways as the rack moves')
 
-    @property
+    @cached_property
     def sides(self):
         """(left, right) AxleSide."""
         return (self.left, self.right)

@@ -432,7 +432,8 @@ def kingpin_moment_at(geometry, point, force, torque=None):
     Float 3-sequences give a float without numpy; arrays (..., 3) broadcast.
     """
     (u1, u2, u3), (p1, p2, p3) = geometry.kingpin_axis, geometry.ground_point
-    if not any(isinstance(vector, np.ndarray) for vector in (point, force, torque)):
+    if not (isinstance(point, np.ndarray) or isinstance(force, np.ndarray)
+            or isinstance(torque, np.ndarray)):
         r1, r2, r3 = point[0] - p1, point[1] - p2, point[2] - p3
         f1, f2, f3 = force
         moment = (u1 * (r2 * f3 - r3 * f2) + u2 * (r3 * f1 - r1 * f3)

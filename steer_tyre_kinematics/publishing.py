@@ -230,13 +230,13 @@ class OutputPublishers:
             self._frame_id = frame_id
             self._counted_ns = None
         if self._counted_ns is None or now_ns - self._counted_ns >= SUBSCRIBER_COUNT_PERIOD_NS:
-            self._subscribed = tuple(handle.get_subscription_count() > 0
-                                     for handle, _, _ in self._encoders)
+            # Nobody to read an output (a recorder is a subscriber too): skip its encoding and
+            # write until the next count.
+            self._subscribed = tuple(encoder for encoder in self._encoders
+                                     if encoder[0].get_subscription_count() > 0)
             self._counted_ns = now_ns
-        for subscribed, (handle, encode, indices) in zip(self._subscribed, self._encoders):
-            # Nobody to read it (a recorder is a subscriber too): skip its encoding and write.
-            if subscribed:
-                handle.publish_raw(encode(sec, nanosec, values, indices))
+        for handle, encode, indices in self._subscribed:
+            handle.publish_raw(encode(sec, nanosec, values, indices))
 
 
 class SteeringNode(Node):
