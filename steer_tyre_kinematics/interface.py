@@ -63,7 +63,12 @@ QUANTITIES = WheelState._fields + ('kingpin_moment',)
 # Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth. 100 messages hold
 # 100 ms at 1 kHz: with 10, stalls of the shared machine lost inputs at 500 Hz (bench/run.py).
 OUTPUT_QOS_DEPTH = 100
-INPUT_QOS_DEPTH = 100
+# The inputs' KEEP_LAST history (reliability: parameter input_qos), 1 s at 1 kHz: the inputs
+# of a burst that the node takes slower than they come (a sender catching up after a stall, a
+# bag played fast) wait instead of being dropped. A sender's 333 ms pause at 1 kHz lost 215 to
+# 231 of the axle node's inputs with 100, none with 1000 (doc/performance.md). Under a
+# sustained overload the outputs then lag by up to this many inputs.
+INPUT_QOS_DEPTH = 1000
 
 # Not per input: RViz markers of the latest state, at most marker_rate Hz while subscribed, and
 # the status of the steering input every diagnostics_period s on diagnostic_updater's absolute

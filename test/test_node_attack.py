@@ -41,6 +41,8 @@ from rcl_interfaces.msg import ParameterValue
 from rcl_interfaces.srv import SetParameters
 from rcl_interfaces.srv import SetParametersAtomically
 import rclpy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rclpy.signals import SignalHandlerOptions
 from ros_harness import AXLE
@@ -51,6 +53,12 @@ from ros_harness import run_node
 from ros_harness import WHEEL
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
+from std_msgs.msg import Float64
+from steer_tyre_kinematics.axle import SIDES
+from steer_tyre_kinematics.axle import solve_axle
+from steer_tyre_kinematics.interface import AXLE_QUANTITIES
+from steer_tyre_kinematics.interface import axle_quantity_values
+from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
@@ -80,13 +88,17 @@ FLOOD_S = 10.0
 # executor only.
 AXLE_PARAMS_FILE_CASES = 10
 AXLE_FLOOD_S = 5.0
+# Inputs published back to back by the burst test: four times the input history of 100 that lost
+# most of them.
+BURST_INPUTS = 400
 # The TF child frames: the wheel node's, the axle node's two.
 CHILD_FRAME_PARAMETERS = ('tf_child_frame', 'left.tf_child_frame', 'right.tf_child_frame')
 # MB: how far the node's resident memory may stay above its level before the floods, after each.
 # On the EventsExecutor it rises by the high-water mark of its queue of events, which outgrows
-# the DDS queues of depth 100 while the node lags (about 30 to 50 MB after a flood here: some
-# 400,000 events of about 100 bytes; freed and reused, not returned to the system), and stays
-# under the same bound however many floods follow; on the SingleThreadedExecutor it stays flat.
+# the DDS input history (interface.INPUT_QOS_DEPTH) while the node lags (about 30 to 50 MB
+# after a flood here: some 400,000 events of about 100 bytes; freed and reused, not returned to
+# the system), and stays under the same bound however many floods follow; on the
+# SingleThreadedExecutor it stays flat.
 FLOOD_MEMORY_BOUND_MB = {'events': 96.0, 'single_threaded': 8.0}
 
 
@@ -542,6 +554,47 @@ def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executo
         assert max(levels) - levels[0] <= FLOOD_MEMORY_BOUND_MB[executor], levels
         assert process.stop() == 0
         assert 'Traceback' not in process.stderr()
+
+
+def burst_answer(subject, angle):
+    """Return what the burst test reads of subject's answer to an input angle (rad)."""
+    values = subject.table.defaults
+    if subject is AXLE:
+        axle = AXLE.table.build(values)
+        loads = tuple(((0.0, 0.0, values[f'{side}.vertical_load']), None) for side in SIDES)
+        return axle_quantity_values(axle, solve_axle(axle, angle), loads)[
+            AXLE_QUANTITIES.index('steering_wheel_torque')]
+    return solve_float(geometry_from_parameters(values), angle).camber
+
+
+@pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)
+def test_a_burst_of_inputs_is_answered_whole(subject):
+    """
+    A sender catching up after a stall: its inputs back to back, more than 100, all answered.
+
+    The node takes them slower than they come, so they wait in its input history (of
+    INPUT_QOS_DEPTH): a history of 100 lost most of them.
+    """
+    namespace = f'/burst_{subject.program}'
+    topic = 'steering_wheel_torque' if subject is AXLE else 'camber'
+    qos = QoSProfile(depth=BURST_INPUTS, reliability=ReliabilityPolicy.RELIABLE)
+    angles = [0.2 * index / BURST_INPUTS for index in range(BURST_INPUTS)]
+    with NodeProcess(namespace=namespace, subject=subject) as process, \
+            RosClient(namespace, subject=subject) as client:
+        client.wait_for_node(process)
+        received = []
+        client.node.create_subscription(Float64, topic, received.append, qos)
+        publisher = client.node.create_publisher(Float64, subject.angle_topics[0], qos)
+        assert client.spin_until(lambda: publisher.get_subscription_count() > 0, 10.0)
+        client.spin_for(1.0)  # until the node's writer has matched the new reader too
+        received.clear()
+        for angle in angles:
+            publisher.publish(Float64(data=angle))
+        client.spin_until(lambda: len(received) >= BURST_INPUTS, REPLY_TIMEOUT_S)
+        assert len(received) == BURST_INPUTS
+        assert [message.data for message in received] == [
+            burst_answer(subject, angle) for angle in angles]
+        assert process.stop() == 0
 
 
 @pytest.mark.parametrize('signal_number', [signal.SIGINT, signal.SIGTERM])

@@ -30,6 +30,7 @@ from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.interface import AXLE_OUTPUTS
 from steer_tyre_kinematics.interface import AXLE_QUANTITIES
 from steer_tyre_kinematics.interface import axle_quantity_values
+from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS, axle_from_parameters, AXLE_PARAMETERS
@@ -93,6 +94,14 @@ def test_topic_table(output):
     assert table_row(f'`{output.topic}`', WHEEL_TOPICS) == [
         f'`{output.topic}`', output.msgtype, 'out', output.unit, output.meaning,
         f'reliable, volatile, depth {OUTPUT_QOS_DEPTH}']
+
+
+def test_topic_table_gives_the_inputs_depth():
+    inputs = [line for line in WHEEL_TOPICS.splitlines()
+              if line.startswith('| `') and line.split('|')[3].strip().startswith('in')]
+    assert len(inputs) == 3
+    for line in inputs:
+        assert line.endswith(f'| `input_qos`, depth {INPUT_QOS_DEPTH} |')
 
 
 def test_topic_table_lists_the_outputs_in_table_order():
