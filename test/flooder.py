@@ -19,7 +19,7 @@ Usage: python flooder.py NAMESPACE SECONDS [TOPIC], TOPIC steering_angle by defa
 node's steering_wheel_angle, say). Waits until the topic has a subscriber, prints
 'flooding' when it starts and the number of messages published when it ends (or on SIGINT).
 The angles sweep -0.5 to 0.5 rad; publishing is best-effort as fast as rclpy allows (reliable
-QoS of depth 100, the node's input QoS, so the publisher blocks only as DDS flow control does).
+QoS of depth 100, so the publisher blocks only as DDS flow control does).
 """
 
 import sys

@@ -54,7 +54,6 @@ from ros_harness import WHEEL
 from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from std_msgs.msg import Float64
-from steer_tyre_kinematics.axle import SIDES
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.interface import AXLE_QUANTITIES
 from steer_tyre_kinematics.interface import axle_quantity_values
@@ -69,6 +68,7 @@ from steer_tyre_kinematics.publishing import StopRequest
 from steer_tyre_kinematics.tf_frames import frames_problem
 from test_axle_node import assert_axle_outputs_match
 from test_axle_node import input_theta
+from test_axle_node import static_wrenches
 from test_node import assert_outputs_match
 import yaml
 
@@ -556,15 +556,16 @@ def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executo
         assert 'Traceback' not in process.stderr()
 
 
-def burst_answer(subject, angle):
-    """Return what the burst test reads of subject's answer to an input angle (rad)."""
+def burst_answers(subject, angles):
+    """Return what the burst test reads of subject's answer to each input angle (rad)."""
     values = subject.table.defaults
     if subject is AXLE:
-        axle = AXLE.table.build(values)
-        loads = tuple(((0.0, 0.0, values[f'{side}.vertical_load']), None) for side in SIDES)
-        return axle_quantity_values(axle, solve_axle(axle, angle), loads)[
-            AXLE_QUANTITIES.index('steering_wheel_torque')]
-    return solve_float(geometry_from_parameters(values), angle).camber
+        axle, wrenches = AXLE.table.build(values), static_wrenches(values)
+        torque = AXLE_QUANTITIES.index('steering_wheel_torque')
+        return [axle_quantity_values(axle, solve_axle(axle, angle), wrenches)[torque]
+                for angle in angles]
+    geometry = geometry_from_parameters(values)
+    return [solve_float(geometry, angle).camber for angle in angles]
 
 
 @pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)
@@ -592,8 +593,7 @@ def test_a_burst_of_inputs_is_answered_whole(subject):
             publisher.publish(Float64(data=angle))
         client.spin_until(lambda: len(received) >= BURST_INPUTS, REPLY_TIMEOUT_S)
         assert len(received) == BURST_INPUTS
-        assert [message.data for message in received] == [
-            burst_answer(subject, angle) for angle in angles]
+        assert [message.data for message in received] == burst_answers(subject, angles)
         assert process.stop() == 0
 
 
