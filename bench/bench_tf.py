@@ -16,11 +16,12 @@
 """
 Time what /tf adds to the node's work per input, in process (no DDS reader, no executor).
 
-The node's own per-input path, SteerTyreNode._publish (solve, the outputs nobody subscribes
-to skipped, the latest state kept), with tf_child_frame empty and set, alternating within each
-repetition; and the parts /tf adds: the two transforms of the state (tf_frames.wheel_transforms,
-the contact frame's pose), their TFMessage bytes (messages.tf_message_encoder) and the publish
-of those bytes with no reader. Medians of the repetitions, µs per input.
+The node's own per-input path, SteerTyreNode._publish_stamped (solve, the outputs nobody
+subscribes to skipped, the latest state kept), with tf_child_frame empty and set, alternating
+within each repetition; and the parts /tf adds: the two transforms of the state
+(tf_frames.wheel_transforms, the contact frame's pose), their TFMessage bytes
+(messages.tf_message_encoder) and the publish of those bytes with no reader. Medians of the
+repetitions, µs per input.
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=<private> python bench/bench_tf.py
 """
@@ -66,8 +67,8 @@ def measure(repeats=7, inputs=20_000):
         def set_tf(child):
             node.set_parameters([Parameter('tf_child_frame', value=child)])
         cases = {
-            'node, tf_child_frame empty': (lambda: set_tf(''), node._publish, angles),
-            'node, tf_child_frame set': (lambda: set_tf(CHILD), node._publish, angles),
+            'node, tf_child_frame empty': (lambda: set_tf(''), node._publish_stamped, angles),
+            'node, tf_child_frame set': (lambda: set_tf(CHILD), node._publish_stamped, angles),
             'wheel_transforms': (None, wheel_transforms, states),
             'tf_message_encoder': (None, encode, transforms),
             'TfPublisher.publish (encoding too), no reader': (None, publisher.publish,

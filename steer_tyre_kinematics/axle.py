@@ -72,6 +72,7 @@ from .kinematics import _chunk_rows
 from .kinematics import _FIELD_SHAPES
 from .kinematics import _solve_chunk
 from .kinematics import _steering_terms
+from .kinematics import kingpin_moment_at
 from .kinematics import KingpinGeometry
 from .kinematics import solve_float
 from .kinematics import steering_angle_from_road_wheel_angle
@@ -955,8 +956,36 @@ def steering_wheel_torque(state, moments):
     generalised force of the loads on theta, by virtual work. For vertical loads F_z,i alone,
     Q = -d(F_zL h_L + F_zR h_R)/d(theta). Floats or arrays.
     """
-    (rate_left, rate_right), (moment_left, moment_right) = state.steering_rates, moments
+    return _generalised_force(state.steering_rates, moments)
+
+
+def _generalised_force(rates, moments):
+    """Return M_L d(delta_L)/d(theta) + M_R d(delta_R)/d(theta) of (rates, moments) pairs."""
+    (rate_left, rate_right), (moment_left, moment_right) = rates, moments
     return moment_left * rate_left + moment_right * rate_right
+
+
+def steering_wheel_torque_at(axle, theta, wrenches):
+    """
+    Return Q, N m, at steering-wheel angle theta (rad) of the ground's wrenches on the tyres.
+
+    wrenches: ((F_L, tau_L), (F_R, tau_R)), the ground's force (N) and couple (N m; None: no
+    couple) on each tyre at its contact point, in A. Q is steering_wheel_torque of solve_axle's
+    state with each wheel's kingpin moment of its wrench at its contact point T_i
+    (kinematics.kingpin_moment_at). A float theta solves only what Q needs, the linkage and the
+    two wheels, not the axle's bicycle angle, Ackermann terms and body heights: a node that
+    publishes only the steering loads saves that work. NaN beyond the reach. Floats or arrays
+    (wrenches broadcast against theta).
+    """
+    if isinstance(theta, (int, float)):
+        _, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
+        wheels = tuple(solve_float(side, delta) for side, delta in zip(axle.sides, deltas))
+    else:
+        state = solve_axle(axle, theta)
+        rates, wheels = state.steering_rates, state.wheels
+    return _generalised_force(rates, tuple(
+        kingpin_moment_at(side, wheel.contact_point, force, torque)
+        for side, wheel, (force, torque) in zip(axle.sides, wheels, wrenches)))
 
 
 def rack_force(axle, torque):

@@ -40,6 +40,9 @@ topic itself, ``rack_force`` not for the ackermann linkage; a change of ``input`
 ``right.tf_child_frame`` set, also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped
 as the outputs, of that wheel's transforms frame_id -> child frame (the wheel pose in A) and
 child frame -> <child frame>_contact (tf_frames.py), of both wheels when both are set.
+While the subscribed outputs read nothing but interface.AXLE_STEERING_QUANTITIES (say
+steering_wheel_torque alone) and no wheel goes on /tf, an input solves only the linkage and the
+two wheels (interface.axle_steering_values), not the axle's own angles and heights.
 ``markers``: both wheels as the wheel node draws them and the rack and tie rods (LINE_LIST);
 ``/diagnostics``: the status of the steering input with the linkage and its reach. A
 steering-wheel or bicycle angle beyond the linkage's reach is ignored, counted, with a
@@ -54,6 +57,7 @@ import sys
 
 from visualization_msgs.msg import MarkerArray
 
+from .axle import AxleState
 from .axle import SIDES
 from .axle import solve_axle
 from .axle import steering_wheel_angle_from_bicycle_angle
@@ -64,6 +68,8 @@ from .interface import ACKERMANN_CMD_TOPIC
 from .interface import AXLE_NODE_NAME
 from .interface import AXLE_QUANTITIES
 from .interface import axle_quantity_values
+from .interface import AXLE_STEERING_QUANTITIES
+from .interface import axle_steering_values
 from .interface import AXLE_TYRE_WRENCH_TOPICS
 from .interface import BICYCLE_ANGLE_CMD_TOPIC
 from .interface import published_axle_outputs
@@ -174,11 +180,14 @@ class SteerAxleNode(SteeringNode):
             self._ignore_unreachable(UNREACHABLE_STEERING_WHEEL_ANGLE,
                                      f'steering-wheel angle {angle}', axle.reach, owner)
             return
-        state = solve_axle(axle, theta)
-        values = axle_quantity_values(axle, state, tuple(
-            self._wrench_in_force(topic, force)
-            for topic, force in zip(AXLE_TYRE_WRENCH_TOPICS, self._static_forces)))
-        self._accept(axle, state, sec, nanosec, values)
+        wrenches = tuple(self._wrench_in_force(topic, force)
+                         for topic, force in zip(AXLE_TYRE_WRENCH_TOPICS, self._static_forces))
+        if self._tf_wheels or not self._outputs.read <= AXLE_STEERING_QUANTITIES:
+            state = solve_axle(axle, theta)
+            self._accept(axle, state, sec, nanosec, axle_quantity_values(axle, state, wrenches))
+        else:
+            # Only the steering system is read: the markers solve the rest if they are shown.
+            self._accept(axle, theta, sec, nanosec, axle_steering_values(axle, theta, wrenches))
 
     def _new_marker_array(self):
         self._wheel_marker_arrays = tuple(new_marker_array(f'{AXLE_NODE_NAME}/{side}')
@@ -189,6 +198,8 @@ class SteerAxleNode(SteeringNode):
 
     def _fill_markers(self, latest):
         axle, state, _ = latest
+        if not isinstance(state, AxleState):
+            state = solve_axle(axle, state)
         stamp, frame_id = self._marker_stamp(latest)
         for side, wheel, array in zip(axle.sides, state.wheels, self._wheel_marker_arrays):
             fill_marker_array(array, stamp, frame_id,

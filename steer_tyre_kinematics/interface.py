@@ -29,6 +29,7 @@ import numpy as np
 from .axle import rack_force
 from .axle import SIDES
 from .axle import steering_wheel_torque
+from .axle import steering_wheel_torque_at
 from .kinematics import kingpin_moment_at
 from .kinematics import WheelState
 
@@ -266,6 +267,29 @@ def axle_quantity_values(axle, state, wrenches):
     return (state.steering_wheel_angle, state.bicycle_angle, left_delta, *left, right_delta,
             *right, torque, rack_force(axle, torque), state.body_lift, state.body_roll,
             state.ackermann_error, state.ackermann_percentage)
+
+
+# The steering system's quantities: axle_steering_values fills them from the linkage and the
+# two contact points alone, for a node that reads nothing else.
+AXLE_STEERING_QUANTITIES = frozenset({'steering_wheel_angle', 'steering_wheel_torque',
+                                      'rack_force'})
+_THETA, _TORQUE, _RACK_FORCE = (AXLE_QUANTITIES.index(name) for name in (
+    'steering_wheel_angle', 'steering_wheel_torque', 'rack_force'))
+
+
+def axle_steering_values(axle, theta, wrenches):
+    """
+    Return a list over AXLE_QUANTITIES of which only AXLE_STEERING_QUANTITIES are filled.
+
+    Their numbers are axle_quantity_values' of solve_axle(axle, theta) with these wrenches
+    (the same meaning); the others are None. axle.steering_wheel_torque_at: a float theta
+    solves only the linkage and the two wheels.
+    """
+    values = [None] * len(AXLE_QUANTITIES)
+    torque = steering_wheel_torque_at(axle, theta, wrenches)
+    values[_THETA], values[_TORQUE], values[_RACK_FORCE] = (
+        theta, torque, rack_force(axle, torque))
+    return values
 
 
 def quantity_indices(output, quantities=QUANTITIES):

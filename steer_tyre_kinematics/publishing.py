@@ -175,10 +175,12 @@ class OutputPublishers:
     """
     A node's publishers of the rows of an outputs table, and the encoders of their bytes.
 
-    One publisher per advertised row (interface.Output), with the output QoS. publish() encodes
-    each output (messages.MESSAGE_TYPES' encoder, built again when frame_id changes) and writes
-    it, but only where someone subscribes. The subscriber counts are asked of the middleware
-    again once SUBSCRIBER_COUNT_PERIOD_NS has passed since they last were: for every input below
+    One publisher per advertised row (interface.Output), with the output QoS. For each input,
+    refresh() and then publish(), which encodes each output (messages.MESSAGE_TYPES' encoder,
+    built again when frame_id changes) and writes it, but only where someone subscribes; between
+    the two, read names the quantities those outputs need, so that a node may compute no other.
+    The subscriber counts are asked of the middleware again by refresh() once
+    SUBSCRIBER_COUNT_PERIOD_NS has passed since they last were: for every input below
     100 Hz, at 1 kHz for one in ten (23 calls of get_subscription_count cost the axle node 17 us
     per input back to back, 33 us at 1 kHz with the caches cold). Publishers' matched events
     would do it without asking, but rclpy 7.1.6's EventsExecutor crashes (SIGSEGV) once a
@@ -213,11 +215,12 @@ class OutputPublishers:
         """Return the publishers, in the order of the outputs."""
         return tuple(self._by_topic.values())
 
-    def publish(self, sec, nanosec, values, frame_id, now_ns):
+    def refresh(self, frame_id, now_ns):
         """
-        Publish every subscribed output of values (a tuple over quantities) in frame_id.
+        Make ready to publish an input in frame_id; set read to what the subscribed outputs read.
 
-        now_ns: time.monotonic_ns() of the input, for the subscriber counts' period.
+        now_ns: time.monotonic_ns() of the input, for the subscriber counts' period. read: the
+        names, of the quantities given to __init__, that the subscribed outputs are filled from.
         """
         if frame_id != self._frame_id:
             # Per output: its publisher's handle, its encoder's encode for frame_id and the
@@ -234,7 +237,12 @@ class OutputPublishers:
             # write until the next count.
             self._subscribed = tuple(encoder for encoder in self._encoders
                                      if encoder[0].get_subscription_count() > 0)
+            self.read = frozenset(self._quantities[index] for _, _, indices in self._subscribed
+                                  for index in indices)
             self._counted_ns = now_ns
+
+    def publish(self, sec, nanosec, values):
+        """Publish every subscribed output of values (over quantities), as the last refresh()."""
         for handle, encode, indices in self._subscribed:
             handle.publish_raw(encode(sec, nanosec, values, indices))
 
@@ -276,6 +284,8 @@ class SteeringNode(Node):
         # The last valid input on time.monotonic_ns() (cheap), and as the reports place it on
         # the node clock.
         self._last_input_steady_ns = self._last_input_ns = None
+        # The input being solved, on time.monotonic_ns().
+        self._input_steady_ns = None
         # The node clock's last jump back: when it landed (ns, 0 before any) and, until the
         # next report names it, by how much (ns, negative).
         self._jumped_to_ns, self._unreported_jump_ns = 0, None
@@ -529,6 +539,8 @@ class SteeringNode(Node):
         """_publish the input angle at its header stamp, or at the node clock for (0, 0)."""
         if sec == 0 and nanosec == 0:
             sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
+        self._input_steady_ns = time.monotonic_ns()
+        self._outputs.refresh(self._values['frame_id'], self._input_steady_ns)
         self._publish(angle, sec, nanosec)
 
     def _on_steering_angle(self, data):
@@ -638,16 +650,19 @@ class SteeringNode(Node):
             + 'input ages restart from here')
 
     def _accept(self, geometry, state, sec, nanosec, values):
-        """Publish the outputs of values (a solved input); keep it for the timers and count it."""
-        steady_ns = time.monotonic_ns()
-        self._outputs.publish(sec, nanosec, values, self._values['frame_id'], steady_ns)
+        """
+        Publish the outputs of values (a solved input); keep it for the timers and count it.
+
+        state: what the subclass's _fill_markers and _tf_transforms take (its solved state).
+        """
+        self._outputs.publish(sec, nanosec, values)
         if self._tf_publisher is not None:
             # With or without subscribers, as a TransformBroadcaster: TF listeners join late.
             self._tf_publisher.publish(sec, nanosec, self._tf_transforms(state))
         # For the timers: the markers' latest state, the count and time of valid inputs.
         self._latest = (geometry, state, (sec, nanosec))
         self._accepted += 1
-        self._last_input_steady_ns = steady_ns
+        self._last_input_steady_ns = self._input_steady_ns
 
     def _publish_markers(self):
         """Publish the markers of the latest state if someone subscribes and it is not shown."""

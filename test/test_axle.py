@@ -32,8 +32,11 @@ from steer_tyre_kinematics.axle import rack_steering_rate
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.axle import steering_wheel_angle_from_bicycle_angle
 from steer_tyre_kinematics.axle import steering_wheel_torque
+from steer_tyre_kinematics.axle import steering_wheel_torque_at
 from steer_tyre_kinematics.interface import AXLE_QUANTITIES
 from steer_tyre_kinematics.interface import axle_quantity_values
+from steer_tyre_kinematics.interface import AXLE_STEERING_QUANTITIES
+from steer_tyre_kinematics.interface import axle_steering_values
 from steer_tyre_kinematics.kinematics import kingpin_moment_at
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
@@ -245,6 +248,36 @@ def test_rack_force_balances_the_tie_rods_statically(axle):
     np.testing.assert_allclose(rack_force, pull_along_y, rtol=1e-9, atol=1e-9)
     torque = values[AXLE_QUANTITIES.index('steering_wheel_torque')]
     np.testing.assert_allclose(torque, rack_force * axle.rack_rate, rtol=1e-12)
+
+
+@pytest.mark.parametrize('axle', GENERATED[:4] + GENERATED_ACKERMANN[:3],
+                         ids=lambda axle: f'{axle.linkage}{axle.track:.3f}')
+def test_steering_values_alone_are_the_full_solves(axle):
+    """axle_steering_values (float and array) equal axle_quantity_values' numbers of them."""
+    rng = np.random.default_rng(11)
+    low, high = axle.reach
+    thetas = np.concatenate([np.linspace(low, high, 9), [high + 0.01, 0.0]])
+    wrenches = [(rng.normal(0.0, 1000.0, 3) + [0.0, 0.0, 4000.0], rng.normal(0.0, 50.0, 3)),
+                ((0.0, 0.0, 3800.0), None)]
+    full = axle_quantity_values(axle, solve_axle(axle, thetas), wrenches)
+    steering = axle_steering_values(axle, thetas, wrenches)
+    for index, name in enumerate(AXLE_QUANTITIES):
+        if name in AXLE_STEERING_QUANTITIES:
+            np.testing.assert_array_equal(steering[index], full[index], err_msg=name)
+        else:
+            assert steering[index] is None, name
+    float_wrenches = [(tuple(force.tolist()), tuple(couple.tolist())) if couple is not None
+                      else (force, None) for force, couple in wrenches]
+    for index, theta in enumerate(thetas.tolist()):
+        numbers = axle_steering_values(axle, theta, float_wrenches)
+        for name in AXLE_STEERING_QUANTITIES:
+            position = AXLE_QUANTITIES.index(name)
+            assert isinstance(numbers[position], float), name
+            np.testing.assert_allclose(numbers[position], full[position][index], rtol=1e-13,
+                                       atol=1e-12, err_msg=name)
+    # Beyond the reach there is no torque: NaN, as the full solve gives.
+    assert math.isnan(steering_wheel_torque_at(axle, high + 0.01, float_wrenches))
+    assert not math.isnan(steering_wheel_torque_at(axle, high, float_wrenches))
 
 
 def test_centring_torque_of_the_default_car():

@@ -60,24 +60,46 @@ def values():
     return quantity_values(geometry, solve_float(geometry, 0.1), (0.0, 0.0, 4000.0))
 
 
+def publish(outputs, sec, nanosec, values, frame_id, now_ns):
+    """Write one input's outputs as a node does: refresh, then publish."""
+    outputs.refresh(frame_id, now_ns)
+    outputs.publish(sec, nanosec, values)
+
+
 def test_counts_are_asked_once_a_period_and_only_subscribed_outputs_written():
     node, clock = FakeNode(), [1_000_000_000]
     outputs = publishing.OutputPublishers(node, OUTPUTS, QUANTITIES)
     first, second = (node.handles[output.topic] for output in OUTPUTS[:2])
     first.subscribers = 1
     state = values()
-    outputs.publish(1, 2, state, 'wheel_body', clock[0])
+    publish(outputs, 1, 2, state, 'wheel_body', clock[0])
     assert [handle.count_calls for handle in node.handles.values()] == [1] * len(OUTPUTS)
     assert len(first.published) == 1 and not second.published
     # A subscriber that appears within the period is not asked about: its output waits.
     second.subscribers = 1
     clock[0] += PERIOD_NS - 1
-    outputs.publish(1, 3, state, 'wheel_body', clock[0])
+    publish(outputs, 1, 3, state, 'wheel_body', clock[0])
     assert first.count_calls == 1 and len(first.published) == 2 and not second.published
     clock[0] += 1
-    outputs.publish(1, 4, state, 'wheel_body', clock[0])
+    publish(outputs, 1, 4, state, 'wheel_body', clock[0])
     assert first.count_calls == second.count_calls == 2
     assert len(first.published) == 3 and len(second.published) == 1
     # A new frame_id builds the encoders again and asks again.
-    outputs.publish(1, 5, state, 'other', clock[0])
+    publish(outputs, 1, 5, state, 'other', clock[0])
     assert first.count_calls == 3 and len(second.published) == 2
+
+
+def test_read_names_the_quantities_of_the_subscribed_outputs_as_counted():
+    node, clock = FakeNode(), [1_000_000_000]
+    outputs = publishing.OutputPublishers(node, OUTPUTS, QUANTITIES)
+    outputs.refresh('wheel_body', clock[0])
+    assert outputs.read == frozenset()
+    by_topic = {output.topic: output for output in OUTPUTS}
+    node.handles['wheel_pose'].subscribers = node.handles['camber'].subscribers = 1
+    # Counted again only once the period has passed: till then read is the last count's.
+    outputs.refresh('wheel_body', clock[0] + PERIOD_NS - 1)
+    assert outputs.read == frozenset()
+    outputs.refresh('wheel_body', clock[0] + PERIOD_NS)
+    assert outputs.read == frozenset(by_topic['wheel_pose'].quantities
+                                     + by_topic['camber'].quantities)
+    assert len(outputs.read) == 3
