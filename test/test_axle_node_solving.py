@@ -14,6 +14,7 @@
 
 """steer_axle_node in this process: what it solves for an input follows what is subscribed."""
 
+import copy
 import time
 
 import pytest
@@ -114,9 +115,9 @@ def test_only_the_steering_system_is_solved_while_only_it_is_read(node_and_reade
     node._fill_markers(node._latest)
     assert solves.calls == 1
     solves.calls = 0
-    drawn_later = serialize_message(node._marker_array)
+    drawn_later = copy.deepcopy(node._marker_array)
     node._fill_markers((axle, solve_axle(axle, theta), stamp))
-    assert drawn_later == serialize_message(node._marker_array)
+    assert node._marker_array == drawn_later
 
     # A wheel on /tf needs the wheels' poses of every input: solved whole.
     node.set_parameters([Parameter('left.tf_child_frame', value='left_wheel')])
