@@ -311,9 +311,15 @@ def test_sim_time_without_clock_then_with_clock():
             if reports.received[-1][1].header.stamp.sec >= 1000:
                 break
         assert reports.received[-1][1].header.stamp.sec >= 1000
-        # Its period began with the clock at 0: no rate over it. The next one has one.
+        # Its period began with the clock at 0: no rate over it. The next ones have one, and
+        # are OK once they find the inputs fresh on the sim clock: under load a report can
+        # find them stale ('no valid steering input for 1.1 s' once in a fresh-clone run, the
+        # inputs behind while the ticks' clock went on).
         assert values_of(status)['input rate (Hz)'] == 'unknown'
-        status = reports.next_status(while_doing=tick)
+        for _ in range(10):
+            status = reports.next_status(while_doing=tick)
+            if status.level == DiagnosticStatus.OK:
+                break
         assert status.level == DiagnosticStatus.OK, status.message
         # About 50 inputs per simulated second: the rate is on the node clock, sim time here.
         assert float(values_of(status)['input rate (Hz)']) < 20.0
