@@ -209,6 +209,8 @@ class OutputPublishers:
                           for output in outputs}
         self.outputs = tuple(outputs)
         self._frame_id = self._encoders = None
+        # Nothing is written or read until refresh() has counted the new publishers' readers.
+        self._subscribed, self.read = (), frozenset()
 
     @property
     def publishers(self):

@@ -92,6 +92,7 @@ def test_counts_are_asked_once_a_period_and_only_subscribed_outputs_written():
 def test_read_names_the_quantities_of_the_subscribed_outputs_as_counted():
     node, clock = FakeNode(), [1_000_000_000]
     outputs = publishing.OutputPublishers(node, OUTPUTS, QUANTITIES)
+    assert outputs.read == frozenset()
     outputs.refresh('wheel_body', clock[0])
     assert outputs.read == frozenset()
     by_topic = {output.topic: output for output in OUTPUTS}
@@ -103,3 +104,8 @@ def test_read_names_the_quantities_of_the_subscribed_outputs_as_counted():
     assert outputs.read == frozenset(by_topic['wheel_pose'].quantities
                                      + by_topic['camber'].quantities)
     assert len(outputs.read) == 3
+    # Advertised again: nothing counts as read until the next refresh counts the readers.
+    outputs.advertise(OUTPUTS[:1])
+    assert outputs.read == frozenset()
+    outputs.publish(1, 6, values())
+    assert not any(handle.published for handle in node.handles.values())
