@@ -270,11 +270,10 @@ def axle_quantity_values(axle, state, wrenches):
 
 
 # The steering system's quantities: axle_steering_values fills them from the linkage and the
-# two contact points alone, for a node that reads nothing else.
-AXLE_STEERING_QUANTITIES = frozenset({'steering_wheel_angle', 'steering_wheel_torque',
-                                      'rack_force'})
-_THETA, _TORQUE, _RACK_FORCE = (AXLE_QUANTITIES.index(name) for name in (
-    'steering_wheel_angle', 'steering_wheel_torque', 'rack_force'))
+# two wheels alone, for a node that reads nothing else.
+_STEERING_NAMES = ('steering_wheel_angle', 'steering_wheel_torque', 'rack_force')
+AXLE_STEERING_QUANTITIES = frozenset(_STEERING_NAMES)
+_THETA, _TORQUE, _RACK_FORCE = (AXLE_QUANTITIES.index(name) for name in _STEERING_NAMES)
 
 
 def axle_steering_values(axle, theta, wrenches):
