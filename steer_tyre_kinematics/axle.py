@@ -814,15 +814,26 @@ def solve_axle(axle, theta):
     """
     if not isinstance(theta, (int, float)):
         return _solve_axle_array(axle, np.asarray(theta, dtype=float))
-    rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
-    wheels = left, right = tuple(solve_float(side, delta)
-                                 for side, delta in zip(axle.sides, deltas))
+    rack, deltas, rates, wheels = _linkage_and_wheels(axle, theta)
+    left, right = wheels
     psi_b, error, percentage = _ackermann_terms(
         axle, left.road_wheel_angle, right.road_wheel_angle,
         left.rotation[1][0], left.rotation[0][0], right.rotation[1][0], right.rotation[0][0])
     return AxleState(float(theta), rack, psi_b, deltas, rates, wheels,
                      *_body_terms(axle, left.jacking_height, right.jacking_height), error,
                      percentage)
+
+
+def _linkage_and_wheels(axle, theta):
+    """
+    Return (rack travel, (delta_L, delta_R), their rates, the two WheelStates) of a float theta.
+
+    The linkage at theta (NaN beyond the reach) and each wheel by solve_float at its delta_i:
+    what solve_axle and steering_wheel_torque_at solve of a float first.
+    """
+    rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
+    return rack, deltas, rates, tuple(solve_float(side, delta)
+                                      for side, delta in zip(axle.sides, deltas))
 
 
 def _body_terms(axle, height_left, height_right):
@@ -978,8 +989,7 @@ def steering_wheel_torque_at(axle, theta, wrenches):
     (wrenches broadcast against theta).
     """
     if isinstance(theta, (int, float)):
-        _, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
-        wheels = tuple(solve_float(side, delta) for side, delta in zip(axle.sides, deltas))
+        _, _, rates, wheels = _linkage_and_wheels(axle, theta)
     else:
         state = solve_axle(axle, theta)
         rates, wheels = state.steering_rates, state.wheels
