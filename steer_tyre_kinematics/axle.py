@@ -72,6 +72,7 @@ from .kinematics import _chunk_rows
 from .kinematics import _FIELD_SHAPES
 from .kinematics import _solve_chunk
 from .kinematics import _steering_terms
+from .kinematics import contact_point_float
 from .kinematics import kingpin_moment_at
 from .kinematics import KingpinGeometry
 from .kinematics import solve_float
@@ -785,8 +786,8 @@ def _linkage(axle, theta):
     """
     if axle.linkage == 'rack':
         rack = axle.rack_rate * theta
-        (left_delta, left_rate, left_cs), (right_delta, right_rate, right_cs) = (
-            _rack_solution(side, rack) for side in axle.sides)
+        left_delta, left_rate, left_cs = _rack_solution(axle.left, rack)
+        right_delta, right_rate, right_cs = _rack_solution(axle.right, rack)
         return rack, (left_delta, right_delta), (axle.rack_rate * left_rate,
                                                  axle.rack_rate * right_rate), (left_cs, right_cs)
     psi_b = theta / axle.steering_ratio
@@ -814,26 +815,15 @@ def solve_axle(axle, theta):
     """
     if not isinstance(theta, (int, float)):
         return _solve_axle_array(axle, np.asarray(theta, dtype=float))
-    rack, deltas, rates, wheels = _linkage_and_wheels(axle, theta)
-    left, right = wheels
+    rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
+    left, right = wheels = tuple(solve_float(side, delta)
+                                 for side, delta in zip(axle.sides, deltas))
     psi_b, error, percentage = _ackermann_terms(
         axle, left.road_wheel_angle, right.road_wheel_angle,
         left.rotation[1][0], left.rotation[0][0], right.rotation[1][0], right.rotation[0][0])
     return AxleState(float(theta), rack, psi_b, deltas, rates, wheels,
                      *_body_terms(axle, left.jacking_height, right.jacking_height), error,
                      percentage)
-
-
-def _linkage_and_wheels(axle, theta):
-    """
-    Return (rack travel, (delta_L, delta_R), their rates, the two WheelStates) of a float theta.
-
-    The linkage at theta (NaN beyond the reach) and each wheel by solve_float at its delta_i:
-    what solve_axle and steering_wheel_torque_at solve of a float first.
-    """
-    rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
-    return rack, deltas, rates, tuple(solve_float(side, delta)
-                                      for side, delta in zip(axle.sides, deltas))
 
 
 def _body_terms(axle, height_left, height_right):
@@ -984,18 +974,24 @@ def steering_wheel_torque_at(axle, theta, wrenches):
     couple) on each tyre at its contact point, in A. Q is steering_wheel_torque of solve_axle's
     state with each wheel's kingpin moment of its wrench at its contact point T_i
     (kinematics.kingpin_moment_at). A float theta solves only what Q needs, the linkage and the
-    two wheels, not the axle's bicycle angle, Ackermann terms and body heights: a node that
-    publishes only the steering loads saves that work. NaN beyond the reach. Floats or arrays
-    (wrenches broadcast against theta).
+    two contact points (kinematics.contact_point_float), not the rest of the wheels' states nor
+    the axle's bicycle angle, Ackermann terms and body heights: a node that publishes only the
+    steering loads saves that work. NaN beyond the reach. Floats or arrays (wrenches broadcast
+    against theta).
     """
+    left, right = axle.sides
     if isinstance(theta, (int, float)):
-        _, _, rates, wheels = _linkage_and_wheels(axle, theta)
+        _, (delta_left, delta_right), rates, _ = _linkage(axle, within_reach(axle, theta))
+        contact_left = contact_point_float(left, delta_left)
+        contact_right = contact_point_float(right, delta_right)
     else:
         state = solve_axle(axle, theta)
-        rates, wheels = state.steering_rates, state.wheels
-    return _generalised_force(rates, tuple(
-        kingpin_moment_at(side, wheel.contact_point, force, torque)
-        for side, wheel, (force, torque) in zip(axle.sides, wheels, wrenches)))
+        rates = state.steering_rates
+        contact_left, contact_right = (wheel.contact_point for wheel in state.wheels)
+    (force_left, couple_left), (force_right, couple_right) = wrenches
+    return _generalised_force(rates, (
+        kingpin_moment_at(left, contact_left, force_left, couple_left),
+        kingpin_moment_at(right, contact_right, force_right, couple_right)))
 
 
 def rack_force(axle, torque):

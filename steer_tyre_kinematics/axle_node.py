@@ -42,7 +42,8 @@ as the outputs, of that wheel's transforms frame_id -> child frame (the wheel po
 child frame -> <child frame>_contact (tf_frames.py), of both wheels when both are set.
 While the subscribed outputs read nothing but interface.AXLE_STEERING_QUANTITIES (say
 steering_wheel_torque alone) and no wheel goes on /tf, an input solves only the linkage and the
-two wheels (interface.axle_steering_values), not the axle's own angles and heights.
+two wheels' contact points (interface.axle_steering_values), not the rest of the wheels' states
+nor the axle's own angles and heights.
 ``markers``: both wheels as the wheel node draws them and the rack and tie rods (LINE_LIST);
 ``/diagnostics``: the status of the steering input with the linkage and its reach. A
 steering-wheel or bicycle angle beyond the linkage's reach is ignored, counted, with a

@@ -270,7 +270,7 @@ def axle_quantity_values(axle, state, wrenches):
 
 
 # The steering system's quantities: axle_steering_values fills them from the linkage and the
-# two wheels alone, for a node that reads nothing else.
+# two wheels' contact points alone, for a node that reads nothing else.
 _STEERING_NAMES = ('steering_wheel_angle', 'steering_wheel_torque', 'rack_force')
 AXLE_STEERING_QUANTITIES = frozenset(_STEERING_NAMES)
 _THETA, _TORQUE, _RACK_FORCE = (AXLE_QUANTITIES.index(name) for name in _STEERING_NAMES)
@@ -282,7 +282,7 @@ def axle_steering_values(axle, theta, wrenches):
 
     Their numbers are axle_quantity_values' of solve_axle(axle, theta) with these wrenches
     (the same meaning); the others are None. axle.steering_wheel_torque_at: a float theta
-    solves only the linkage and the two wheels.
+    solves only the linkage and the two wheels' contact points.
     """
     values = [None] * len(AXLE_QUANTITIES)
     torque = steering_wheel_torque_at(axle, theta, wrenches)

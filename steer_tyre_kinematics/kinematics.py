@@ -179,11 +179,18 @@ class _SteeringTerms(NamedTuple):
     """(3, 15): r11, r12, ..., r33 (row-major, eq. 5), W (eq. 9), T0 (eqs. 16-17)."""
     linear_rows: tuple
     """The 15 columns of linear as (ss, sc, 1) coefficient triples of floats."""
+    contact_rows: tuple
+    """Those of r11, r21, r31, r13, r23, r33 and W: what contact_point_float reads."""
     contact_point: np.ndarray
     """(9, 3): T = W + a (r11, r21, r31) - b (r13, r23, r33), a = R_w sin(beta), b = R_w cos(beta),
     as (ss, sc, 1, a ss, a sc, a, b ss, b sc, b) @ contact_point."""
     quaternion: np.ndarray
     """(2, 4): (x, y, z, w) = (sign(c) s, |c|) @ quaternion."""
+
+
+# The columns of _SteeringTerms.linear that contact_point_float reads: r11, r21, r31, r13, r23,
+# r33 and W.
+_CONTACT_COLUMNS = (0, 3, 6, 2, 5, 8, 9, 10, 11)
 
 
 def _steering_terms(axis, ground_point, radius, origin=(0.0, 0.0, 0.0)):
@@ -199,8 +206,9 @@ def _steering_terms(axis, ground_point, radius, origin=(0.0, 0.0, 0.0)):
     wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * (skew @ p), np.array(origin)])
     original_contact_point = wheel_center - radius * rotation[:, 2::3]
     linear = np.concatenate([rotation, wheel_center, original_contact_point], axis=1)
+    linear_rows = tuple(map(tuple, linear.T.tolist()))
     return _SteeringTerms(
-        linear, tuple(map(tuple, linear.T.tolist())),
+        linear, linear_rows, tuple(linear_rows[index] for index in _CONTACT_COLUMNS),
         np.concatenate([wheel_center, rotation[:, 0::3], -rotation[:, 2::3]]),
         np.array([[*u, 0.0], [0.0, 0.0, 0.0, 1.0]]))
 
@@ -253,23 +261,49 @@ def solve_float(geometry, delta):
     linear = [a * ss + b * sc + i for a, b, i in geometry._terms.linear_rows]
     r11, r12, r13, r21, r22, r23, r31, r32, r33, w_x, w_y, w_z = linear[:12]
     original = tuple(linear[12:])
-
-    # Row 3 of R is a unit vector, so n = cos(gamma) (eqs. 13-14). The rim point
-    # W + R_w (sin(b) i - cos(b) k) is lowest at sin(b) = -r31 / n, cos(b) = r33 / n.
-    n = math.sqrt(r31 * r31 + r33 * r33)
+    n = math.sqrt(r31 * r31 + r33 * r33)   # cos(gamma) (eqs. 13-14)
     if n != 0.0:
-        ratio = geometry.wheel_radius / n
-        a, b = ratio * -r31, ratio * r33
-        contact = (w_x + a * r11 - b * r13, w_y + a * r21 - b * r23, w_z + a * r31 - b * r33)
+        contact = _lowest_rim_point(geometry.wheel_radius, n, w_x, w_y, w_z, r11, r21, r31, r13,
+                                    r23, r33)
     else:
         contact = original          # a disc lying flat (|theta| = 45 deg): beta = 0, T = T0
-
     u1, u2, u3 = geometry.kingpin_axis
     q_xyz = math.copysign(s, sc)    # sign(c) s: the quaternion's sign makes w >= 0
     return WheelState((w_x, w_y, w_z), ((r11, r12, r13), (r21, r22, r23), (r31, r32, r33)),
                       (u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c)),
                       math.atan2(r32, n), contact, math.atan2(-r31, r33), original,
                       -geometry.wheel_radius - contact[2], math.atan2(r21, r11))
+
+
+def contact_point_float(geometry, delta):
+    """
+    Return T, m, in C: solve_float's contact_point alone, for one float delta (rad).
+
+    A tuple of floats, without numpy: the lowest rim point from W and the columns 1 and 3 of R
+    (nine of solve_float's fifteen terms), for a caller that needs T only, as the kingpin moment
+    of a wheel load does (kingpin_moment_at). NaN for a non-finite delta.
+    """
+    delta = float(delta) if math.isfinite(delta) else math.nan
+    s, c = math.sin(0.5 * delta), math.cos(0.5 * delta)
+    ss, sc = s * s, s * c
+    r11, r21, r31, r13, r23, r33, w_x, w_y, w_z = [
+        a * ss + b * sc + i for a, b, i in geometry._terms.contact_rows]
+    n = math.sqrt(r31 * r31 + r33 * r33)
+    if n == 0.0:    # a disc lying flat: T = T0
+        return solve_float(geometry, delta).contact_point
+    return _lowest_rim_point(geometry.wheel_radius, n, w_x, w_y, w_z, r11, r21, r31, r13, r23, r33)
+
+
+def _lowest_rim_point(radius, n, w_x, w_y, w_z, r11, r21, r31, r13, r23, r33):
+    """
+    Return T, m: the lowest point of the rim of radius R_w (m) of a float state, n != 0.
+
+    n = sqrt(r31^2 + r33^2) = cos(gamma), as row 3 of R is a unit vector (eqs. 13-14). The rim
+    point W + R_w (sin(b) i - cos(b) k) is lowest at sin(b) = -r31 / n, cos(b) = r33 / n.
+    """
+    ratio = radius / n
+    a, b = ratio * -r31, ratio * r33
+    return (w_x + a * r11 - b * r13, w_y + a * r21 - b * r23, w_z + a * r31 - b * r33)
 
 
 def _check_out(out, shape):

@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 from steer_tyre_kinematics import kinematics
 from steer_tyre_kinematics.kinematics import contact_drift
+from steer_tyre_kinematics.kinematics import contact_point_float
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import paper_camber_eq15
 from steer_tyre_kinematics.kinematics import paper_cos_contact_drift_eq21
@@ -288,6 +289,20 @@ def test_float_and_array_paths_agree_everywhere(geometry):
     assert_float_path_agrees(geometry, deltas)
 
 
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::5] + FLAT_DISC_GEOMETRIES,
+                         ids=geometry_id)
+def test_contact_point_float_is_solve_floats_contact_point_to_the_bit(geometry):
+    """Random, huge, near-flat and non-finite angles (NaN where solve_float gives NaN)."""
+    deltas = [*np.random.default_rng(11).uniform(-4.0 * np.pi, 4.0 * np.pi, 100).tolist(),
+              0.0, -0.0, 5e-324, np.pi, -np.pi, 1e6, -1e300, 3, math.nan, math.inf, -math.inf,
+              *map(float, flattest_angles(geometry))]
+    for delta in deltas:
+        contact = contact_point_float(geometry, delta)
+        assert all(type(value) is float for value in contact), delta
+        np.testing.assert_array_equal(contact, solve_float(geometry, delta).contact_point,
+                                      err_msg=f'delta = {delta!r}')
+
+
 @pytest.mark.parametrize('size', [0, 1, 2, CHUNK - 1, CHUNK, CHUNK + 1, 2 * CHUNK + 3])
 def test_arrays_around_the_chunk_length(size):
     deltas = np.random.default_rng(size).uniform(-7.0, 7.0, size)
@@ -347,8 +362,10 @@ def test_a_disc_lying_flat_keeps_beta_zero_and_t_at_t0():
     linear = geometry._terms.linear.copy()
     linear[:, 6] = 0.0
     linear[0, 8] = -1.0
+    rows = tuple(map(tuple, linear.T.tolist()))
     geometry.__dict__['_terms'] = geometry._terms._replace(
-        linear=linear, linear_rows=tuple(map(tuple, linear.T.tolist())))
+        linear=linear, linear_rows=rows,
+        contact_rows=tuple(rows[column] for column in kinematics._CONTACT_COLUMNS))
     deltas = np.array([0.3, np.pi, -0.2])
     state = solve(geometry, deltas)
     assert state.rotation[1, 2, 0] == state.rotation[1, 2, 2] == 0.0
@@ -356,6 +373,9 @@ def test_a_disc_lying_flat_keeps_beta_zero_and_t_at_t0():
     np.testing.assert_array_equal(state.contact_point[1], state.original_contact_point[1])
     assert np.all(np.isfinite(state.contact_point))
     assert_float_path_agrees(geometry, deltas)
+    for delta in deltas.tolist():
+        np.testing.assert_array_equal(contact_point_float(geometry, delta),
+                                      solve_float(geometry, delta).contact_point)
 
 
 # Shrunk counterexamples of the generated cases of test_properties.py: what its tolerances
