@@ -170,16 +170,16 @@ class SteerAxleNode(SteeringNode):
         """Solve for the input angle and publish every read output with this header stamp."""
         axle = self._geometry
         theta = angle
-        owner = f'{axle.linkage} linkage'
         if self._bicycle_input:
             theta = steering_wheel_angle_from_bicycle_angle(axle, angle)
             if math.isnan(theta):
                 self._ignore_unreachable(UNREACHABLE_BICYCLE_ANGLE, f'bicycle angle {angle}',
-                                         axle.bicycle_angle_reach, owner)
+                                         axle.bicycle_angle_reach, f'{axle.linkage} linkage')
                 return
         elif not axle.reach[0] <= theta <= axle.reach[1]:
             self._ignore_unreachable(UNREACHABLE_STEERING_WHEEL_ANGLE,
-                                     f'steering-wheel angle {angle}', axle.reach, owner)
+                                     f'steering-wheel angle {angle}', axle.reach,
+                                     f'{axle.linkage} linkage')
             return
         wrenches = tuple(self._wrench_in_force(topic, force)
                          for topic, force in zip(AXLE_TYRE_WRENCH_TOPICS, self._static_forces))
