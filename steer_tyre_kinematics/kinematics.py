@@ -450,8 +450,7 @@ def kingpin_moment(geometry, delta, force, torque=None):
     """
     if isinstance(delta, (int, float)) and not any(
             isinstance(vector, np.ndarray) for vector in (force, torque)):
-        return kingpin_moment_at(geometry, solve_float(geometry, delta).contact_point, force,
-                                 torque)
+        return kingpin_moment_at(geometry, contact_point_float(geometry, delta), force, torque)
     return kingpin_moment_at(geometry, solve(geometry, np.asarray(delta, dtype=float))
                              .contact_point, force, torque)
 
