@@ -367,8 +367,8 @@ class AxleGeometry:
         narrowed further, for linkages that steer the wheels that far, to where the bicycle
         angle reaches +-pi/2 (psi_L + psi_R = +-pi, found by sampling and bisection), beyond
         which it is undefined. ackermann: steering_ratio * (-pi/2, pi/2), narrowed where a wheel's
-        road-wheel angle leaves its kingpin's reach (kinematics.road_wheel_angle_reach); the
-        ends are excluded.
+        road-wheel angle leaves its kingpin's reach (kinematics.road_wheel_angle_reach). The
+        ends are included; at a toggle or a wheel's reach end d(delta_i)/d(theta) is infinite.
         """
         if self.linkage == 'ackermann':
             return tuple(self.steering_ratio * angle for angle in _ackermann_bicycle_reach(self))
@@ -795,10 +795,24 @@ def _linkage(axle, theta):
     deltas = tuple(steering_angle_from_road_wheel_angle(side.kingpin, psi) for side, psi in
                    zip(axle.sides, ackermann_road_wheel_angles(axle, psi_b)))
     with np.errstate(invalid='ignore', divide='ignore'):
-        rates = tuple(_ackermann_wheel_gain(psi_b, shift)
-                      / (road_wheel_rate(side.kingpin, delta) * axle.steering_ratio)
+        rates = tuple(_divided(_ackermann_wheel_gain(psi_b, shift),
+                               road_wheel_rate(side.kingpin, delta) * axle.steering_ratio)
                       for side, delta, shift in zip(axle.sides, deltas, shifts))
     return math.nan * theta, deltas, rates, (None, None)
+
+
+def _divided(numerator, denominator):
+    """
+    Return numerator / denominator, by a zero as IEEE 754 and numpy divide: +-inf, 0 / 0 NaN.
+
+    At an end of a kingpin's road-wheel reach d(psi_i)/d(delta_i) is 0 and d(delta_i)/d(theta)
+    infinite, as at a rack toggle; Python's float division would raise there.
+    """
+    if not isinstance(denominator, float) or denominator != 0.0:
+        return numerator / denominator
+    if numerator == 0.0 or math.isnan(numerator):
+        return math.nan
+    return math.copysign(math.inf, numerator) * math.copysign(1.0, denominator)
 
 
 def solve_axle(axle, theta):

@@ -191,6 +191,29 @@ def test_toggle_bounds_the_reach():
         assert all(math.isnan(rate) for rate in beyond.steering_rates)
 
 
+def test_a_wheels_reach_end_gives_an_infinite_rate_on_the_ackermann_linkage():
+    # A steep left kingpin: its road-wheel angle turns back at 36 deg, where the high end of
+    # the reach is, d(psi_L)/d(delta_L) = 0 and so d(delta_L)/d(theta) is infinite. The float
+    # path divides by that 0 as IEEE 754 does, instead of raising; the array path's cosines
+    # (numpy's own) leave it a few ulp off 0 there.
+    axle = axle_from_parameters({**AXLE_DEFAULTS, 'linkage': 'ackermann',
+                                 'left.caster_angle': 0.9})
+    high = axle.reach[1]
+    assert high < axle.steering_ratio * 0.5 * math.pi
+    wrenches = [((0.0, 0.0, 4000.0), None)] * 2
+    torque_index = AXLE_QUANTITIES.index('steering_wheel_torque')
+    state = solve_axle(axle, high)
+    assert state.steering_rates[0] == math.inf and 0.0 < state.steering_rates[1] < 1.0
+    assert axle_quantity_values(axle, state, wrenches)[torque_index] == -math.inf
+    assert steering_wheel_torque_at(axle, high, wrenches) == -math.inf
+    state = solve_axle(axle, np.array([high]))
+    assert abs(state.steering_rates[0][0]) > 1e12
+    assert abs(axle_quantity_values(axle, state, wrenches)[torque_index][0]) > 1e12
+    assert axle_module._divided(0.0, 0.0) != axle_module._divided(0.0, 0.0)
+    assert axle_module._divided(-2.0, -0.0) == math.inf
+    assert axle_module._divided(3.0, 2.0) == 1.5
+
+
 @pytest.mark.parametrize('axle', GENERATED[::3] + GENERATED_ACKERMANN[::2],
                          ids=lambda axle: f'{axle.linkage}{axle.track:.3f}')
 def test_steering_rates_are_the_derivatives_of_the_kingpin_angles(axle):

@@ -15,6 +15,7 @@
 """steer_axle_node in this process: what it solves for an input follows what is subscribed."""
 
 import copy
+import math
 import time
 
 import pytest
@@ -131,3 +132,23 @@ def test_only_the_steering_system_is_solved_while_only_it_is_read(node_and_reade
     received.update(subscribe(node, reader, executor, ('left/camber',)))
     assert answer(node, executor, received) == expected(topics + ('left/camber',))
     assert solves.calls == 2 * len(THETAS)
+
+
+def test_an_input_at_a_wheels_reach_end_is_published_as_infinite_torque(node_and_reader):
+    # With a steep left kingpin on the ackermann linkage the high end of the reach is where the
+    # left wheel's road-wheel angle turns back: d(delta_L)/d(theta) is infinite there.
+    node, reader, executor, _ = node_and_reader
+    assert node.set_parameters_atomically([
+        Parameter('linkage', value='ackermann'),
+        Parameter('left.caster_angle', value=0.9)]).successful
+    high = node._geometry.reach[1]
+    for topics in (('steering_wheel_torque',), ('steering_wheel_torque', 'left/camber')):
+        received = subscribe(node, reader, executor, topics)
+        accepted = node._accepted
+        node._on_steering_angle(serialize_message(Float64(data=high)))
+        deadline = time.monotonic() + 10.0
+        while not all(received.values()):
+            assert time.monotonic() < deadline, f'no answer on {topics}'
+            executor.spin_once(timeout_sec=0.05)
+        assert node._accepted == accepted + 1
+        assert received['steering_wheel_torque'][-1].data == -math.inf
