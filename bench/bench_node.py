@@ -455,7 +455,7 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
     with config/fastdds.xml; and the axle node with all subscribed by the Python receiver, as
     the rest of the benchmark receives. Ratios (AXLE_RATIOS): the axle's CPU per input over the
     wheel's with all subscribed (native receivers) on the same middleware settings, the median
-    over repetitions of the two in the same repetition.
+    over repetitions of the two in the same repetition (cpu_ratios_per_repetition: each).
     """
     trials = {name: [] for name, *_ in AXLE_CELLS}
     ratios = {name: [] for name in AXLE_RATIOS}
@@ -488,7 +488,8 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
                              **summarise(trials[name])}
                       for name, subject, subscribed, _, receiver, middleware in AXLE_CELLS},
             'cpu_ratio_to_wheel_all': {name: statistics.median(values)
-                                       for name, values in ratios.items()}}
+                                       for name, values in ratios.items()},
+            'cpu_ratios_per_repetition': ratios}
 
 
 def main():

@@ -63,7 +63,7 @@ FULL = {
     'core': {'repeats': 7},
     'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 5, 'search_duration': 5.0},
     'outputs': {'rate': 1000, 'duration': 10.0, 'repeats': 3},
-    'axle': {'rate': 1000, 'duration': 60.0, 'repeats': 1},
+    'axle': {'rate': 1000, 'duration': 60.0, 'repeats': 3},
     'bag': {'messages': 1_000_000, 'repeats': 3},
     'fleet': {'bags': 16, 'messages': 100_000, 'repeats': 3},
 }
@@ -207,6 +207,21 @@ def sender_pause(cell):
     return '' if pause is None else f' (the sender paused {pause:.1f} ms at most)'
 
 
+def trials_words(axle, cell):
+    """Return how long an axle cell ran: its trial's duration, and their count if several."""
+    count = cell['repetitions']
+    return f"{axle['duration_s']:g} s" + (f' × {count}, the medians' if count > 1 else '')
+
+
+def axle_ratio(axle, name, sign):
+    """Return a ratio of measure_axle() in words: the median, and each repetition's if several."""
+    each = axle.get('cpu_ratios_per_repetition', {}).get(name, ())
+    words = f"{axle['cpu_ratio_to_wheel_all'][name]:.2f}{sign}"
+    if len(each) < 2:
+        return words
+    return f"{words} (median of {', '.join(f'{value:.2f}{sign}' for value in each)})"
+
+
 def axle_rows(axle):
     """Return the printed table's rows of the axle section."""
     rows = [f"axle {name:19s} {cell['rate_hz']:.0f} Hz  CPU {cell['cpu_us_per_input']:4.0f} "
@@ -217,7 +232,7 @@ def axle_rows(axle):
             for name, cell in axle['cells'].items()]
     rows += [f"axle CPU per input / the wheel node's, all subscribed"
              f"{', both with config/fastdds.xml' if profile else ''}: {words} "
-             f"{axle['cpu_ratio_to_wheel_all'][name]:.2f}x (target <= {TARGETS[target]}x)"
+             f"{axle_ratio(axle, name, 'x')} (target <= {TARGETS[target]}x)"
              for name, words, target, profile in ratio_rows(axle)]
     return rows
 
@@ -229,7 +244,7 @@ def axle_markdown_rows(axle):
         latency = ('' if cell['p50_us'] is None else
                    f", p50 {cell['p50_us']:.0f} µs, p99 {cell['p99_us']:.0f} µs")
         rows.append(f"| {cell_words(name, cell)}, `{axle['executor']}`, {cell['rate_hz']:.0f} "
-                    f"Hz for {axle['duration_s']:g} s: CPU per input | "
+                    f'Hz for {trials_words(axle, cell)}: CPU per input | '
                     f"{cell['cpu_us_per_input']:.0f} µs"
                     f"{latency}, lost {cell['lost']} of {cell['sent']:,}{sender_pause(cell)}; "
                     f"{receiver(cell)} receiver {cell['receiver_cpu_us_per_input']:.0f} µs, "
@@ -242,7 +257,7 @@ def axle_markdown_rows(axle):
         both = f', {PROFILE_WORDS}' if profile else ''
         rows.append(f'| steer_axle_node, {words}{both}: CPU per input against '
                     f"steer_tyre_node's | — | steer_tyre_node, all subscribed{both} | "
-                    f"{axle['cpu_ratio_to_wheel_all'][name]:.2f}× | ≤ {TARGETS[target]}× |")
+                    f"{axle_ratio(axle, name, '×')} | ≤ {TARGETS[target]}× |")
     return rows
 
 

@@ -156,11 +156,31 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
         'torque': cpu['axle_torque'] / cpu['wheel_all'],
         'all_profile': cpu['axle_all_profile'] / cpu['wheel_all_profile'],
         'torque_profile': cpu['axle_torque_profile'] / cpu['wheel_all_profile']})
+    assert axle['cpu_ratios_per_repetition'] == {
+        name: [ratio] for name, ratio in axle['cpu_ratio_to_wheel_all'].items()}
     rows = run.axle_markdown_rows(axle)
     assert len(rows) == len(axle['cells']) + 4
+    assert not any('median of' in row or ', the medians' in row for row in rows)
     assert sum(run.PROFILE_WORDS in row for row in rows) == 3 + 2
     assert sum('p99 ≤ 5 ms, none lost' in row for row in rows) == 2
     assert sum('(the sender paused ' in row for row in rows) == len(axle['cells'])
+
+
+def test_axle_tables_give_each_repetitions_ratio_beside_their_median(quick_run):
+    report, _, _ = quick_run
+    axle = json.loads(json.dumps(report['axle']))
+    axle['cpu_ratios_per_repetition'] = dict.fromkeys(axle['cpu_ratios_per_repetition'],
+                                                      [2.0, 1.5, 1.7])
+    axle['cpu_ratio_to_wheel_all'] = dict.fromkeys(axle['cpu_ratio_to_wheel_all'], 1.7)
+    for cell in axle['cells'].values():
+        cell['repetitions'] = 3
+    rows = run.axle_markdown_rows(axle)
+    assert sum('| 1.70× (median of 2.00×, 1.50×, 1.70×) |' in row for row in rows) == 4
+    assert sum(f"for {axle['duration_s']:g} s × 3, the medians:" in row for row in rows) == len(
+        axle['cells'])
+    printed = run.axle_rows(axle)
+    assert sum('1.70x (median of 2.00x, 1.50x, 1.70x) (target <= ' in row
+               for row in printed) == 4
 
 
 def test_subjects_run_on_fast_dds_defaults_or_the_package_profile(monkeypatch):
