@@ -66,15 +66,14 @@ from .diagnostics import AXLE_IGNORE_CAUSES
 from .diagnostics import UNREACHABLE_BICYCLE_ANGLE
 from .diagnostics import UNREACHABLE_STEERING_WHEEL_ANGLE
 from .interface import ACKERMANN_CMD_TOPIC
+from .interface import AXLE_INPUT_TOPICS
 from .interface import AXLE_NODE_NAME
 from .interface import AXLE_QUANTITIES
 from .interface import axle_quantity_values
 from .interface import AXLE_STEERING_QUANTITIES
 from .interface import axle_steering_values
 from .interface import AXLE_TYRE_WRENCH_TOPICS
-from .interface import BICYCLE_ANGLE_CMD_TOPIC
 from .interface import published_axle_outputs
-from .interface import STEERING_WHEEL_ANGLE_TOPIC
 from .marker_messages import fill_linkage_marker
 from .marker_messages import fill_marker_array
 from .marker_messages import new_linkage_marker
@@ -96,11 +95,8 @@ from .tf_frames import wheels_frames_problem
 
 PROGRAM = 'steer_axle_node'
 # Parameter input -> (topic, publishing.AngleInput) of the input without steering_joint.
-ANGLE_INPUTS = {
-    'steering_wheel': (STEERING_WHEEL_ANGLE_TOPIC, FLOAT64_INPUT),
-    'bicycle': (BICYCLE_ANGLE_CMD_TOPIC, FLOAT64_INPUT),
-    'ackermann': (ACKERMANN_CMD_TOPIC, ACKERMANN_INPUT),
-}
+ANGLE_INPUTS = {choice: (topic, ACKERMANN_INPUT if topic == ACKERMANN_CMD_TOPIC else FLOAT64_INPUT)
+                for choice, topic in AXLE_INPUT_TOPICS.items()}
 
 
 def tf_children(values):

@@ -165,6 +165,11 @@ STEERING_ANGLE_OUTPUT = Output(
 STEERING_WHEEL_ANGLE_TOPIC = 'steering_wheel_angle'
 BICYCLE_ANGLE_CMD_TOPIC = 'bicycle_angle_cmd'
 ACKERMANN_CMD_TOPIC = 'ackermann_cmd'
+# The input topic of each value of the axle node's parameter input (parameters.AXLE_INPUT_CHOICES)
+# without a steering_joint: the node subscribes to it, the bag tool reads it by default.
+AXLE_INPUT_TOPICS = {'steering_wheel': STEERING_WHEEL_ANGLE_TOPIC,
+                     'bicycle': BICYCLE_ANGLE_CMD_TOPIC,
+                     'ackermann': ACKERMANN_CMD_TOPIC}
 AXLE_TYRE_WRENCH_TOPICS = tuple(f'{side}/{TYRE_WRENCH_TOPIC}' for side in SIDES)
 # Of a wheel's outputs, these keep their title in the axle's readable tables.
 AXLE_TABLE_QUANTITIES = ('steering_angle', 'road_wheel_angle', 'camber')

@@ -289,16 +289,53 @@ def test_ackermann_drive_is_the_bicycle_angle(tmp_path, capsys, storage, linkage
         '/bicycle_angle_cmd': (FLOAT64, input_messages('bicycle', psi_b, times))})
     assert run_main([tmp_path / 'float', tmp_path / 'float_out', '--axle', params, '--input',
                      'bicycle', '--storage', storage], capsys)[0] == 0
-    _, connections, messages = read_bag(tmp_path / 'out')
-    _, float_connections, float_messages = read_bag(tmp_path / 'float_out')
+    assert_same_outputs(tmp_path / 'out', tmp_path / 'float_out')
+
+
+def assert_same_outputs(path, other):
+    """Assert that two output bags have the same topics and messages, time and numbers."""
+    _, connections, messages = read_bag(path)
+    _, other_connections, other_messages = read_bag(other)
     assert [(c.topic, c.msgtype) for c in connections] == [
-        (c.topic, c.msgtype) for c in float_connections]
+        (c.topic, c.msgtype) for c in other_connections]
     assert [(topic, t) for topic, t, _ in messages] == [
-        (topic, t) for topic, t, _ in float_messages]
+        (topic, t) for topic, t, _ in other_messages]
     types = {c.topic: c.msgtype for c in connections}
-    for (topic, _, message), (_, _, float_message) in zip(messages, float_messages):
+    for (topic, _, message), (_, _, other_message) in zip(messages, other_messages):
         read = MESSAGE_TYPES[types[topic]].read
-        np.testing.assert_array_equal(read(message), read(float_message), err_msg=topic)
+        np.testing.assert_array_equal(read(message), read(other_message), err_msg=topic)
+
+
+def test_input_ackermann_is_the_nodes(tmp_path, capsys):
+    """
+    With input ackermann the tool reads the node's /ackermann_cmd, and a joint as psi_b.
+
+    Without --topic the tool reads AckermannDriveStamped on /ackermann_cmd, as the node with
+    input ackermann subscribes to it; with --joint the position is the bicycle angle, as the
+    node's for every input but steering_wheel. Each gives the outputs of input bicycle.
+    """
+    axle, _ = axle_of({})
+    psi_b = input_angles(axle, 'bicycle', 40, seed=7).astype(np.float32).astype(float)
+    times = bag_times(len(psi_b))
+    ackermann_bag(tmp_path / 'drive', [(t, ackermann_cdr(angle)) for t, angle in
+                                       zip(times, psi_b)])
+    write_topics(tmp_path / 'joint', 'mcap', {
+        '/joint_states': (JOINT_STATE, input_messages('joint', psi_b, times))})
+    ackermann = params_file(tmp_path / 'ackermann.yaml', input='ackermann')
+    bicycle = params_file(tmp_path / 'bicycle.yaml', input='bicycle')
+    for name, argv in (('drive', []), ('joint', ['--joint', 'steer'])):
+        for params in (ackermann, bicycle):
+            topic = ['--topic', ACKERMANN_TOPIC] if params == bicycle and name == 'drive' else []
+            status, out, err = run_main([tmp_path / name, tmp_path / f'{name}_{params.stem}',
+                                         '--axle', params, *topic, *argv], capsys)
+            assert (status, err) == (0, ''), err
+        assert_same_outputs(tmp_path / f'{name}_ackermann', tmp_path / f'{name}_bicycle')
+    # psi_b taken for theta would have given other steering-wheel angles.
+    _, _, messages = read_bag(tmp_path / 'joint_ackermann')
+    thetas = [MESSAGE_TYPES[FLOAT64].read(message) for topic, _, message in messages
+              if topic == '/steering_wheel_angle']
+    kept = steering_wheel_angle_from_bicycle_angle(axle, psi_b)
+    np.testing.assert_allclose(np.ravel(thetas), kept[np.isfinite(kept)], rtol=1e-12)
 
 
 # --- Tyre wrenches -------------------------------------------------------------------------------

@@ -18,7 +18,10 @@ import math
 
 import numpy as np
 import pytest
+from steer_tyre_kinematics.axle_node import ANGLE_INPUTS
 from steer_tyre_kinematics.bag.cdr import ENCODERS
+from steer_tyre_kinematics.interface import ACKERMANN_TYPE
+from steer_tyre_kinematics.interface import AXLE_INPUT_TOPICS
 from steer_tyre_kinematics.interface import AXLE_OUTPUTS
 from steer_tyre_kinematics.interface import output_numbers
 from steer_tyre_kinematics.interface import OUTPUT_TOPICS
@@ -28,6 +31,7 @@ from steer_tyre_kinematics.interface import QUANTITIES
 from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.messages import MESSAGE_TYPES
+from steer_tyre_kinematics.parameters import AXLE_INPUT_CHOICES
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.sweep import CSV_COLUMNS
@@ -90,3 +94,12 @@ def test_published_axle_outputs_drop_theta_as_input_and_a_missing_rack(theta_is_
     assert 'ackermann_percentage' not in topics
     assert topics == [output.topic for output in AXLE_OUTPUTS if output.topic in topics]
     assert len(topics) == len(AXLE_OUTPUTS) - 1 - theta_is_input - (linkage != 'rack')
+
+
+def test_every_axle_input_has_its_topic_and_its_type_in_the_node():
+    assert tuple(AXLE_INPUT_TOPICS) == AXLE_INPUT_CHOICES
+    assert len(set(AXLE_INPUT_TOPICS.values())) == len(AXLE_INPUT_CHOICES)
+    assert {choice: (topic, angle_input.type_name)
+            for choice, (topic, angle_input) in ANGLE_INPUTS.items()} == {
+        choice: (topic, ACKERMANN_TYPE if choice == 'ackermann' else 'std_msgs/msg/Float64')
+        for choice, topic in AXLE_INPUT_TOPICS.items()}

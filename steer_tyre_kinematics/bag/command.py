@@ -29,7 +29,8 @@ bags, each into DIR/<its name>, with the same options (bag.fleet).
 ``steer_tyre_bag INPUT_BAG OUTPUT_BAG --axle PARAMS.yaml`` converts for the steered axle
 instead (bag.models.AxleModel): the steering-wheel angle (Float64 on /steering_wheel_angle, or a
 JointState joint), or with ``--input bicycle`` the bicycle angle (Float64 on
-/bicycle_angle_cmd; an AckermannDriveStamped ``--topic`` gives it too), to every output of
+/bicycle_angle_cmd; an AckermannDriveStamped ``--topic`` gives it too; ``--input ackermann``
+reads one on /ackermann_cmd), to every output of
 interface.AXLE_OUTPUTS the axle node publishes (with ``--tf`` both wheels' poses and contact
 frames).
 """
@@ -54,6 +55,7 @@ from .storage import DEFAULT_COMPRESSION
 from .storage import DEFAULT_COMPRESSION_MODE
 from .storage import STORAGES
 from ..cli import ArgumentParser
+from ..interface import ACKERMANN_CMD_TOPIC
 from ..interface import ACKERMANN_TYPE
 from ..interface import BICYCLE_ANGLE_CMD_TOPIC
 from ..interface import JOINT_STATES_TOPIC
@@ -94,8 +96,10 @@ def _argument_parser():
                              "node's defaults)")
     parser.add_argument('--topic', help=f'steering topic (default /{STEERING_ANGLE_TOPIC}, or '
                                         f'/{JOINT_STATES_TOPIC} with --joint; with --axle '
-                                        f'/{STEERING_WHEEL_ANGLE_TOPIC} or '
-                                        f'/{BICYCLE_ANGLE_CMD_TOPIC}); one of {ACKERMANN_TYPE} '
+                                        "the node's topic of --input: "
+                                        f'/{STEERING_WHEEL_ANGLE_TOPIC}, '
+                                        f'/{BICYCLE_ANGLE_CMD_TOPIC} or /{ACKERMANN_CMD_TOPIC}); '
+                                        f'one of {ACKERMANN_TYPE} '
                                         'gives its drive.steering_angle as the road-wheel angle '
                                         'psi, with --axle as the bicycle angle psi_b')
     parser.add_argument('--joint', help='read the steering angle as the position of this joint '
@@ -132,10 +136,13 @@ def _argument_parser():
     axle.add_argument('--axle', type=Path, metavar='PARAMS_YAML',
                       help='ROS 2 params YAML file with the axle geometry (config/axle.yaml)')
     axle.add_argument('--input', choices=AXLE_INPUT_CHOICES,
-                      help='what the steering messages hold: steering_wheel (theta, on '
-                           f'/{STEERING_WHEEL_ANGLE_TOPIC}) or bicycle (psi_b, on '
-                           f'/{BICYCLE_ANGLE_CMD_TOPIC}, solved into theta as the node does; '
-                           f"default: from the params file, else {AXLE_DEFAULTS['input']})")
+                      help="what the steering messages hold, as the node's input: "
+                           f'steering_wheel (theta, on /{STEERING_WHEEL_ANGLE_TOPIC}), bicycle '
+                           f'(psi_b, on /{BICYCLE_ANGLE_CMD_TOPIC}, solved into theta as the '
+                           'node does) or ackermann (psi_b as drive.steering_angle of '
+                           f'{ACKERMANN_TYPE} on /{ACKERMANN_CMD_TOPIC}); a --joint position is '
+                           'theta for steering_wheel, else psi_b (default: from the params '
+                           f"file, else {AXLE_DEFAULTS['input']})")
     for side, topic in zip(AxleModel.wheels, AxleModel.wrench_topics):
         axle.add_argument(f'--{side}-wrench-topic', metavar='TOPIC',
                           help=f'topic of the {side} tyre wrenches (default {topic})')

@@ -29,17 +29,16 @@ from ..axle import solve_axle
 from ..axle import steering_wheel_angle_from_bicycle_angle
 from ..axle import within_reach
 from ..interface import ACKERMANN_TYPE
+from ..interface import AXLE_INPUT_TOPICS
 from ..interface import AXLE_QUANTITIES
 from ..interface import axle_quantity_values
 from ..interface import AXLE_TYRE_WRENCH_TOPICS
-from ..interface import BICYCLE_ANGLE_CMD_TOPIC
 from ..interface import JOINT_STATES_TOPIC
 from ..interface import OUTPUTS
 from ..interface import published_axle_outputs
 from ..interface import QUANTITIES
 from ..interface import quantity_values
 from ..interface import STEERING_ANGLE_TOPIC
-from ..interface import STEERING_WHEEL_ANGLE_TOPIC
 from ..interface import TYRE_WRENCH_TOPIC
 from ..kinematics import solve
 from ..kinematics import steering_angle_from_road_wheel_angle
@@ -137,8 +136,9 @@ class AxleModel(Model):
     The steered axle (axle.py): the steer_axle_kinematics node, positions in frame A.
 
     Its input is the steering-wheel angle theta (Float64, or a JointState joint), or with input
-    'bicycle' (and always from an AckermannDriveStamped: its drive.steering_angle) the
-    bicycle angle psi_b, solved into theta by the core's inverse. The outputs are the node's,
+    'bicycle' or 'ackermann' (and always from an AckermannDriveStamped: its
+    drive.steering_angle) the bicycle angle psi_b, solved into theta by the core's inverse, as
+    the node's. The outputs are the node's,
     interface.published_axle_outputs: steering_wheel_angle only when theta is not the Float64
     input itself, rack_force only for the rack linkage.
     """
@@ -153,7 +153,7 @@ class AxleModel(Model):
     def __init__(self, values, joint, msgtype):
         super().__init__(values)
         self.vertical_loads = tuple(values[f'{side}.vertical_load'] for side in SIDES)
-        self.bicycle = values['input'] == 'bicycle' or msgtype == ACKERMANN_TYPE
+        self.bicycle = values['input'] != 'steering_wheel' or msgtype == ACKERMANN_TYPE
         self.unreachable = (SKIP_BICYCLE_UNREACHABLE if self.bicycle
                             else SKIP_STEERING_WHEEL_UNREACHABLE)
         self.outputs = published_axle_outputs(not self.bicycle and joint is None,
@@ -161,11 +161,9 @@ class AxleModel(Model):
 
     @staticmethod
     def input_topic(values, joint):
-        """Return the default input topic: of the input parameter, or /joint_states."""
-        if joint is not None:
-            return '/' + JOINT_STATES_TOPIC
-        return '/' + (BICYCLE_ANGLE_CMD_TOPIC if values['input'] == 'bicycle'
-                      else STEERING_WHEEL_ANGLE_TOPIC)
+        """Return the default input topic: the node's for the input parameter, or /joint_states."""
+        return '/' + (JOINT_STATES_TOPIC if joint is not None
+                      else AXLE_INPUT_TOPICS[values['input']])
 
     def solve_inputs(self, angles):
         """Return the steering-wheel angles theta (rad) of input angles; NaN if unreachable."""
