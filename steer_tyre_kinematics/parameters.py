@@ -388,12 +388,20 @@ def node_key_matches(key, fully_qualified_name):
     return re.fullmatch(pattern, fully_qualified_name) is not None
 
 
-def flattened(parameters, prefix=''):
-    """Yield (name, value) of a ros__parameters mapping, nested mappings as dotted names."""
+def flattened(parameters, prefix='', outer=()):
+    """
+    Yield (name, value) of a ros__parameters mapping, nested mappings as dotted names.
+
+    outer: the mappings that hold parameters. Raises ParameterError for a mapping that holds
+    itself, as YAML aliases can write (&a {left: *a}).
+    """
+    outer = (*outer, parameters)
     for key, value in parameters.items():
         name = f'{prefix}{key}'
         if isinstance(value, dict):
-            yield from flattened(value, name + '.')
+            if any(value is mapping for mapping in outer):
+                raise ParameterError(f'{name} holds a mapping that holds it (a YAML alias loop)')
+            yield from flattened(value, name + '.', outer)
         else:
             yield name, value
 
@@ -427,7 +435,11 @@ def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
         parameters = entry.get('ros__parameters') if isinstance(entry, dict) else None
         if not isinstance(parameters, dict):
             raise ParameterError(f'params file {path}: {key} has no ros__parameters mapping')
-        for name, value in flattened(parameters):
+        try:
+            named = list(flattened(parameters))
+        except ParameterError as error:
+            raise ParameterError(f'params file {path}: {error}') from None
+        for name, value in named:
             if name in table.specs:
                 reason = table.specs[name].reason_to_reject(value)
                 if reason:

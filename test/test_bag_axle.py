@@ -510,13 +510,15 @@ def bad_axle_cases():
     yield 'bad linkage', '/**: {ros__parameters: {linkage: chain}}', [], (
         "linkage must be one of 'rack', 'ackermann'")
     yield 'bad input in the file', '/**: {ros__parameters: {input: wheel}}', [], (
-        "input must be one of 'steering_wheel', 'bicycle'")
+        "input must be one of 'steering_wheel', 'bicycle', 'ackermann'")
     yield 'one tf frame for both wheels', '{}', ['--tf', 'wheel'], (
         "--tf 'wheel' names every wheel the same: put {side} in it")
     yield 'tf frame is frame_id', '{}', ['--tf', '{side}', '--frame-id', 'left'], (
         "--tf 'left' is frame_id")
     yield 'a contact frame is frame_id', '{}', ['--tf', '{side}', '--frame-id', 'right_contact'], (
         "--tf 'right': its contact frame 'right_contact' is frame_id, a loop in the TF tree")
+    yield 'a mapping in itself', '/**: {ros__parameters: &a {left: {right: *a}}}', [], (
+        'left.right holds a mapping that holds it (a YAML alias loop)')
     yield 'no such input topic', '{}', ['--input', 'bicycle'], (
         'has no topic /bicycle_angle_cmd (its topics: /steering_wheel_angle)')
 
