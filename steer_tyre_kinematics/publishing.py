@@ -108,6 +108,8 @@ from .wire import decode_joint_state
 SPIN_TIMEOUT_S = 1.0
 # Bad input is reported at most once per cause in this many seconds (wall time).
 WARNING_THROTTLE_S = 2.0
+# The longest period (s) of an rclpy timer, whose int64 nanoseconds it fits: 292 years.
+LONGEST_TIMER_PERIOD_S = float((2 ** 63 - 1) // 10 ** 9)
 # The outputs' subscriber counts are asked again for an input this long (ns, steady clock)
 # after they last were (OutputPublishers): a subscriber that appears misses at most this much
 # more of the outputs than its discovery costs it anyway.
@@ -468,11 +470,17 @@ class SteeringNode(Node):
             self._report_diagnostics)
 
     def _restarted_timer(self, timer, period, callback):
-        """Destroy timer (or None); return a steady-clock timer of period s, None for 0."""
+        """
+        Destroy timer (or None); return a steady-clock timer of period s, None for 0.
+
+        A period beyond LONGEST_TIMER_PERIOD_S (a marker_rate below 1.1e-10 Hz) is timed as
+        that: rclpy's timers hold int64 nanoseconds.
+        """
         if timer is not None:
             self.destroy_timer(timer)
         if period > 0.0:
-            return self.create_timer(period, callback, clock=self._steady_clock)
+            return self.create_timer(min(period, LONGEST_TIMER_PERIOD_S), callback,
+                                     clock=self._steady_clock)
         return None
 
     def _start_up_line(self):

@@ -19,18 +19,23 @@ import time
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 import pytest
+import rclpy
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from ros_harness import NodeProcess
 from ros_harness import RosClient
+from steer_tyre_kinematics.axle_node import SteerAxleNode
 from steer_tyre_kinematics.interface import DIAGNOSTICS_TOPIC
 from steer_tyre_kinematics.interface import MARKERS_TOPIC
 from steer_tyre_kinematics.interface import MARKERS_TYPE
 from steer_tyre_kinematics.interface import NODE_NAME
 from steer_tyre_kinematics.kinematics import solve_float
+from steer_tyre_kinematics.node import SteerTyreNode
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
+from steer_tyre_kinematics.publishing import LONGEST_TIMER_PERIOD_S
 from test_markers import assert_markers_match
 from visualization_msgs.msg import MarkerArray
 
@@ -255,3 +260,24 @@ def test_marker_rate_zero_at_start_up_publishes_no_markers():
         assert listener.received == []
         listener.close()
         assert process.stop() == 0
+
+
+@pytest.mark.parametrize('node_class', [SteerTyreNode, SteerAxleNode],
+                         ids=lambda node_class: node_class.__name__)
+def test_a_marker_rate_too_low_for_a_timer_is_timed_as_the_longest_one(node_class):
+    # 1 / 1e-300 Hz is beyond the int64 nanoseconds of an rclpy timer, at start-up and at run
+    # time: the markers are timed at the longest period instead of the node raising.
+    longest_ns = int(LONGEST_TIMER_PERIOD_S * 1e9)
+    rclpy.init(args=['--ros-args', '-r', '__ns:=/slowest_markers', '-p',
+                     'marker_rate:=1e-300'])
+    try:
+        node = node_class()
+        assert node._marker_timer.timer_period_ns == longest_ns
+        for rate, period_ns in ((20.0, 50_000_000), (1e-10, longest_ns), (2e-10, 5e18)):
+            result = node.set_parameters_atomically([Parameter('marker_rate', value=rate)])
+            assert result.successful, result.reason
+            assert node._values['marker_rate'] == rate
+            assert node._marker_timer.timer_period_ns == period_ns
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
