@@ -601,7 +601,9 @@ def steering_angle_from_road_wheel_angle(geometry, psi):
     sin(psi)), D = u1 u2 cos(psi) - u1^2 sin(psi), whose root on the rising branch is
     atan2(A, B) - acos(-D / hypot(A, B)); of the roots of tan, the one ahead of the origin
     (r11 cos(psi) + r21 sin(psi) > 0) is the heading psi. For a full turn psi is unwrapped: psi
-    + 2 pi gives delta + 2 pi. psi: a float (gives a float, no numpy) or an array.
+    + 2 pi gives delta + 2 pi; else the reach is narrower than a half turn and psi + 2 pi, of
+    the same cosine and sine, beyond it (NaN). psi: a float (gives a float, no numpy) or an
+    array.
     """
     terms = geometry._road_wheel_terms
     if isinstance(psi, (int, float)):
@@ -613,8 +615,14 @@ def steering_angle_from_road_wheel_angle(geometry, psi):
 _ACOS_SLACK = 1e-12
 
 
+def _beyond_a_half_turn(terms, psi):
+    """Return whether psi (rad; float or array) is more than pi from a narrower reach's middle."""
+    low, high = terms.reach
+    return abs(psi - 0.5 * (low + high)) > math.pi
+
+
 def _steering_angle_float(terms, psi):
-    if not math.isfinite(psi):
+    if not math.isfinite(psi) or not terms.full_turn and _beyond_a_half_turn(terms, psi):
         return math.nan
     cos_p, sin_p = math.cos(psi), math.sin(psi)
     a = terms.u3 * cos_p
@@ -646,6 +654,8 @@ def _steering_angle_array(terms, psi):
     with np.errstate(invalid='ignore'):
         delta = centre + np.remainder(root - centre + np.pi, 2.0 * np.pi) - np.pi
         valid = (np.abs(ratio) <= 1.0 + _ACOS_SLACK) & (ahead > 0.0)
+        if not terms.full_turn:
+            valid &= ~_beyond_a_half_turn(terms, psi)
     return np.where(valid, delta, np.nan)
 
 

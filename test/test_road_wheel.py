@@ -116,6 +116,20 @@ def test_full_turn_is_unwrapped():
             pytest.approx(delta - 4.0 * math.pi, abs=ROUND_TRIP)
 
 
+def test_a_narrower_reach_is_not_unwrapped():
+    # psi + 2 pi k has psi's cosine and sine, but a steep kingpin's wheel never heads there.
+    for geometry in STEEP_GEOMETRIES:
+        low, high = road_wheel_angle_reach(geometry)
+        inside = np.linspace(low, high, 9)[1:-1]
+        deltas = steering_angle_from_road_wheel_angle(geometry, inside)
+        assert np.isfinite(deltas).all()
+        for turns in (1, -1, 3):
+            wrapped = inside + 2.0 * np.pi * turns
+            assert np.isnan(steering_angle_from_road_wheel_angle(geometry, wrapped)).all()
+            assert all(math.isnan(steering_angle_from_road_wheel_angle(geometry, psi))
+                       for psi in wrapped.tolist())
+
+
 def test_float_and_array_paths_agree_and_non_finite_is_nan():
     for geometry in (GRID_GEOMETRIES[7], *STEEP_GEOMETRIES):
         psi = np.linspace(-3.5, 3.5, 141)
