@@ -318,11 +318,14 @@ def run_axle(arguments):
     axle = axle_from_parameters(values)
     thetas = axle_steering_wheel_angles(axle, angles, swept)
     figures = _figures_module() if arguments.plot_dir else None
+    loads = tuple(values[f'{side}.vertical_load'] for side in ('left', 'right'))
+    if figures and not min(loads) > 0.0:
+        raise SweepError('--plot-dir needs vertical loads > 0 N: the torque figure shows their '
+                         f'steering-wheel torque, got left {loads[0]!r}, right {loads[1]!r}')
     _check_outputs(arguments)
     numbers = axle_sweep_numbers(axle, thetas, values)
     _write_outputs(arguments, numbers, AXLE_COLUMNS, figures and (
-        lambda: figures.write_axle_figures(axle, thetas, arguments.plot_dir, tuple(
-            values[f'{side}.vertical_load'] for side in ('left', 'right')))))
+        lambda: figures.write_axle_figures(axle, thetas, arguments.plot_dir, loads)))
 
 
 def _write_outputs(arguments, numbers, columns, write_figures):

@@ -221,6 +221,8 @@ BAD_INPUTS = {
     'axle file with a zero tie rod': ['--axle', '{tmp}/zero_tie_rod.yaml'],
     'axle beyond its reach': ['--axle', '{tmp}/axle.yaml', '--from', '-3000', '--to', '3000'],
     'axle with a wheel flag': ['--axle', '{tmp}/axle.yaml', '--caster', '-3'],
+    'axle figures of no load': ['--axle', '{tmp}/unloaded_axle.yaml', '--plot-dir',
+                                '{tmp}/plots'],
     'axle input without axle': ['--input', 'bicycle'],
 }
 
@@ -233,6 +235,8 @@ def prepared_dir(tmp_path):
     write_params(tmp_path / 'out_of_range.yaml',
                  '/**:\n  ros__parameters:\n    lean_angle: 2.0\n')
     write_params(tmp_path / 'axle.yaml', '/**:\n  ros__parameters:\n    track: 1.5\n')
+    write_params(tmp_path / 'unloaded_axle.yaml',
+                 '/**:\n  ros__parameters:\n    right:\n      vertical_load: 0.0\n')
     write_params(tmp_path / 'zero_tie_rod.yaml',
                  '/**:\n  ros__parameters:\n    left:\n'
                  '      tie_rod_inner: [-0.14, 0.68, -0.05]\n')
