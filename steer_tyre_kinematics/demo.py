@@ -157,6 +157,9 @@ def parse_arguments(argv):
     parser.add_argument('--timeout', type=float, default=20.0,
                         help='seconds to wait for the node to start and for each answer')
     arguments = parser.parse_args(argv)
+    if not (math.isfinite(arguments.timeout) and arguments.timeout > 0.0):
+        parser.error('--timeout must be a finite number of seconds > 0, got '
+                     f'{arguments.timeout!r}')
     try:
         arguments.deltas = steering_angles(arguments.start, arguments.stop, arguments.step)
     except SweepError as error:

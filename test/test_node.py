@@ -28,6 +28,7 @@ from ros_harness import NodeProcess
 from ros_harness import RosClient
 from ros_harness import run_node
 from ros_harness import WheelOutputs
+from steer_tyre_kinematics import demo
 from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
 from steer_tyre_kinematics.interface import JOINT_STATES_TYPE
 from steer_tyre_kinematics.interface import NODE_NAME
@@ -408,3 +409,13 @@ def test_demo_gives_up_in_one_line_when_the_node_does_not_answer_in_time():
     assert completed.returncode == 1
     assert completed.stderr.strip().splitlines() == [
         'steer_tyre_demo: no answer from steer_tyre_node within 0.01 s']
+
+
+@pytest.mark.parametrize('timeout', ['0', '-1', 'nan', 'inf'])
+def test_demo_refuses_a_timeout_that_is_no_wait_before_starting_the_node(capsys, timeout):
+    with pytest.raises(SystemExit) as exited:
+        demo.parse_arguments(['--timeout', timeout])
+    assert exited.value.code == 2
+    error = capsys.readouterr().err.strip().splitlines()[-1]
+    assert error == (f'steer_tyre_demo: error: --timeout must be a finite number of seconds > 0, '
+                     f'got {float(timeout)!r} (see steer_tyre_demo --help)')
