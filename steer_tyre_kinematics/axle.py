@@ -702,10 +702,8 @@ def _rack_solution(side, rack_travel):
     norm = a * a + b * b
     cos_d, sin_d, delta = cos_d / norm, sin_d / norm, math.atan2(sin_d, cos_d)
     numerator = t.a1 * sin_d + t.b1 * cos_d + (t.e1 + 2.0 * rack_travel)
-    if root == 0.0:     # at a toggle: as IEEE division by a signed zero
-        return delta, math.copysign(math.inf, numerator) * math.copysign(1.0, root), (cos_d,
-                                                                                      sin_d)
-    return delta, numerator / root, (cos_d, sin_d)
+    # root is 0 at a toggle: +-inf there, as the array path.
+    return delta, _divided(numerator, root), (cos_d, sin_d)
 
 
 def _rack_solution_array(t, rack_travel, delta, rate, rows):
@@ -805,8 +803,8 @@ def _divided(numerator, denominator):
     """
     Return numerator / denominator, by a zero as IEEE 754 and numpy divide: +-inf, 0 / 0 NaN.
 
-    At an end of a kingpin's road-wheel reach d(psi_i)/d(delta_i) is 0 and d(delta_i)/d(theta)
-    infinite, as at a rack toggle; Python's float division would raise there.
+    At a rack toggle, and at an end of a kingpin's road-wheel reach (d(psi_i)/d(delta_i) = 0),
+    d(delta_i)/d(theta) is infinite; Python's float division would raise there.
     """
     if not isinstance(denominator, float) or denominator != 0.0:
         return numerator / denominator

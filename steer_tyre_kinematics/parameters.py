@@ -393,7 +393,7 @@ def flattened(parameters, prefix='', outer=()):
     Yield (name, value) of a ros__parameters mapping, nested mappings as dotted names.
 
     outer: the mappings that hold parameters. Raises ParameterError for a mapping that holds
-    itself, as YAML aliases can write (&a {left: *a}).
+    itself, as YAML aliases can write (``&a {left: *a}``).
     """
     outer = (*outer, parameters)
     for key, value in parameters.items():
