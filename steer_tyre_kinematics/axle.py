@@ -434,8 +434,13 @@ def _rack_reach(side):
     roots = np.roots(quartic)
     scale = max(1.0, float(np.abs(roots).max()))
     real = np.sort(roots[np.abs(roots.imag) < 1e-7 * scale].real)
+    below, above = real[real < 0.0], real[real > 0.0]
+    if not (below.size and above.size):
+        # q(0) = A(0)^2 > 0 and q -> -inf both ways: only round-off in np.roots gets here.
+        raise ValueError(f'{side.name}.tie_rod_inner: no rack travel found on each side of '
+                         'centre at which the tie rod toggles')
     # Each root is polished by Newton's method on q: np.roots finds them to about 1e-8 relative.
-    ends = [real[real < 0.0].max(), real[real > 0.0].min()]
+    ends = [below.max(), above.min()]
     derivative = np.polyder(quartic)
     for _ in range(3):
         ends = [end - np.polyval(quartic, end) / np.polyval(derivative, end) for end in ends]

@@ -344,9 +344,13 @@ def axle_from_parameters(values):
                 offset * 0.5 * merged['track'], tuple(merged[f'{side}.tie_rod_inner']),
                 tuple(merged[f'{side}.tie_rod_outer']))
             for side, offset in zip(SIDES, (1.0, -1.0)))
-        return AxleGeometry(*sides, **{name: merged[name] for name in (
+        axle = AxleGeometry(*sides, **{name: merged[name] for name in (
             'track', 'wheelbase', 'linkage', 'rack_gain', 'steering_ratio',
             'ackermann_percentage')})
+        # The reaches (the rack's takes milliseconds) are worked out here, not at the node's
+        # first input after a change, and their failure is the geometry's.
+        axle.reach, axle.bicycle_angle_reach    # cached properties
+        return axle
     except ValueError as error:
         raise ParameterError(str(error)) from None
 

@@ -514,6 +514,20 @@ def test_a_tie_rod_along_its_steering_arm_toggles_at_centre():
         axle_from_parameters(dict(VALID, **{'left.tie_rod_inner': inner.tolist()}))
 
 
+@pytest.mark.parametrize('linkage', ['rack', 'ackermann'])
+def test_the_parameters_geometry_has_its_reaches_worked_out(linkage):
+    axle = axle_from_parameters(dict(VALID, linkage=linkage))
+    assert {'reach', 'bicycle_angle_reach'} <= set(vars(axle))
+
+
+def test_a_toggle_the_roots_miss_is_a_rejected_geometry(monkeypatch):
+    # Mathematically each side of centre has a toggle; if round-off in np.roots lost one, the
+    # parameters are rejected with a reason, not the node's next input.
+    monkeypatch.setattr(axle_module.np, 'roots', lambda quartic: np.array([1.0 + 1.0j]))
+    with pytest.raises(ParameterError, match=r'left\.tie_rod_inner: no rack travel found'):
+        axle_from_parameters(VALID)
+
+
 def test_a_bad_tie_rod_does_not_matter_to_the_ackermann_linkage():
     axle = axle_from_parameters(dict(VALID, linkage='ackermann',
                                      **{'left.tie_rod_inner': [-0.14, 0.68, -0.05]}))
