@@ -272,14 +272,16 @@ class SteeringNode(Node):
         self._specs = self.TABLE.specs
         # Accepted parameter values; the callback checks new ones against them and the specs.
         self._values = dict(self.TABLE.defaults)
-        self._geometry = self.TABLE.build(self._values)
         self._input_subscription = self._outputs = None
         # (topic, AngleInput) of the angle input without steering_joint, set by _subscribe_input.
         self._angle_source = None
         # Per tyre wrench topic, its last valid message: (force, torque, receipt time on the
         # node clock, ns), or None.
         self._wrenches = {}
-        # False while the parameters are declared: changes after are logged and re-time timers.
+        # True while the parameters are declared, one at a time: each is checked against its spec
+        # alone, and the geometry and TF frames of them all once they are declared.
+        self._declaring = True
+        # False until started: changes after are logged and re-time timers.
         self._running = False
         # Counted per message for /diagnostics (totals), read by its timer.
         self._accepted = 0
@@ -301,10 +303,13 @@ class SteeringNode(Node):
         self._marker_timer = self._diagnostics_timer = None
         # The /tf publisher while the subclass has transforms to broadcast, else None.
         self._tf_publisher = None
-        self._configure(None)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in self.TABLE.parameters:
             self._declare(spec)
+        self._declaring = False
+        self._geometry = self._declared_geometry()
+        self._configure(None)
+        self._update_tf_publisher()
 
         self._create_interfaces()
         self._subscribe_input()
@@ -380,6 +385,17 @@ class SteeringNode(Node):
             raise ParameterError(f'invalid parameter {spec.name}, it must be {spec.allowed()}: '
                                  f"{str(error).removesuffix(': ' + spec.name)}") from None
 
+    def _declared_geometry(self):
+        """Return the geometry of the declared values; raise ParameterError if they give none."""
+        try:
+            geometry = self.TABLE.build(self._values)
+        except ParameterError as error:
+            raise ParameterError(f'invalid parameters: {error}') from None
+        reason = self._tf_problem(self._values)
+        if reason:
+            raise ParameterError(f'invalid parameters: {reason}')
+        return geometry
+
     def set_parameters_atomically(self, parameter_list):
         """
         Set parameters all or none; both parameter services come here.
@@ -409,6 +425,9 @@ class SteeringNode(Node):
             if reason:
                 return SetParametersResult(successful=False, reason=reason)
             values[parameter.name] = value
+        if self._declaring:
+            self._values = values
+            return SetParametersResult(successful=True)
         try:
             geometry = self.TABLE.build(values)
         except ParameterError as error:

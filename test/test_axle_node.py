@@ -26,6 +26,7 @@ from rclpy.serialization import serialize_message
 from ros_harness import AXLE
 from ros_harness import NodeProcess
 from ros_harness import RosClient
+from ros_harness import run_node
 from steer_tyre_kinematics.axle import SIDES
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.axle import steering_wheel_angle_from_bicycle_angle
@@ -47,6 +48,10 @@ from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import axle_from_parameters
 from steer_tyre_kinematics.parameters import AXLE_PARAMETERS
 from steer_tyre_kinematics.parameters import AXLE_SPECS
+from steer_tyre_kinematics.parameters import AXLE_TABLE
+from steer_tyre_kinematics.parameters import load_parameters_file
+from steer_tyre_kinematics.parameters import ParameterError
+from steer_tyre_kinematics.parameters import render_parameters_yaml
 from test_markers import assert_markers_match
 from test_node_markers import Listener
 from visualization_msgs.msg import MarkerArray
@@ -386,3 +391,36 @@ def test_config_axle_yaml_starts_the_node_with_the_tables_defaults():
         assert_axle_outputs_match(ask(client, dict(AXLE_DEFAULTS), 0.5), AXLE_DEFAULTS, 0.5)
         assert process.stop() == 0
         assert 'Traceback' not in process.stderr()
+
+
+# A rack ahead of the axle: with the other side's default tie rods, either side's would steer
+# the wheels opposite ways; together they are an axle. The node declares its parameters one at
+# a time, and checks the geometry of them all.
+RACK_AHEAD = {'left.tie_rod_inner': [0.14, 0.38, -0.05], 'left.tie_rod_outer': [0.14, 0.68, -0.05],
+              'right.tie_rod_inner': [0.14, -0.38, -0.05],
+              'right.tie_rod_outer': [0.14, -0.68, -0.05]}
+
+
+def test_a_params_file_is_checked_whole_at_start_up(tmp_path):
+    params = tmp_path / 'rack_ahead.yaml'
+    params.write_text(render_parameters_yaml(dict(AXLE_DEFAULTS, **RACK_AHEAD), 'rack ahead',
+                                             AXLE_TABLE))
+    values = load_parameters_file(params, table=AXLE_TABLE)
+    for side in SIDES:
+        with pytest.raises(ParameterError, match='opposite ways'):
+            axle_from_parameters(dict(AXLE_DEFAULTS, **{
+                name: value for name, value in RACK_AHEAD.items() if name.startswith(side)}))
+    with NodeProcess(namespace='/rack_ahead', subject=AXLE,
+                     ros_args=('--params-file', str(params))) as process, \
+            RosClient('/rack_ahead', subject=AXLE) as client:
+        client.wait_for_node(process)
+        assert client.get_parameters(list(RACK_AHEAD)) == RACK_AHEAD
+        assert_axle_outputs_match(ask(client, values, 0.5), values, 0.5)
+        assert process.stop() == 0
+    zero_rod = dict(AXLE_DEFAULTS, **{'left.tie_rod_inner': AXLE_DEFAULTS['left.tie_rod_outer']})
+    params.write_text(render_parameters_yaml(zero_rod, 'no tie rod', AXLE_TABLE))
+    completed = run_node(subject=AXLE, ros_args=('--params-file', str(params)))
+    assert completed.returncode == 1
+    assert completed.stderr.strip().splitlines() == [
+        'steer_axle_node: invalid parameters: left.tie_rod_inner and left.tie_rod_outer must be '
+        'apart: the tie rod has zero length']
