@@ -856,6 +856,10 @@ def main(args, node_class, program):
     except ParameterError as error:
         print(f'{program}: {error}', file=sys.stderr)
         return 1
+    except (InvalidParameterTypeException, InvalidParameterValueException) as error:
+        # rclpy's own parameters (use_sim_time, ...), declared by Node.__init__.
+        print(f'{program}: {error}', file=sys.stderr)
+        return 1
     finally:
         if node is not None:
             node.destroy_node()

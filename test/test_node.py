@@ -326,6 +326,7 @@ def test_steering_joint_change_resubscribes(tunable_node):
     ({'executor': 'multi_threaded'}, 'executor'),
     ({'tf_child_frame': '/front_left_wheel'}, 'tf_child_frame'),
     ({'frame_id': 'hub', 'tf_child_frame': 'hub'}, 'tf_child_frame'),
+    ({'use_sim_time': 5}, 'use_sim_time'),   # rclpy's own
 ])
 def test_invalid_start_up_parameter_exits_with_one_line(parameters, name):
     completed = run_node(parameters)
