@@ -69,6 +69,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
+from rclpy.time_source import CLOCK_TOPIC
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from visualization_msgs.msg import MarkerArray
@@ -108,6 +109,8 @@ from .wire import decode_joint_state
 SPIN_TIMEOUT_S = 1.0
 # Bad input is reported at most once per cause in this many seconds (wall time).
 WARNING_THROTTLE_S = 2.0
+# The highest seconds of a header stamp (builtin_interfaces/msg/Time: int32).
+STAMP_SEC_MAX = 2 ** 31 - 1
 # The longest period (s) of an rclpy timer, whose int64 nanoseconds it fits: 292 years.
 LONGEST_TIMER_PERIOD_S = float((2 ** 63 - 1) // 10 ** 9)
 # The outputs' subscriber counts are asked again for an input this long (ns, steady clock)
@@ -269,6 +272,7 @@ class SteeringNode(Node):
 
     def __init__(self):
         super().__init__(self.TABLE.node_name)
+        self._guard_clock_topic()
         self._specs = self.TABLE.specs
         # Accepted parameter values; the callback checks new ones against them and the specs.
         self._values = dict(self.TABLE.defaults)
@@ -328,6 +332,33 @@ class SteeringNode(Node):
                           on_clock_change=False), post_callback=self._on_clock_jump_back)
         self._running = True
         self.get_logger().info(self._start_up_line())
+
+    def _guard_clock_topic(self):
+        """
+        Have rclpy's time source ignore a /clock that no header stamp holds, with a warning.
+
+        rclpy's callback raises on a negative time (and the node would end), and the outputs'
+        stamps (builtin_interfaces/msg/Time) hold 0 to 2**31 - 1 s. rclpy 7.1.6's TimeSource
+        subscribes its clock_callback while use_sim_time is true: the guard replaces it, and
+        the subscription if there is one already.
+        """
+        source = self._time_source
+        clock_callback = source.clock_callback
+
+        def guarded(message):
+            seconds = message.clock.sec + message.clock.nanosec // 10**9
+            if not 0 <= seconds <= STAMP_SEC_MAX:
+                self.get_logger().warning(
+                    f'ignoring a {CLOCK_TOPIC} message at {seconds} s: stamps hold 0 to '
+                    f'{STAMP_SEC_MAX} s', throttle_duration_sec=WARNING_THROTTLE_S)
+                return
+            clock_callback(message)
+
+        source.clock_callback = guarded
+        if source._clock_sub is not None:
+            self.destroy_subscription(source._clock_sub)
+            source._clock_sub = None
+            source._subscribe_to_clock_topic()
 
     def _configure(self, old_values):
         """Derive the subclass's state from self._values; old_values None at start-up."""

@@ -25,12 +25,16 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 from rosgraph_msgs.msg import Clock
 from steer_tyre_kinematics.kinematics import kingpin_moment
+from steer_tyre_kinematics.node import SteerTyreNode
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
@@ -161,3 +165,43 @@ def test_a_looping_clock_drops_the_future_wrench_restarts_ages_and_reports_once(
 
         assert process.stop() == 0
         assert 'Traceback' not in process.stderr()
+
+
+@pytest.mark.parametrize('at_start_up', [True, False])
+def test_a_clock_no_stamp_holds_is_ignored(at_start_up):
+    # rclpy's /clock callback raises on a negative time, and stamps hold int32 seconds: such
+    # a clock is ignored, whether use_sim_time was set at start-up or later.
+    rclpy.init(args=['--ros-args', '-r', '__ns:=/clock_guard', '-p',
+                     f'use_sim_time:={str(at_start_up).lower()}'])
+    try:
+        node = SteerTyreNode()
+        if not at_start_up:
+            node.set_parameters([Parameter('use_sim_time', value=True)])
+        sender = rclpy.create_node('clock_sender', use_global_arguments=False)
+        publisher = sender.create_publisher(
+            Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        executor = SingleThreadedExecutor()
+        for each in (node, sender):
+            executor.add_node(each)
+
+        def clock_after(sec, nanosec, expected_ns):
+            """Publish a /clock until the node's clock reads expected_ns (at most 1 s)."""
+            message = Clock()
+            message.clock.sec, message.clock.nanosec = sec, nanosec
+            deadline = time.monotonic() + 1.0
+            while time.monotonic() < deadline:
+                publisher.publish(message)
+                executor.spin_once(timeout_sec=0.05)
+                if node.get_clock().now().nanoseconds == expected_ns and sec == 100:
+                    break
+            return node.get_clock().now().nanoseconds
+
+        assert clock_after(100, 0, 100 * NS) == 100 * NS
+        assert clock_after(-1, 0, None) == 100 * NS
+        assert clock_after(2 ** 31 - 1, 4_294_967_295, None) == 100 * NS
+        assert clock_after(2 ** 31 - 1, 0, None) == (2 ** 31 - 1) * NS
+        executor.shutdown()
+        sender.destroy_node()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
