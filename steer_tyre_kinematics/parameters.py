@@ -105,7 +105,18 @@ class ParameterSpec:
             return f'{self.name} must be {self.allowed()}, got {value!r}'
         if self.choices and value not in self.choices:
             return f'{self.name} must be {self.allowed()}, got {value!r}'
+        if isinstance(value, str) and not _is_utf8(value):
+            return f'{self.name} must be UTF-8 text, got {value!r}'
         return None
+
+
+def _is_utf8(text):
+    """Return whether a str encodes as UTF-8, as a ROS string field must (no lone surrogates)."""
+    try:
+        text.encode('utf-8')
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 PARAMETERS = (
@@ -428,6 +439,10 @@ def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
     except yaml.YAMLError as error:
         raise ParameterError(f'params file {path} is not valid YAML: '
                              f'{" ".join(str(error).split())}') from None
+    except UnicodeDecodeError:
+        raise ParameterError(f'params file {path} is not UTF-8 text') from None
+    except RecursionError:
+        raise ParameterError(f'params file {path} nests too deeply for the YAML parser') from None
     if not isinstance(document, dict):
         raise ParameterError(f'params file {path} must map node names to ros__parameters')
     fully_qualified_name = '/'.join(('', namespace.strip('/'), table.node_name)).replace(

@@ -24,6 +24,7 @@ import math
 import os
 import re
 import signal
+import sqlite3
 import struct
 import subprocess
 import time
@@ -288,6 +289,18 @@ def test_float64_bag(tmp_path, capsys, input_storage, version, output_storage):
     assert sorted(os.listdir(tmp_path)) == ['in', 'out']
 
 
+def test_a_sqlite3_data_cell_that_is_no_blob_is_not_decodable(tmp_path, capsys):
+    float64_bag(tmp_path / 'in', [0.1, 0.2, 0.3, 0.4], 'sqlite3')
+    (database,) = (tmp_path / 'in').glob('*.db3')
+    with sqlite3.connect(database) as connection:
+        for row, cell in ((2, 12345), (3, 1.5), (4, 'text')):
+            connection.execute('UPDATE messages SET data = ? WHERE id = ?', (cell, row))
+    connection.close()
+    status, out, err = run_main([tmp_path / 'in', tmp_path / 'out'], capsys)
+    assert (status, err) == (0, '')
+    assert f'skipped 3 (3 {conversion.SKIP_UNDECODABLE})' in out
+
+
 @pytest.mark.parametrize('output_storage', ['mcap', 'sqlite3'])
 def test_many_chunks(tmp_path, capsys, output_storage):
     """More input than one solve chunk, more output than one mcap chunk."""
@@ -467,6 +480,18 @@ def bad_input_cases():
     yield 'wrong parameter type', params('/**: {ros__parameters: {caster_angle: fast}}'), (
         'caster_angle must be a double')
     yield 'params not YAML', params('/**: {ros__parameters: [}'), 'is not valid YAML'
+
+    def params_bytes(data):
+        def build(tmp_path):
+            (tmp_path / 'params.yaml').write_bytes(data)
+            return float64_input(tmp_path) + ['--params-file', tmp_path / 'params.yaml']
+        return build
+    yield 'params not UTF-8', params_bytes(b'\xff\xfe'), 'is not UTF-8 text'
+    yield 'params nested too deep', params_bytes(b'[' * 5000 + b']' * 5000), 'nests too deep'
+    yield 'frame id not UTF-8', lambda tmp_path: float64_input(tmp_path) + [
+        '--frame-id', 'wheel\udcff'], 'frame_id must be UTF-8 text'
+    yield 'params frame id not UTF-8', params('/**: {ros__parameters: {frame_id: "w\\udcff"}}'), (
+        'frame_id must be UTF-8 text')
     yield 'missing params file', lambda tmp_path: float64_input(tmp_path) + [
         '--params-file', tmp_path / 'nowhere.yaml'], 'cannot read params file'
     yield 'bad namespace', lambda tmp_path: float64_input(tmp_path) + [
@@ -477,6 +502,10 @@ def bad_input_cases():
         '--compression', 'gzip'], "argument --compression: invalid choice: 'gzip'"
     yield 'no output directory', lambda tmp_path: float64_input(tmp_path)[:1] + [
         tmp_path / 'missing' / 'out'], 'does not exist'
+    yield 'output bag ..', lambda tmp_path: float64_input(tmp_path)[:1] + [
+        f'{tmp_path / "in"}/..', '--force'], 'must name the directory to create'
+    yield 'output bag holds the input', lambda tmp_path: float64_input(tmp_path)[:1] + [
+        tmp_path, '--force'], 'holds the input bag'
 
 
 BAD_INPUT_CASES = list(bad_input_cases())

@@ -110,6 +110,7 @@ FRAME_PROBLEMS = [
     ('w', 'w', "--tf 'w' is frame_id: tf2 ignores a transform from a frame to itself"),
     ('w_contact', 'w',
      "--tf 'w': its contact frame 'w_contact' is frame_id, a loop in the TF tree"),
+    ('body', 'w\udcff', "--tf 'w\\udcff': frame ids must be UTF-8 text"),
 ]
 
 

@@ -235,6 +235,9 @@ def _values_from_arguments(arguments, kind):
     else:
         values = load_parameters_file(path, namespace=arguments.namespace, table=table)
     if arguments.frame_id is not None:
+        reason = table.specs['frame_id'].reason_to_reject(arguments.frame_id)
+        if reason:
+            raise BagError(f'--frame-id: {reason}')
         values['frame_id'] = arguments.frame_id
     if arguments.input_angle is not None:
         values['input_angle'] = arguments.input_angle
@@ -250,6 +253,9 @@ def _values_from_arguments(arguments, kind):
 
 def _check_paths(arguments):
     input_path, output_path = arguments.input_bag, arguments.output_bag
+    if output_path.name in ('', '..'):
+        raise BagError(f'output bag {output_path}: it must name the directory to create, not . '
+                       'or ..')
     if output_path.exists() or output_path.is_symlink():
         if not arguments.force:
             raise BagError(f'output bag {output_path} exists; pass --force to replace it')
@@ -257,6 +263,8 @@ def _check_paths(arguments):
             raise BagError(f'output bag {output_path} exists and is not a directory')
         if input_path.exists() and output_path.resolve() == input_path.resolve():
             raise BagError(f'output bag {output_path} is the input bag')
+        if input_path.exists() and input_path.resolve().is_relative_to(output_path.resolve()):
+            raise BagError(f'output bag {output_path} holds the input bag {input_path}')
     if not output_path.parent.is_dir():
         raise BagError(f'directory {output_path.parent} of the output bag does not exist')
 

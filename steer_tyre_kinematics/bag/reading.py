@@ -82,8 +82,10 @@ def message_blocks(reader, connections, size):
     messages = reader.messages(connections=connections)
     while block := list(islice(messages, size)):
         connections_of, timestamps, raws = zip(*block)
+        # A sqlite3 data cell that is not a BLOB comes as an int, float or str: no CDR bytes.
         yield MessageBlock(np.array([positions[id(connection)] for connection in connections_of],
-                                    dtype=np.intp), list(timestamps), list(raws))
+                                    dtype=np.intp), list(timestamps),
+                           [raw if isinstance(raw, (bytes, memoryview)) else b'' for raw in raws])
 
 
 def _mcap_storage(reader, connections):
