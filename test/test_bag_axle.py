@@ -388,6 +388,30 @@ def test_each_wheels_wrenches_apply_by_bag_time(tmp_path, capsys, monkeypatch, s
                 in out)
 
 
+def test_one_wrench_topic_for_both_wheels_gives_each_its_wrenches(tmp_path, capsys):
+    # As the node with both wheels' wrench topics remapped to one: each wheel takes each one.
+    rng = np.random.default_rng(22)
+    axle, values = axle_of(PARAMETERS)
+    thetas = rng.uniform(0.9 * axle.reach[0], 0.9 * axle.reach[1], 120)
+    times = bag_times(len(thetas), seed=9)
+    series = wrench_series(rng, times, 5)
+    write_topics(tmp_path / 'in', 'mcap', {
+        '/steering_wheel_angle': (FLOAT64, [(t, float64_cdr(a)) for t, a in zip(times, thetas)]),
+        '/w': (WRENCH, [(t, wrench_cdr(*wrench)) for t, wrench in series])})
+    status, out, err = run_main([tmp_path / 'in', tmp_path / 'out', '--axle',
+                                 params_file(tmp_path / 'axle.yaml', **PARAMETERS),
+                                 '--left-wrench-topic', '/w', '--right-wrench-topic', '/w'],
+                                capsys)
+    assert (status, err) == (0, '')
+    timeout_ns = round(PARAMETERS['tyre_wrench_timeout'] * 1e9)
+    in_force = list(zip(*(wrenches_in_force(times, series, timeout_ns,
+                                            values[f'{side}.vertical_load'])
+                          for side in ('left', 'right'))))
+    assert_axle_outputs(tmp_path / 'out', axle, published_outputs('rack', True), thetas, times,
+                        [stamp_of(t) for t in times], in_force)
+    assert out.count(f'Tyre wrenches on /w: applied {len(series) - 2} ') == 2
+
+
 def test_a_wrench_topic_of_another_type_is_one_line(tmp_path, capsys):
     write_topics(tmp_path / 'in', 'mcap', {
         '/steering_wheel_angle': (FLOAT64, [(1, float64_cdr(0.1))]),

@@ -423,7 +423,10 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
     except BaseException:
         reader.close()
         raise
-    wrenches_of = {wrench.topic: wrench for wrench in wrenches}
+    # Per topic, the wheels' tyre wrenches it gives (both wheels', if both read one topic).
+    wrenches_of = {}
+    for wrench in wrenches:
+        wrenches_of.setdefault(wrench.topic, []).append(wrench)
     total = sum(connection.msgcount for connection in connections + wrench_connections)
     steering = _Steering(msgtype, joint, model)
     output_indices = [quantity_indices(output, model.quantities) for output in model.outputs]
@@ -451,9 +454,9 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 tf_connection = writer.add_connection(TF_TOPIC, TF_TYPE, typestore=TYPESTORE,
                                                       offered_qos_profiles=[TF_QOS])
             read_connections = connections + wrench_connections
-            # Per read connection, the tyre wrenches its messages are, None for steering ones.
-            wrench_of = [wrenches_of.get(connection.topic) for connection in read_connections]
-            is_wrench = np.array([wrench is not None for wrench in wrench_of])
+            # Per read connection, the tyre wrenches its messages are, none for steering ones.
+            wrench_of = [wrenches_of.get(connection.topic, ()) for connection in read_connections]
+            is_wrench = np.array([bool(wheels) for wheels in wrench_of])
             blocks = message_blocks(reader, read_connections, CHUNK_MESSAGES)
             while True:
                 try:
@@ -472,8 +475,8 @@ def convert(input_path, output_path, values, topic, joint, storage, namespace, p
                 wrench_messages = is_wrench[block.connections]
                 if wrench_messages.any():
                     for index in np.flatnonzero(wrench_messages).tolist():
-                        wrench_of[block.connections[index]].add(int(timestamps[index]),
-                                                                raws[index])
+                        for wrench in wrench_of[block.connections[index]]:
+                            wrench.add(int(timestamps[index]), raws[index])
                     steering_messages = np.flatnonzero(~wrench_messages)
                     timestamps = timestamps[steering_messages]
                     raws = [raws[index] for index in steering_messages.tolist()]
