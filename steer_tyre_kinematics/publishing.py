@@ -113,6 +113,9 @@ WARNING_THROTTLE_S = 2.0
 STAMP_SEC_MAX = 2 ** 31 - 1
 # The longest period (s) of an rclpy timer, whose int64 nanoseconds it fits: 292 years.
 LONGEST_TIMER_PERIOD_S = float((2 ** 63 - 1) // 10 ** 9)
+# The shortest period (s) of the node's timers: below, a diagnostics_period in its range would
+# time reports nanoseconds apart, or 0 ns (at once, again and again).
+SHORTEST_TIMER_PERIOD_S = 0.001
 # The outputs' subscriber counts are asked again for an input this long (ns, steady clock)
 # after they last were (OutputPublishers): a subscriber that appears misses at most this much
 # more of the outputs than its discovery costs it anyway.
@@ -524,13 +527,15 @@ class SteeringNode(Node):
         Destroy timer (or None); return a steady-clock timer of period s, None for 0.
 
         A period beyond LONGEST_TIMER_PERIOD_S (a marker_rate below 1.1e-10 Hz) is timed as
-        that: rclpy's timers hold int64 nanoseconds.
+        that: rclpy's timers hold int64 nanoseconds. One below SHORTEST_TIMER_PERIOD_S (a
+        diagnostics_period below 1 ms) is timed as that.
         """
         if timer is not None:
             self.destroy_timer(timer)
         if period > 0.0:
-            return self.create_timer(min(period, LONGEST_TIMER_PERIOD_S), callback,
-                                     clock=self._steady_clock)
+            return self.create_timer(
+                min(max(period, SHORTEST_TIMER_PERIOD_S), LONGEST_TIMER_PERIOD_S), callback,
+                clock=self._steady_clock)
         return None
 
     def _start_up_line(self):

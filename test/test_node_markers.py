@@ -264,7 +264,7 @@ def test_marker_rate_zero_at_start_up_publishes_no_markers():
 
 @pytest.mark.parametrize('node_class', [SteerTyreNode, SteerAxleNode],
                          ids=lambda node_class: node_class.__name__)
-def test_a_marker_rate_too_low_for_a_timer_is_timed_as_the_longest_one(node_class):
+def test_timer_periods_beyond_a_timers_are_timed_at_its_bounds(node_class):
     # 1 / 1e-300 Hz is beyond the int64 nanoseconds of an rclpy timer, at start-up and at run
     # time: the markers are timed at the longest period instead of the node raising.
     longest_ns = int(LONGEST_TIMER_PERIOD_S * 1e9)
@@ -278,6 +278,12 @@ def test_a_marker_rate_too_low_for_a_timer_is_timed_as_the_longest_one(node_clas
             assert result.successful, result.reason
             assert node._values['marker_rate'] == rate
             assert node._marker_timer.timer_period_ns == period_ns
+        # A diagnostics_period in its range but below 1 ms would time reports 0 ns apart.
+        for period, period_ns in ((1e-10, 1_000_000), (0.5, 500_000_000)):
+            result = node.set_parameters_atomically(
+                [Parameter('diagnostics_period', value=period)])
+            assert result.successful, result.reason
+            assert node._diagnostics_timer.timer_period_ns == period_ns
         node.destroy_node()
     finally:
         rclpy.try_shutdown()
