@@ -56,6 +56,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
 from rclpy.clock import Clock
+from rclpy.clock import ClockChange
 from rclpy.clock import ClockType
 from rclpy.clock import JumpThreshold
 from rclpy.duration import Duration
@@ -329,10 +330,11 @@ class SteeringNode(Node):
         self._waiting_since_ns = self._last_report.time_ns
         self._restart_marker_timer()
         self._restart_diagnostics_timer()
-        # Every jump back, however small: a replayed bag starting over.
+        # Every jump back, however small (a replayed bag starting over), and use_sim_time set
+        # or unset at run time.
         self._jump_handle = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
-                          on_clock_change=False), post_callback=self._on_clock_jump_back)
+                          on_clock_change=True), post_callback=self._on_clock_jump)
         self._running = True
         self.get_logger().info(self._start_up_line())
 
@@ -694,6 +696,35 @@ class SteeringNode(Node):
                 return force, torque
             self._wrenches[topic] = None
         return static_force, None
+
+    def _on_clock_jump(self, jump):
+        """After the node clock jumped back, or changed between system and sim time."""
+        if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED,
+                                 ClockChange.ROS_TIME_DEACTIVATED):
+            self._on_clock_change(jump.clock_change == ClockChange.ROS_TIME_ACTIVATED)
+        else:
+            self._on_clock_jump_back(jump)
+
+    def _on_clock_change(self, sim_time):
+        """
+        After use_sim_time changed: the times kept are on the other clock, so start over.
+
+        Every tyre wrench is dropped, the input ages restart from the change (on sim time
+        before any /clock: from the clock's start) and the next report gives no rate.
+        """
+        now_ns = self.get_clock().now().nanoseconds
+        dropped = [topic for topic, wrench in self._wrenches.items() if wrench is not None]
+        for topic in dropped:
+            self._wrenches[topic] = None
+        self._jumped_to_ns = self._waiting_since_ns = now_ns
+        if self._last_input_ns is not None:
+            self._last_input_ns = now_ns or None
+        self._last_report = self._last_report._replace(time_ns=0)
+        self.get_logger().info(
+            f'the node clock is now {"sim time (/clock)" if sim_time else "system time"}, at '
+            f'{now_ns / 1e9:.9g} s: '
+            + ''.join(f'dropped the tyre wrench on {topic}; ' for topic in dropped)
+            + 'input ages restart from here')
 
     def _on_clock_jump_back(self, jump):
         """After the node clock jumped back: drop later wrenches, restart the input ages."""

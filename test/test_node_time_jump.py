@@ -30,9 +30,11 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from rclpy.serialization import serialize_message
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
 from steer_tyre_kinematics.kinematics import kingpin_moment
 from steer_tyre_kinematics.node import SteerTyreNode
 from steer_tyre_kinematics.parameters import DEFAULTS
@@ -200,6 +202,43 @@ def test_a_clock_no_stamp_holds_is_ignored(at_start_up):
         assert clock_after(-1, 0, None) == 100 * NS
         assert clock_after(2 ** 31 - 1, 4_294_967_295, None) == 100 * NS
         assert clock_after(2 ** 31 - 1, 0, None) == (2 ** 31 - 1) * NS
+        executor.shutdown()
+        sender.destroy_node()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+def test_use_sim_time_set_at_run_time_restarts_the_input_ages():
+    # The last input's time was on system time; on sim time it would never age.
+    rclpy.init(args=['--ros-args', '-r', '__ns:=/clock_change', '-p', 'input_timeout:=1.0',
+                     '-p', 'diagnostics_period:=0.0'])
+    try:
+        node = SteerTyreNode()
+        reports = []
+        node._diagnostics_publisher.publish = reports.append
+        node._on_steering_angle(serialize_message(Float64(data=0.1)))
+        node._report_diagnostics()
+        assert reports[-1].status[0].message == 'valid steering inputs arriving'
+        node.set_parameters([Parameter('use_sim_time', value=True)])
+        sender = rclpy.create_node('clock_sender', use_global_arguments=False)
+        publisher = sender.create_publisher(
+            Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        executor = SingleThreadedExecutor()
+        for each in (node, sender):
+            executor.add_node(each)
+        for seconds in (100, 105):
+            message = Clock()
+            message.clock.sec = seconds
+            deadline = time.monotonic() + 10.0
+            while node.get_clock().now().nanoseconds != seconds * NS:
+                assert time.monotonic() < deadline
+                publisher.publish(message)
+                executor.spin_once(timeout_sec=0.05)
+            node._report_diagnostics()
+        (status,) = reports[-1].status
+        assert status.level == DiagnosticStatus.WARN
+        assert 'no valid steering input' in status.message
         executor.shutdown()
         sender.destroy_node()
         node.destroy_node()
