@@ -169,6 +169,17 @@ def test_a_looping_clock_drops_the_future_wrench_restarts_ages_and_reports_once(
         assert 'Traceback' not in process.stderr()
 
 
+def clock_sender(node):
+    """Return (a node of its own, its /clock publisher, an executor of both) beside node."""
+    sender = rclpy.create_node('clock_sender', use_global_arguments=False)
+    publisher = sender.create_publisher(
+        Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    executor = SingleThreadedExecutor()
+    for each in (node, sender):
+        executor.add_node(each)
+    return sender, publisher, executor
+
+
 @pytest.mark.parametrize('at_start_up', [True, False])
 def test_a_clock_no_stamp_holds_is_ignored(at_start_up):
     # rclpy's /clock callback raises on a negative time, and stamps hold int32 seconds: such
@@ -179,12 +190,7 @@ def test_a_clock_no_stamp_holds_is_ignored(at_start_up):
         node = SteerTyreNode()
         if not at_start_up:
             node.set_parameters([Parameter('use_sim_time', value=True)])
-        sender = rclpy.create_node('clock_sender', use_global_arguments=False)
-        publisher = sender.create_publisher(
-            Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        executor = SingleThreadedExecutor()
-        for each in (node, sender):
-            executor.add_node(each)
+        sender, publisher, executor = clock_sender(node)
 
         def clock_after(sec, nanosec, expected_ns):
             """Publish a /clock until the node's clock reads expected_ns (at most 1 s)."""
@@ -221,12 +227,7 @@ def test_use_sim_time_set_at_run_time_restarts_the_input_ages():
         node._report_diagnostics()
         assert reports[-1].status[0].message == 'valid steering inputs arriving'
         node.set_parameters([Parameter('use_sim_time', value=True)])
-        sender = rclpy.create_node('clock_sender', use_global_arguments=False)
-        publisher = sender.create_publisher(
-            Clock, '/clock', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        executor = SingleThreadedExecutor()
-        for each in (node, sender):
-            executor.add_node(each)
+        sender, publisher, executor = clock_sender(node)
         for seconds in (100, 105):
             message = Clock()
             message.clock.sec = seconds
