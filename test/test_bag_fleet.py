@@ -362,14 +362,27 @@ def test_dask_cluster_gives_the_local_outputs_and_isolates_failures(tmp_path, ca
         assert set(client.run(gc.get_freeze_count).values()) == {0}  # unfrozen after the bags
 
 
-def test_an_unknown_scheduler_is_one_line(tmp_path, capsys, fleet_inputs):
-    pytest.importorskip('distributed')
+@pytest.mark.parametrize('address, reason', [
+    ('nowhere://x', "unknown address scheme 'nowhere'"),
+    ('tcp://', 'the address names no host'),
+    ('tls://127.0.0.1:1', 'tls:// needs settings that steer_tyre_bag does not take'),
+    ('inproc://x', 'inproc:// needs settings'),
+    ('[::1', "invalid address '[::1'"),
+])
+def test_an_unusable_scheduler_is_one_line(tmp_path, capsys, monkeypatch, fleet_inputs,
+                                           address, reason):
+    # Refused before a Client is made: one that fails to connect hangs a minute deleting itself.
+    distributed = pytest.importorskip('distributed')
+
+    def no_client(*arguments, **keywords):
+        raise AssertionError(f'a Client for {address}')
+    monkeypatch.setattr(distributed, 'Client', no_client)
     good, _ = fleet_inputs
     status, out, err = run_main([good['drive_b'][0], '--output-dir', tmp_path / 'out',
-                                 '--scheduler', 'nowhere://x'], capsys)
+                                 '--scheduler', address], capsys)
     assert (status, out) == (1, '')
-    assert err.startswith('steer_tyre_bag: error: cannot connect to the Dask scheduler '
-                          "nowhere://x: unknown address scheme 'nowhere'")
+    assert err.startswith(f'steer_tyre_bag: error: cannot connect to the Dask scheduler '
+                          f'{address}: {reason}')
     assert err.count('\n') == 1
 
 

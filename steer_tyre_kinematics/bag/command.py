@@ -173,8 +173,9 @@ def _argument_parser():
                        help='bags converted at once, each in a process of its own (default: the '
                             'cores; 1: in this process)')
     where.add_argument('--scheduler', metavar='ADDRESS',
-                       help='convert on the workers of this Dask distributed scheduler (e.g. '
-                            'tcp://scheduler:8786), inputs and DIR on storage they share')
+                       help='convert on the workers of this Dask distributed scheduler, a '
+                            'tcp:// address (e.g. tcp://scheduler:8786), inputs and DIR on '
+                            'storage they share')
     return parser
 
 

@@ -67,6 +67,8 @@ COMPLETE = 'complete'
 FAILED = 'failed'
 # How often the parent redraws the bar from its workers' reports, s.
 POLL_S = 0.1
+# A Dask scheduler's port when its address gives none.
+DASK_SCHEDULER_PORT = 8786
 
 
 @dataclass(frozen=True)
@@ -607,12 +609,20 @@ def _run_dask(inputs, output_dir, options, scheduler, client):
         raise BagError('--scheduler needs dask and distributed: pip install '
                        "'steer_tyre_kinematics[cluster]'") from None
     from distributed.comm.addressing import parse_address
+    from distributed.comm.addressing import parse_host_port
     from distributed.comm.registry import get_backend
     own_client = client is None
     if own_client:
         try:
-            # Checked first: Client refuses an unknown scheme, then hangs a minute deleting itself.
-            get_backend(parse_address(scheduler)[0])
+            # Checked first: Client refuses an unknown scheme or an address it cannot reach
+            # this way, then hangs a minute deleting itself.
+            scheme, location = parse_address(scheduler)
+            get_backend(scheme)
+            if scheme != 'tcp':
+                raise ValueError(f'{scheme}:// needs settings that steer_tyre_bag does not '
+                                 "take: give the scheduler's tcp:// address")
+            if not parse_host_port(location, DASK_SCHEDULER_PORT)[0]:
+                raise ValueError('the address names no host')
             client = distributed.Client(scheduler, set_as_default=False)
         except (OSError, ValueError, TypeError) as error:
             raise BagError(f'cannot connect to the Dask scheduler {scheduler}: '
