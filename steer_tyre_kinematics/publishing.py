@@ -698,51 +698,37 @@ class SteeringNode(Node):
         return static_force, None
 
     def _on_clock_jump(self, jump):
-        """After the node clock jumped back, or changed between system and sim time."""
-        if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED,
-                                 ClockChange.ROS_TIME_DEACTIVATED):
-            self._on_clock_change(jump.clock_change == ClockChange.ROS_TIME_ACTIVATED)
-        else:
-            self._on_clock_jump_back(jump)
-
-    def _on_clock_change(self, sim_time):
         """
-        After use_sim_time changed: the times kept are on the other clock, so start over.
+        After the node clock jumped back, or changed (use_sim_time set or unset): start over.
 
-        Every tyre wrench is dropped, the input ages restart from the change (on sim time
-        before any /clock: from the clock's start) and the next report gives no rate.
+        A jump back drops the tyre wrenches received after it, a change every one (their times
+        are on the other clock); the input ages restart from here (on sim time before any
+        /clock: from the clock's start). The next report names a jump back, and gives no rate
+        across either.
         """
         now_ns = self.get_clock().now().nanoseconds
-        dropped = [topic for topic, wrench in self._wrenches.items() if wrench is not None]
+        changed = jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED,
+                                        ClockChange.ROS_TIME_DEACTIVATED)
+        dropped = [topic for topic, wrench in self._wrenches.items()
+                   if wrench is not None and (changed or wrench[2] > now_ns)]
         for topic in dropped:
             self._wrenches[topic] = None
         self._jumped_to_ns = self._waiting_since_ns = now_ns
         if self._last_input_ns is not None:
-            self._last_input_ns = now_ns or None
-        self._last_report = self._last_report._replace(time_ns=0)
+            self._last_input_ns = (now_ns or None) if changed else now_ns
+        if changed:
+            self._last_report = self._last_report._replace(time_ns=0)
+            clock = ('sim time (/clock)' if jump.clock_change == ClockChange.ROS_TIME_ACTIVATED
+                     else 'system time')
+            event, received = f'the node clock is now {clock}, at {now_ns / 1e9:.9g} s', ''
+        else:
+            self._unreported_jump_ns = jump.delta.nanoseconds
+            event = (f'the node clock jumped back {-jump.delta.nanoseconds / 1e9:.9g} s, to '
+                     f'{now_ns / 1e9:.9g} s')
+            received = ' received after it'
         self.get_logger().info(
-            f'the node clock is now {"sim time (/clock)" if sim_time else "system time"}, at '
-            f'{now_ns / 1e9:.9g} s: '
-            + ''.join(f'dropped the tyre wrench on {topic}; ' for topic in dropped)
-            + 'input ages restart from here')
-
-    def _on_clock_jump_back(self, jump):
-        """After the node clock jumped back: drop later wrenches, restart the input ages."""
-        now_ns = self.get_clock().now().nanoseconds
-        dropped = [topic for topic, wrench in self._wrenches.items()
-                   if wrench is not None and wrench[2] > now_ns]
-        for topic in dropped:
-            self._wrenches[topic] = None
-        self._jumped_to_ns = now_ns
-        self._unreported_jump_ns = jump.delta.nanoseconds
-        if self._last_input_ns is not None:
-            self._last_input_ns = now_ns
-        self._waiting_since_ns = now_ns
-        self.get_logger().info(
-            f'the node clock jumped back {-jump.delta.nanoseconds / 1e9:.9g} s, to '
-            f'{now_ns / 1e9:.9g} s: '
-            + ''.join(f'dropped the tyre wrench on {topic} received after it; '
-                      for topic in dropped)
+            f'{event}: ' + ''.join(f'dropped the tyre wrench on {topic}{received}; '
+                                   for topic in dropped)
             + 'input ages restart from here')
 
     def _accept(self, geometry, state, sec, nanosec, values):
