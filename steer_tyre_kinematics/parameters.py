@@ -105,12 +105,12 @@ class ParameterSpec:
             return f'{self.name} must be {self.allowed()}, got {value!r}'
         if self.choices and value not in self.choices:
             return f'{self.name} must be {self.allowed()}, got {value!r}'
-        if isinstance(value, str) and not _is_utf8(value):
+        if isinstance(value, str) and not is_utf8(value):
             return f'{self.name} must be UTF-8 text, got {value!r}'
         return None
 
 
-def _is_utf8(text):
+def is_utf8(text):
     """Return whether a str encodes as UTF-8, as a ROS string field must (no lone surrogates)."""
     try:
         text.encode('utf-8')

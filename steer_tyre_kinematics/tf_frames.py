@@ -26,6 +26,7 @@ wheels_frames_problem.
 """
 
 from .kinematics import contact_frame
+from .parameters import is_utf8
 
 CONTACT_FRAME_SUFFIX = '_contact'
 
@@ -65,9 +66,7 @@ def frames_problem(frame_id, child_frame_id, child_name):
             return f'{name}: tf2 frame ids cannot be empty'
         if frame.startswith('/'):
             return f"{name}: tf2 frame ids cannot start with '/'"
-        try:
-            frame.encode('utf-8')
-        except UnicodeEncodeError:
+        if not is_utf8(frame):
             return f'{name}: frame ids must be UTF-8 text'
     if child_frame_id == frame_id:
         return (f'{child_name} {child_frame_id!r} is frame_id: tf2 ignores a transform from a '
