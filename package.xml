@@ -21,6 +21,7 @@
   <exec_depend>ackermann_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>urdfdom_py</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>ament_copyright</test_depend>

@@ -28,7 +28,8 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml') + glob('config/*.xml')),
     ],
-    install_requires=['setuptools', 'numpy', 'PyYAML'],
+    install_requires=['setuptools', 'numpy', 'PyYAML',
+                      'urdfdom-py>=1.2.1,<2'],  # urdf.py: ROS's URDF parser, urdf_parser_py
     zip_safe=True,
     maintainer='steer_tyre_kinematics maintainers',
     maintainer_email='steer_tyre_kinematics@example.com',
