@@ -51,6 +51,7 @@ setup(
             'steer_tyre_demo = steer_tyre_kinematics.demo:main',
             'steer_tyre_bag = steer_tyre_kinematics.bag.command:main',
             'steer_tyre_sweep = steer_tyre_kinematics.sweep:main',
+            'steer_tyre_urdf = steer_tyre_kinematics.urdf_command:main',
         ],
     },
 )

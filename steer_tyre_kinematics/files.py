@@ -65,3 +65,17 @@ def find_executable(name):
     if on_path is None:
         raise FileNotFoundError(f'{name} is neither next to {sys.executable} nor on PATH')
     return on_path
+
+
+def read_limited(path, limit):
+    """
+    Return the bytes of the file at path, which must hold at most limit bytes.
+
+    Reads no more than limit + 1 bytes, so a huge file or an endless stream costs no more.
+    Raises OSError, or ValueError naming the limit when the file holds more.
+    """
+    with open(path, 'rb') as stream:
+        data = stream.read(limit + 1)
+    if len(data) > limit:
+        raise ValueError(f'{path} holds more than {limit} bytes')
+    return data

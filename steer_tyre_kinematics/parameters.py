@@ -471,15 +471,18 @@ def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
     return values
 
 
-def render_parameters_yaml(values, comment, table=WHEEL_TABLE):
+def render_parameters_yaml(values, comment, table=WHEEL_TABLE,
+                           written_by='python -m steer_tyre_kinematics.parameters config'):
     """
     Return a params YAML document for every node (``/**``) holding the given values.
+
+    Its first lines are comments: comment, then 'Written by: ' and written_by (the command).
 
     Dotted names are written nested (left.caster_angle under left:), as ROS 2 reads them: each
     group once, where its first parameter is in the table, holding all of its parameters in
     table order (a mapping cannot repeat a key).
     """
-    lines = [f'# {comment}', '# Written by: python -m steer_tyre_kinematics.parameters config',
+    lines = [f'# {comment}', f'# Written by: {written_by}',
              '/**:', '  ros__parameters:']
     groups = {}
     for spec in table.parameters:

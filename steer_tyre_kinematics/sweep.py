@@ -19,6 +19,10 @@ The geometry comes from a ROS 2 params file (the node's own loader), then the fl
 the node's defaults. Angles on this command line are in degrees and lengths in metres; the CSV is
 in SI units (rad, m) with one row per steering angle.
 
+With --urdf ROBOT.urdf --steering-joint J the geometry is the URDF's (urdf.wheel_from_urdf):
+positions and orientations are in its base frame B, a last column joint_position_rad gives the
+joint's position q at each delta, and angles beyond the joint's limits are beyond the reach.
+
 With --axle PARAMS.yaml the sweep is of the steered axle (axle.py) instead: the steering-wheel
 angle theta (or with --input bicycle the bicycle angle psi_b), with the columns of
 interface.AXLE_OUTPUTS; the axle's parameters come from that file over the axle's defaults.
@@ -55,11 +59,19 @@ from .parameters import INPUT_ANGLE_CHOICES
 from .parameters import load_parameters_file
 from .parameters import ParameterError
 from .parameters import SPECS
+from .urdf import state_in_base
+from .urdf import UrdfError
+from .urdf import wheel_from_urdf
+from .urdf_command import add_wheel_arguments
+from .urdf_command import read_description
+from .urdf_command import UrdfCommandError
 
 # The steering angle, then the columns of interface.OUTPUTS in its order.
 COLUMNS = (Column('delta_rad', 'delta[deg]', DEGREES),) + tuple(
     column for output in OUTPUTS for column in output.columns)
 CSV_COLUMNS = tuple(column.csv for column in COLUMNS)
+# With --urdf: the same, then the URDF joint's position q.
+URDF_COLUMNS = COLUMNS + (Column('joint_position_rad', 'q[deg]', DEGREES),)
 # The axle's: every column of interface.AXLE_OUTPUTS, the steering-wheel angle first.
 AXLE_COLUMNS = tuple(column for output in AXLE_OUTPUTS for column in output.columns)
 # The default --from, --to and --step (deg) of what is swept.
@@ -110,6 +122,10 @@ def build_parser():
     parser.add_argument('--input', choices=AXLE_INPUT_ANGLES,
                         help='with --axle, what --from, --to and --step sweep: steering_wheel '
                              '(theta, the default) or bicycle (psi_b)')
+    parser.add_argument('--urdf', metavar='ROBOT.urdf',
+                        help="take the wheel's geometry from this URDF (with --steering-joint); "
+                             'positions and orientations are then in its base frame')
+    add_wheel_arguments(parser, 'with --urdf')
     parser.add_argument('--from', dest='start', type=float, metavar='DEG',
                         help='first angle swept, deg (default: -45; with --axle -540, or -35 '
                              'for --input bicycle)')
@@ -166,10 +182,45 @@ def steering_angles_of_road_wheel_angles(geometry, psi):
     return deltas
 
 
-def values_from_arguments(arguments):
-    """Return the parameter values: params file, then flags, then the node's defaults."""
+def urdf_wheel(arguments):
+    """Return the urdf.UrdfWheel of --urdf and --steering-joint (and their flags), or None."""
+    if arguments.urdf is None:
+        return None
+    try:
+        return wheel_from_urdf(read_description(arguments.urdf), arguments.steering_joint,
+                               arguments.wheel_link, arguments.base_frame)
+    except (UrdfError, UrdfCommandError) as error:
+        raise SweepError(f'--urdf {arguments.urdf}: {error}') from None
+
+
+def joint_range(wheel, deltas, explicit):
+    """
+    Return the deltas (rad) of a sweep within the joint's limits.
+
+    explicit: --from or --to was given; then an angle beyond the limits is beyond the reach, a
+    SweepError. Else the default range is cut to the limits.
+    """
+    low, high = wheel.steering_limits
+    if explicit and not (low <= deltas.min() and deltas.max() <= high):
+        raise SweepError(f'steering angles from {math.degrees(deltas.min()):g} to '
+                         f'{math.degrees(deltas.max()):g} deg go beyond the reach of joint '
+                         f'{wheel.steering_joint} of --urdf, {math.degrees(low):.6g} to '
+                         f'{math.degrees(high):.6g} deg')
+    within = deltas[(low <= deltas) & (deltas <= high)]
+    if not within.size:
+        raise SweepError(f'no angle of the sweep lies within the reach of joint '
+                         f'{wheel.steering_joint} of --urdf, {math.degrees(low):.6g} to '
+                         f'{math.degrees(high):.6g} deg: set --from and --to')
+    return within
+
+
+def values_from_arguments(arguments, wheel=None):
+    """Return the parameter values: params file (or URDF), then flags, then the defaults."""
     values = (load_parameters_file(arguments.params_file) if arguments.params_file
               else dict(DEFAULTS))
+    if wheel is not None:
+        values.update((name, value) for name, value in wheel.parameters.items()
+                      if name in SPECS)
     for flag, (name, factor) in PARAMETER_FLAGS.items():
         value = getattr(arguments, flag)
         if value is not None:
@@ -183,8 +234,29 @@ def values_from_arguments(arguments):
     return values
 
 
+def urdf_arguments_problem(arguments):
+    """Return why the --urdf flags do not go with the others, or None."""
+    urdf_flags = [f'--{flag.replace("_", "-")}' for flag in ('steering_joint', 'wheel_link',
+                                                             'base_frame')
+                  if getattr(arguments, flag) is not None]
+    if arguments.urdf is None:
+        return f'{", ".join(urdf_flags)} need --urdf' if urdf_flags else None
+    if arguments.steering_joint is None:
+        return '--urdf needs --steering-joint'
+    geometry_flags = [f'--{flag.replace("_", "-")}' for flag in PARAMETER_FLAGS
+                      if flag != 'vertical_load' and getattr(arguments, flag) is not None]
+    geometry_flags += [flag for flag, value in (('--params-file', arguments.params_file),
+                                                ('--axle', arguments.axle)) if value is not None]
+    if geometry_flags:
+        return f'--urdf gives the geometry: {", ".join(geometry_flags)} cannot go with it'
+    return None
+
+
 def axle_arguments_problem(arguments):
     """Return why the flags do not go with the way the sweep was asked for, or None."""
+    urdf_problem = urdf_arguments_problem(arguments)
+    if urdf_problem:
+        return urdf_problem
     if arguments.axle is None:
         return '--input needs --axle (one wheel sweeps --input-angle)' if arguments.input \
             else None
@@ -240,15 +312,22 @@ def axle_sweep_numbers(axle, thetas, values):
                             for output in AXLE_OUTPUTS])
 
 
-def sweep_numbers(geometry, deltas, vertical_load):
+def sweep_numbers(geometry, deltas, vertical_load, wheel=None):
     """
     Return the (n, len(COLUMNS)) numbers of a sweep over deltas (rad, (n,)), in SI units.
 
     The kingpin moment is that of the vertical load (N) alone, as the node's without a wrench.
+    wheel: a urdf.UrdfWheel of geometry, or None. With it the positions are in its frame B and
+    the numbers have URDF_COLUMNS: the last is the joint position q = joint_sign delta.
     """
-    values = quantity_values(geometry, solve(geometry, deltas), (0.0, 0.0, vertical_load))
-    return np.column_stack([deltas] + [output_numbers(output, values, deltas.shape)
-                                       for output in OUTPUTS])
+    state = solve(geometry, deltas)
+    values = quantity_values(geometry, state, (0.0, 0.0, vertical_load))
+    if wheel is not None:
+        values = tuple(state_in_base(state, wheel.origin)) + values[len(state):]
+    numbers = [deltas] + [output_numbers(output, values, deltas.shape) for output in OUTPUTS]
+    if wheel is not None:
+        numbers.append(wheel.joint_sign * deltas)
+    return np.column_stack(numbers)
 
 
 def csv_text(numbers, columns=COLUMNS):
@@ -355,18 +434,21 @@ def run(arguments):
         raise SweepError(problem)
     if arguments.axle is not None:
         return run_axle(arguments)
-    values = values_from_arguments(arguments)
+    wheel = urdf_wheel(arguments)
+    values = values_from_arguments(arguments, wheel)
     deltas = swept_angles(arguments, values['input_angle'])
-    geometry = geometry_from_parameters(values)
+    geometry = geometry_from_parameters(values) if wheel is None else wheel.geometry
     if values['input_angle'] == 'road_wheel':
         deltas = steering_angles_of_road_wheel_angles(geometry, deltas)
+    if wheel is not None:
+        deltas = joint_range(wheel, deltas, (arguments.start, arguments.stop) != (None, None))
     figures = _figures_module() if arguments.plot_dir else None
     if figures and not values['vertical_load'] > 0.0:
         raise SweepError('--plot-dir needs a vertical load > 0 N: the moment figure shows its '
                          f"lever arm, got {values['vertical_load']!r}")
     _check_outputs(arguments)
-    numbers = sweep_numbers(geometry, deltas, values['vertical_load'])
-    _write_outputs(arguments, numbers, COLUMNS, figures and (
+    numbers = sweep_numbers(geometry, deltas, values['vertical_load'], wheel)
+    _write_outputs(arguments, numbers, COLUMNS if wheel is None else URDF_COLUMNS, figures and (
         lambda: figures.write_sweep_figures(geometry, deltas, arguments.plot_dir,
                                             values['vertical_load'])))
 

@@ -77,9 +77,13 @@ WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_o
 # Per axle wheel (left. and right.); the axle's track and wheel_radius come beside them.
 AXLE_SIDE_PARAMETERS = WHEEL_PARAMETERS[:4] + WHEEL_PARAMETERS[5:]
 
+# The kinematics.WheelState fields that are positions: in C, and in B with origin added.
+POSITION_FIELDS = ('wheel_center', 'contact_point', 'original_contact_point')
+
 # urdf_parser_py reports unknown tags through this module-wide hook; parsing swaps it.
 _PARSER_HOOK = threading.Lock()
 # No entities resolved, nothing fetched: the text is all there is.
+_XACRO = '{http://www.ros.org/wiki/xacro}'
 _XML_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
 
 
@@ -124,6 +128,21 @@ class UrdfAxle(NamedTuple):
     """The axle node's geometry parameters: track, wheel_radius, left.* and right.*."""
 
 
+def state_in_base(state, origin):
+    """
+    Return a kinematics.WheelState with its positions (POSITION_FIELDS) in B instead of C.
+
+    origin: (x, y, z), m, of C's origin in B (UrdfWheel.origin); C has B's axes, so the
+    orientations and every angle stay as they are. A state of solve_float (tuples) gives
+    tuples, an array state arrays.
+    """
+    if isinstance(state.wheel_center, tuple):
+        return state._replace(**{name: tuple(c + o for c, o in zip(getattr(state, name), origin))
+                                 for name in POSITION_FIELDS})
+    return state._replace(**{name: getattr(state, name) + np.array(origin)
+                             for name in POSITION_FIELDS})
+
+
 def parse_description(description):
     """
     Return the urdf_parser_py Robot of a URDF text (str, or bytes of UTF-8), checked as a tree.
@@ -157,6 +176,10 @@ def parse_description(description):
     except etree.XMLSyntaxError as error:
         raise UrdfError(f'the robot description is not well-formed XML: {_one_line(error)}') \
             from None
+    if any(isinstance(element.tag, str) and element.tag.startswith(_XACRO)
+           for element in root.iter()):
+        raise UrdfError('the robot description is xacro, not URDF: expand it first '
+                        '(xacro ROBOT.urdf.xacro > ROBOT.urdf)')
     for element in root.findall('transmission') + root.findall('gazebo'):
         root.remove(element)
     with _PARSER_HOOK:

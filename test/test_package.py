@@ -37,7 +37,7 @@ PACKAGE = 'steer_tyre_kinematics'
 # The variable that makes Fast DDS 2.14 load a profile (bench_node.PROFILES_FILE_VARIABLE).
 PROFILES_FILE_VARIABLE = 'FASTRTPS_DEFAULT_PROFILES_FILE'
 EXECUTABLES = ('steer_tyre_node', 'steer_axle_node', 'steer_tyre_bag', 'steer_tyre_sweep',
-               'steer_tyre_demo')
+               'steer_tyre_demo', 'steer_tyre_urdf')
 
 
 @pytest.fixture(scope='module')

@@ -50,8 +50,13 @@ DEFAULT_GEOMETRY = {'caster_angle': DEFAULTS['caster_angle'],
 
 def run_sweep(capsys, *arguments):
     """Run steer_tyre_sweep in this process; return (exit status, stdout, stderr)."""
+    return run_tool(main, capsys, *arguments)
+
+
+def run_tool(tool_main, capsys, *arguments):
+    """Run a tool's main in this process; return (exit status, stdout, stderr)."""
     try:
-        status = main([str(argument) for argument in arguments])
+        status = tool_main([str(argument) for argument in arguments])
     except SystemExit as exit_:
         status = exit_.code
     captured = capsys.readouterr()
