@@ -82,8 +82,9 @@ POSITION_FIELDS = ('wheel_center', 'contact_point', 'original_contact_point')
 
 # urdf_parser_py reports unknown tags through this module-wide hook; parsing swaps it.
 _PARSER_HOOK = threading.Lock()
-# No entities resolved, nothing fetched: the text is all there is.
+# Elements of this namespace make a description xacro, to be expanded first.
 _XACRO = '{http://www.ros.org/wiki/xacro}'
+# No entities resolved, nothing fetched: the text is all there is.
 _XML_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
 
 

@@ -18,6 +18,7 @@ import math
 import subprocess
 import sys
 
+from documentation import PAGES
 import numpy as np
 import pytest
 from steer_tyre_kinematics import sweep
@@ -260,3 +261,15 @@ def test_steer_tyre_urdf_is_a_console_script(tmp_path):
         capture_output=True, text=True, timeout=60)
     assert result.returncode == 1
     assert result.stderr.count('\n') == 1 and 'Traceback' not in result.stderr
+
+
+def test_the_urdf_page_shows_what_the_import_prints(capsys, tmp_path, monkeypatch):
+    page = PAGES['urdf']
+    command = page.split("print(car_urdf(CASES['cambered_toed']), end='')\" > car.urdf\n")[1]
+    command = command.split('\n')[0].split()
+    assert command[:2] == ['steer_tyre_urdf', 'import']
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / 'car.urdf').write_text(car_urdf(CASES['cambered_toed']), encoding='utf-8')
+    status, out, _ = run(urdf_command.main, capsys, *command[1:])
+    assert status == 0
+    assert f'```text\n{out}```\n' in page
