@@ -48,6 +48,8 @@ PROG = 'steer_tyre_urdf'
 # The linkage the axle's params file names: a URDF has no tie rods, and the rack's default
 # hardpoints are a passenger car's.
 AXLE_LINKAGE = 'ackermann'
+# Wheel centres further apart than this in x or z, m, are not mirror images: the report says so.
+MIRROR_TOLERANCE = 1e-9
 
 
 class UrdfCommandError(Exception):
@@ -218,7 +220,7 @@ def axle_report(axle):
     lines.append(f'axle: track {axle.track:.6f} m; frame A at x {x:.6f}  y {y:.6f}  z {z:.6f} m '
                  f'in {axle.base_frame}')
     (xl, _, zl), (xr, _, zr) = axle.left.origin, axle.right.origin
-    if (xl, zl) != (xr, zr):
+    if max(abs(xl - xr), abs(zl - zr)) > MIRROR_TOLERANCE:
         lines.append(f'  note: the wheel centres differ by x {xl - xr:+.3g} m, z {zl - zr:+.3g} '
                      'm; the params file places them at y = +-track/2 in A')
     lines.append(f'  linkage: not in a URDF; the params file says {AXLE_LINKAGE} with the '
