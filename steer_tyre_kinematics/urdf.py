@@ -436,8 +436,9 @@ def _kingpin(joint, joint_pose):
         raise UrdfError(f'steering joint {joint.name!r}: its axis has zero length')
     direction = joint_pose[:3, :3] @ (axis / norm)
     if direction[2] == 0.0:
-        raise UrdfError(f'steering joint {joint.name!r}: its axis is horizontal in B; a kingpin '
-                        'must point up or down')
+        default = ' (it has no <axis>: the URDF default, 1 0 0)' if joint.axis is None else ''
+        raise UrdfError(f'steering joint {joint.name!r}: its axis is horizontal in B{default}; '
+                        'a kingpin must point up or down')
     sign = 1.0 if direction[2] > 0.0 else -1.0
     return sign * direction, joint_pose[:3, 3], sign
 

@@ -233,6 +233,9 @@ def _bad_inputs():
                                               '<origin xyz="1 1 1" rpy="0 0 0"/>')), joint, \
         None, 'its axis is horizontal'
     origin = block[block.index('<origin'):block.index('/>', block.index('<origin')) + 2]
+    yield 'missing axis', text.replace(block, block.replace(axis, '').replace(
+        origin, '<origin xyz="1 1 1" rpy="0 0 0"/>')), joint, None, \
+        'its axis is horizontal in B (it has no <axis>: the URDF default, 1 0 0)'
     yield 'NaN in an origin', text.replace(origin, '<origin xyz="nan 0 0" rpy="0 0 0"/>'), \
         joint, None, f"joint '{joint}': origin xyz is not finite"
     wheel = text.index('<link name="front_left_wheel">')
