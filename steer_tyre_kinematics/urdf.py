@@ -84,8 +84,6 @@ POSITION_FIELDS = ('wheel_center', 'contact_point', 'original_contact_point')
 _PARSER_HOOK = threading.Lock()
 # Elements of this namespace make a description xacro, to be expanded first.
 _XACRO = '{http://www.ros.org/wiki/xacro}'
-# No entities resolved, nothing fetched: the text is all there is.
-_XML_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
 
 
 class UrdfError(ValueError):
@@ -172,8 +170,11 @@ def parse_description(description):
                         f'{MAX_DESCRIPTION_BYTES} taken')
     if not description.strip():
         raise UrdfError('the robot description is empty')
+    # No entities resolved, nothing fetched: the text is all there is. (A parser of its own:
+    # lxml's parsers are not for sharing between threads.)
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, remove_comments=True)
     try:
-        root = etree.fromstring(bytes(description), _XML_PARSER)
+        root = etree.fromstring(bytes(description), parser)
     except etree.XMLSyntaxError as error:
         raise UrdfError(f'the robot description is not well-formed XML: {_one_line(error)}') \
             from None
