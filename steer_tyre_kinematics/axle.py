@@ -70,6 +70,8 @@ import numpy as np
 from .kinematics import _CHUNK
 from .kinematics import _chunk_rows
 from .kinematics import _FIELD_SHAPES
+from .kinematics import _heading_turn
+from .kinematics import _heading_vector
 from .kinematics import _solve_chunk
 from .kinematics import _steering_terms
 from .kinematics import contact_point_float
@@ -762,15 +764,15 @@ def road_wheel_rate(kingpin, delta):
     """
     Return d(psi)/d(delta) of one wheel at kingpin angle delta (rad): u3 at delta = 0.
 
-    psi = atan2(r21, r11) with r11 = u1^2 + (1 - u1^2) cos(delta), r21 = u1 u2 vers(delta) +
-    u3 sin(delta) (eq. 5). Floats or arrays.
+    psi = atan2(r21, r11) with (r11, r21) = Q + cos(delta) a1 + sin(delta) a2 (eq. 5;
+    kinematics._RoadWheelTerms): for an untoed wheel r11 = u1^2 + (1 - u1^2) cos(delta),
+    r21 = u1 u2 vers(delta) + u3 sin(delta). Floats or arrays.
     """
     terms = kingpin._road_wheel_terms
     lib = math if isinstance(delta, (int, float)) else np
     cos_d, sin_d = lib.cos(delta), lib.sin(delta)
-    r11, r21 = terms.u1_sq + terms.w * cos_d, terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d
-    return (r11 * (terms.u1u2 * sin_d + terms.u3 * cos_d) + r21 * terms.w * sin_d) / (
-        r11 * r11 + r21 * r21)
+    r11, r21 = _heading_vector(terms, cos_d, sin_d)
+    return _heading_turn(terms, r11, r21, cos_d, sin_d) / (r11 * r11 + r21 * r21)
 
 
 def _ackermann_wheel_gain(psi_b, shift):
@@ -1104,13 +1106,12 @@ def _rack_bicycle_angle_and_rate(axle, theta):
     for side in axle.sides:
         delta, delta_rate, (cos_d, sin_d) = _rack_solution(side, rack)
         terms = side.kingpin._road_wheel_terms
-        r11 = terms.u1_sq + terms.w * cos_d
-        r21 = terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d
+        r11, r21 = _heading_vector(terms, cos_d, sin_d)
         norm = r11 * r11 + r21 * r21
         headings += [r21, r11]
         sines.append((r21 / math.sqrt(norm), r11 / math.sqrt(norm)))
-        rates.append(axle.rack_rate * delta_rate * (
-            r11 * (terms.u1u2 * sin_d + terms.u3 * cos_d) + r21 * terms.w * sin_d) / norm)
+        rates.append(axle.rack_rate * delta_rate * _heading_turn(terms, r11, r21, cos_d, sin_d)
+                     / norm)
     (sin_left, cos_left), (sin_right, cos_right) = sines
     rate_left, rate_right = rates
     sin_sum = sin_left * cos_right + cos_left * sin_right

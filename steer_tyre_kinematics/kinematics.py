@@ -21,8 +21,16 @@ Tyre"; equation numbers below are the paper's.
 Frames (REP-103 axes, x forward, y left, z up):
 
 * C is fixed to the car at the centre of the unsteered wheel.
-* W is fixed to the wheel centre and follows the steering, not the spin; it coincides with C at
-  delta = 0. The wheel plane is the x_w z_w plane, y_w is the spin axis.
+* W is fixed to the wheel centre and follows the steering, not the spin. The wheel plane is the
+  x_w z_w plane, y_w is the spin axis (pointing left). At delta = 0, W is the wheel as mounted:
+  its origin is C's, x_w is horizontal and forward at the static toe tau0 from x_c, the spin
+  axis y_w is tilted up by the static camber gamma0, z_w = x_w x y_w; its rotation in C is
+  R0 = Rz(tau0) Rx(gamma0). W(delta) is the steering joint's rotation of it, R(u, delta) R0
+  (eq. 5 times R0). With gamma0 = tau0 = 0, the paper's upright, straight wheel, W and C
+  coincide at delta = 0.
+* The ground is the plane through the lowest point of the wheel at delta = 0, z_c =
+  -R_w cos(gamma0) (z_c = -R_w for an upright wheel); P, where the kingpin meets it, is
+  (s_a, s_b, -R_w cos(gamma0)) (eq. 3).
 
 Sign conventions:
 
@@ -33,14 +41,19 @@ Sign conventions:
 * steering angle delta (rad): right-handed rotation about the kingpin unit vector u, which points
   up; delta > 0 steers left.
 * camber gamma (rad): gamma = asin(j . K), positive when the spin axis y_w points upwards, i.e. a
-  right-handed rotation of the wheel plane about x: the top of the wheel leans towards -y.
+  right-handed rotation of the wheel plane about x: the top of the wheel leans towards -y. A
+  total: gamma(0) = gamma0, the static camber.
 * contact drift beta (rad): signed angle in the wheel plane from the original contact point T0 to
   the contact point T, positive where T lies towards +x_w.
 * road-wheel angle psi (rad): the heading of the wheel in the ground plane, the angle about z_c
-  from x_c to the projection of x_w, psi = atan2(r21, r11); positive left, psi(0) = 0 and
-  dpsi/ddelta = u3 > 0 at delta = 0. What vehicle stacks call the steering (tire) angle.
-* jacking height h (m): h = -R_w - z_T, how far frame C (the body at this wheel) must rise for the
-  steered wheel's lowest point to stay on the ground; positive: the body rises. h(0) = 0.
+  from x_c to the projection of x_w, psi = atan2(r21, r11); positive left, a total: psi(0) =
+  tau0, the static toe (0 for a straight wheel, where dpsi/ddelta = u3 > 0 at delta = 0). What
+  vehicle stacks call the steering (tire) angle.
+* static camber gamma0 and static toe tau0 (rad, |.| < pi/2): the camber and the road-wheel angle
+  of the wheel as mounted, at delta = 0; the mirror-image (right) wheel has both negated.
+* jacking height h (m): h = -R_w cos(gamma0) - z_T, how far frame C (the body at this wheel) must
+  rise for the steered wheel's lowest point to stay on the ground; positive: the body rises.
+  h(0) = 0: contact drift and jacking are measured from the contact point at delta = 0.
 * kingpin moment M (N m): moment about the kingpin axis of the ground's force and couple on the
   tyre at T, right-handed about u: positive turns the wheel towards positive delta (left).
 
@@ -78,7 +91,13 @@ class KingpinGeometry:
     kingpin_offset_y : float
         s_b, m: y_c of P.
     wheel_radius : float
-        R_w, m, > 0: radius of the rigid wheel disc; the ground is at z_c = -R_w.
+        R_w, m, > 0: radius of the rigid wheel disc; the ground is at z_c = -R_w cos(gamma0).
+    static_camber : float
+        gamma0, rad, |gamma0| < pi/2: the camber at delta = 0, positive with the spin axis
+        y_w pointing up (the top of the wheel towards -y); 0: upright.
+    static_toe : float
+        tau0, rad, |tau0| < pi/2: the road-wheel angle at delta = 0, positive with x_w turned
+        left (towards +y); 0: straight ahead.
 
     """
 
@@ -87,17 +106,19 @@ class KingpinGeometry:
     kingpin_offset_x: float
     kingpin_offset_y: float
     wheel_radius: float
+    static_camber: float = 0.0
+    static_toe: float = 0.0
 
     def __post_init__(self):
         for name in ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
-                     'wheel_radius'):
+                     'wheel_radius', 'static_camber', 'static_toe'):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ValueError(f'{name} must be a real number, got {value!r}')
             if not math.isfinite(value):
                 raise ValueError(f'{name} must be finite, got {value!r}')
             object.__setattr__(self, name, float(value))
-        for name in ('caster_angle', 'lean_angle'):
+        for name in ('caster_angle', 'lean_angle', 'static_camber', 'static_toe'):
             if not abs(getattr(self, name)) < math.pi / 2:
                 raise ValueError(
                     f'{name} must lie in (-pi/2, pi/2) rad, got {getattr(self, name)!r}')
@@ -111,18 +132,63 @@ class KingpinGeometry:
 
     @cached_property
     def ground_point(self):
-        """P = (s_a, s_b, -R_w), m, in C: where the kingpin axis meets the ground (eq. 3)."""
-        return (self.kingpin_offset_x, self.kingpin_offset_y, -self.wheel_radius)
+        """
+        P = (s_a, s_b, -R_w cos(gamma0)), m, in C: where the kingpin axis meets the ground (eq. 3).
+
+        The ground is the plane through the lowest point of the wheel as mounted (delta = 0),
+        z_c = -R_w cos(gamma0); -R_w for an upright wheel.
+        """
+        return (self.kingpin_offset_x, self.kingpin_offset_y,
+                -self.wheel_radius * math.cos(self.static_camber))
+
+    @cached_property
+    def mounting(self):
+        """
+        Return the Mounting of the wheel on the knuckle, or None for an upright, straight wheel.
+
+        Its rotation R0 = Rz(tau0) Rx(gamma0) is W at delta = 0 in C.
+        """
+        if self.static_camber == 0.0 and self.static_toe == 0.0:
+            return None
+        return wheel_mounting(self.static_camber, self.static_toe)
 
     @cached_property
     def _road_wheel_terms(self):
         """Return the _RoadWheelTerms of this geometry, for the inverse of the road-wheel angle."""
-        return _road_wheel_terms(self.kingpin_axis)
+        return _road_wheel_terms(self.kingpin_axis, self.static_toe)
 
     @cached_property
     def _terms(self):
         """Return the _SteeringTerms of this geometry, which solve uses for every angle."""
-        return _steering_terms(self.kingpin_axis, self.ground_point, self.wheel_radius)
+        return _steering_terms(self.kingpin_axis, self.ground_point, self.wheel_radius,
+                               mounting=self.mounting)
+
+
+class Mounting(NamedTuple):
+    """The rotation R0 = Rz(tau0) Rx(gamma0) of W at delta = 0 in C: the wheel as mounted."""
+
+    rotation: tuple
+    """R0 as its three rows of floats: its columns are x_w, y_w and z_w at delta = 0, in C."""
+    quaternion: tuple
+    """q0, the same rotation as (x, y, z, w), w > 0."""
+
+
+def wheel_mounting(static_camber, static_toe):
+    """
+    Return the Mounting of static camber gamma0 and static toe tau0 (rad).
+
+    x_w = (cos tau0, sin tau0, 0), y_w = (-sin tau0 cos gamma0, cos tau0 cos gamma0,
+    sin gamma0), z_w = x_w x y_w; q0 = q_z(tau0) q_x(gamma0).
+    """
+    sin_c, cos_c = math.sin(static_camber), math.cos(static_camber)
+    sin_t, cos_t = math.sin(static_toe), math.cos(static_toe)
+    half_sin_c, half_cos_c = math.sin(0.5 * static_camber), math.cos(0.5 * static_camber)
+    half_sin_t, half_cos_t = math.sin(0.5 * static_toe), math.cos(0.5 * static_toe)
+    return Mounting(
+        ((cos_t, -sin_t * cos_c, sin_t * sin_c),
+         (sin_t, cos_t * cos_c, -cos_t * sin_c),
+         (0.0, sin_c, cos_c)),
+        quaternion_product((0.0, 0.0, half_sin_t, half_cos_t), (half_sin_c, 0.0, 0.0, half_cos_c)))
 
 
 class WheelState(NamedTuple):
@@ -131,11 +197,13 @@ class WheelState(NamedTuple):
     wheel_center: np.ndarray
     """(..., 3): origin of W, d_P - R d_P (eq. 9)."""
     rotation: np.ndarray
-    """(..., 3, 3): R(u, delta), maps W coordinates to C (eq. 5)."""
+    """(..., 3, 3): R(u, delta) R0, maps W coordinates to C (eq. 5; R0 = I for an upright,
+    straight wheel)."""
     quaternion: np.ndarray
     """(..., 4): the same rotation as (x, y, z, w), w >= 0."""
     camber: object
-    """gamma, rad: asin(j . K) (eqs. 13-14); float or array of delta's shape."""
+    """gamma, rad: asin(j . K) (eqs. 13-14), gamma0 at delta = 0; float or array of delta's
+    shape."""
     contact_point: np.ndarray
     """(..., 3): T, the lowest point of the wheel rim."""
     contact_drift: object
@@ -143,9 +211,11 @@ class WheelState(NamedTuple):
     original_contact_point: np.ndarray
     """(..., 3): T0, the rim point (0, 0, -R_w) of W (eqs. 16-17)."""
     jacking_height: object
-    """h, m: -R_w - z_T, the rise of frame C that keeps T on the ground; positive: body rises."""
+    """h, m: -R_w cos(gamma0) - z_T, the rise of frame C that keeps T on the ground; positive:
+    body rises."""
     road_wheel_angle: object
-    """psi, rad, in (-pi, pi]: atan2(r21, r11), the heading of x_w in the ground plane."""
+    """psi, rad, in (-pi, pi]: atan2(r21, r11), the heading of x_w in the ground plane; tau0 at
+    delta = 0."""
 
 
 # The shape of each WheelState field after delta's own, in field order.
@@ -169,14 +239,14 @@ class _SteeringTerms(NamedTuple):
     """
     Constants of one geometry that reduce solve to a few products per steering angle.
 
-    With s = sin(delta/2) and c = cos(delta/2), eq. (5) reads R = I + 2 s c [u]x + 2 s^2 [u]x^2
-    (sin(delta) = 2 s c, vers(delta) = 2 s^2, [u]x^2 = u u^T - I), and eq. (9) reads
-    W = 2 s^2 (P - (u . P) u) - 2 s c (u x P). R, W and T0 = W - R_w R k are thus sums of the
-    terms ss = s^2, sc = s c and 1 times constants: (ss, sc, 1) @ linear.
+    With s = sin(delta/2) and c = cos(delta/2), eq. (5) reads R(u, delta) = I + 2 s c [u]x +
+    2 s^2 [u]x^2 (sin(delta) = 2 s c, vers(delta) = 2 s^2, [u]x^2 = u u^T - I), and eq. (9) reads
+    W = 2 s^2 (P - (u . P) u) - 2 s c (u x P). R = R(u, delta) R0, W and T0 = W - R_w R k are
+    thus sums of the terms ss = s^2, sc = s c and 1 times constants: (ss, sc, 1) @ linear.
     """
 
     linear: np.ndarray
-    """(3, 15): r11, r12, ..., r33 (row-major, eq. 5), W (eq. 9), T0 (eqs. 16-17)."""
+    """(3, 15): r11, r12, ..., r33 of R (row-major, eq. 5), W (eq. 9), T0 (eqs. 16-17)."""
     linear_rows: tuple
     """The 15 columns of linear as (ss, sc, 1) coefficient triples of floats."""
     contact_rows: tuple
@@ -185,7 +255,15 @@ class _SteeringTerms(NamedTuple):
     """(9, 3): T = W + a (r11, r21, r31) - b (r13, r23, r33), a = R_w sin(beta), b = R_w cos(beta),
     as (ss, sc, 1, a ss, a sc, a, b ss, b sc, b) @ contact_point."""
     quaternion: np.ndarray
-    """(2, 4): (x, y, z, w) = (sign(c) s, |c|) @ quaternion."""
+    """(2, 4): (x, y, z, w) = (sign(c) s, |c|) @ quaternion: q(u, delta) q0, of either sign."""
+    quaternion_rows: tuple
+    """quaternion's two rows as tuples of floats."""
+    ground_height: float
+    """z of the ground, m, where the positions are wanted (C's -R_w cos(gamma0) + its origin's z),
+    from which the jacking height is measured."""
+    mounted: bool
+    """Whether R0 is not the identity: a quaternion's w can then be negative, and rows 1 and 3 of
+    R have 1-terms (with R0 = I, 0 and (0, 0, 1))."""
 
 
 # The columns of _SteeringTerms.linear that contact_point_float reads: r11, r21, r31, r13, r23,
@@ -193,24 +271,43 @@ class _SteeringTerms(NamedTuple):
 _CONTACT_COLUMNS = (0, 3, 6, 2, 5, 8, 9, 10, 11)
 
 
-def _steering_terms(axis, ground_point, radius, origin=(0.0, 0.0, 0.0)):
+def _steering_terms(axis, ground_point, radius, origin=(0.0, 0.0, 0.0), mounting=None):
     """
     Return the _SteeringTerms of the kingpin unit vector u, P (m, in C) and R_w (m).
 
     origin: where C's origin lies, m, in the frame the positions are wanted in (C itself by
-    default; the axle's frame A for one of its wheels).
+    default; the axle's frame A for one of its wheels). mounting: the wheel's Mounting on the
+    knuckle, None for R0 = I. Each rotation term of eq. (5) is then right-multiplied by R0 and
+    the quaternion's by q0 (q(u, delta) q0 is linear in q(u, delta)); W does not depend on R0.
     """
     u, p = np.array(axis), np.array(ground_point)
     skew = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
-    rotation = np.stack([2.0 * (np.outer(u, u) - np.eye(3)), 2.0 * skew, np.eye(3)]).reshape(3, 9)
+    rotation = np.stack([2.0 * (np.outer(u, u) - np.eye(3)), 2.0 * skew, np.eye(3)])
+    quaternion = np.array([[*u, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    if mounting is not None:
+        rotation = rotation @ np.array(mounting.rotation)
+        quaternion = np.array([quaternion_product(row, mounting.quaternion)
+                               for row in quaternion.tolist()])
+    rotation = rotation.reshape(3, 9)
     wheel_center = np.stack([2.0 * (p - (u @ p) * u), -2.0 * (skew @ p), np.array(origin)])
     original_contact_point = wheel_center - radius * rotation[:, 2::3]
     linear = np.concatenate([rotation, wheel_center, original_contact_point], axis=1)
     linear_rows = tuple(map(tuple, linear.T.tolist()))
     return _SteeringTerms(
         linear, linear_rows, tuple(linear_rows[index] for index in _CONTACT_COLUMNS),
-        np.concatenate([wheel_center, rotation[:, 0::3], -rotation[:, 2::3]]),
-        np.array([[*u, 0.0], [0.0, 0.0, 0.0, 1.0]]))
+        np.concatenate([wheel_center, rotation[:, 0::3], -rotation[:, 2::3]]), quaternion,
+        tuple(map(tuple, quaternion.tolist())), float(origin[2]) + float(ground_point[2]),
+        mounting is not None)
+
+
+def quaternion_product(a, b):
+    """Return the quaternion a b, both (x, y, z, w): the rotation b, then a."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz)
 
 
 def solve(geometry, delta, *, out=None):
@@ -258,21 +355,36 @@ def solve_float(geometry, delta):
     delta = float(delta) if math.isfinite(delta) else math.nan
     s, c = math.sin(0.5 * delta), math.cos(0.5 * delta)
     ss, sc = s * s, s * c
-    linear = [a * ss + b * sc + i for a, b, i in geometry._terms.linear_rows]
+    terms = geometry._terms
+    linear = [a * ss + b * sc + i for a, b, i in terms.linear_rows]
     r11, r12, r13, r21, r22, r23, r31, r32, r33, w_x, w_y, w_z = linear[:12]
     original = tuple(linear[12:])
     n = math.sqrt(r31 * r31 + r33 * r33)   # cos(gamma) (eqs. 13-14)
+    mounted = terms.mounted
     if n != 0.0:
-        contact = _lowest_rim_point(geometry.wheel_radius, n, w_x, w_y, w_z, r11, r21, r31, r13,
-                                    r23, r33)
+        contact = _lowest_rim_point(mounted, geometry.wheel_radius, n, w_x, w_y, w_z, r11, r21,
+                                    r31, r13, r23, r33)
     else:
         contact = original          # a disc lying flat (|theta| = 45 deg): beta = 0, T = T0
-    u1, u2, u3 = geometry.kingpin_axis
     q_xyz = math.copysign(s, sc)    # sign(c) s: the quaternion's sign makes w >= 0
+    if mounted:
+        quaternion = _mounted_quaternion(terms.quaternion_rows, q_xyz, abs(c))
+    else:
+        u1, u2, u3 = geometry.kingpin_axis
+        quaternion = (u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c))
     return WheelState((w_x, w_y, w_z), ((r11, r12, r13), (r21, r22, r23), (r31, r32, r33)),
-                      (u1 * q_xyz, u2 * q_xyz, u3 * q_xyz, abs(c)),
-                      math.atan2(r32, n), contact, math.atan2(-r31, r33), original,
-                      -geometry.wheel_radius - contact[2], math.atan2(r21, r11))
+                      quaternion, math.atan2(r32, n), contact, math.atan2(-r31, r33), original,
+                      terms.ground_height - contact[2], math.atan2(r21, r11))
+
+
+def _mounted_quaternion(rows, q_xyz, q_w):
+    """Return (x, y, z, w) = (q_xyz, q_w) @ rows, w >= 0: q(u, delta) q0 of a float delta."""
+    (x1, y1, z1, w1), (x2, y2, z2, w2) = rows
+    x, y, z, w = q_xyz * x1 + q_w * x2, q_xyz * y1 + q_w * y2, q_xyz * z1 + q_w * z2, \
+        q_xyz * w1 + q_w * w2
+    if w < 0.0:
+        return (-x, -y, -z, -w)
+    return (x, y, z, w)
 
 
 def contact_point_float(geometry, delta):
@@ -291,18 +403,24 @@ def contact_point_float(geometry, delta):
     n = math.sqrt(r31 * r31 + r33 * r33)
     if n == 0.0:    # a disc lying flat: T = T0
         return solve_float(geometry, delta).contact_point
-    return _lowest_rim_point(geometry.wheel_radius, n, w_x, w_y, w_z, r11, r21, r31, r13, r23, r33)
+    return _lowest_rim_point(geometry._terms.mounted, geometry.wheel_radius, n, w_x, w_y, w_z,
+                             r11, r21, r31, r13, r23, r33)
 
 
-def _lowest_rim_point(radius, n, w_x, w_y, w_z, r11, r21, r31, r13, r23, r33):
+def _lowest_rim_point(mounted, radius, n, w_x, w_y, w_z, r11, r21, r31, r13, r23, r33):
     """
     Return T, m: the lowest point of the rim of radius R_w (m) of a float state, n != 0.
 
     n = sqrt(r31^2 + r33^2) = cos(gamma), as row 3 of R is a unit vector (eqs. 13-14). The rim
-    point W + R_w (sin(b) i - cos(b) k) is lowest at sin(b) = -r31 / n, cos(b) = r33 / n.
+    point W + R_w (sin(b) i - cos(b) k) is lowest at sin(b) = -r31 / n, cos(b) = r33 / n. For a
+    mounted wheel (mounted: R0 != I) these are formed before they are scaled by R_w, so that at
+    delta = 0 (r31 = 0, r33 = n) T is T0 to the bit and the jacking height 0.
     """
-    ratio = radius / n
-    a, b = ratio * -r31, ratio * r33
+    if mounted:
+        a, b = radius * (-r31 / n), radius * (r33 / n)
+    else:
+        ratio = radius / n
+        a, b = ratio * -r31, ratio * r33
     return (w_x + a * r11 - b * r13, w_y + a * r21 - b * r23, w_z + a * r31 - b * r33)
 
 
@@ -397,16 +515,28 @@ def _solve_chunk(terms, radius, delta, rows, out, cosine_sine=None):
     np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0], out=heading)
 
     # Row 3 of R again, term by term as the float path forms it: beta and T divide by n, which
-    # is small near a flat disc, so both paths must agree on it to the last bit.
-    (a31, a32, a33), (b31, b32, _), _ = terms.linear[:, 6:9]
-    np.multiply(ss, -a31, out=neg_r31)
-    np.multiply(sc, -b31, out=tmp)
-    np.add(neg_r31, tmp, out=neg_r31)
+    # is small near a flat disc, so both paths must agree on it to the last bit. With R0 = I its
+    # 1-terms are (0, 0, 1) and r33 has no sc-term.
+    (a31, a32, a33), (b31, b32, b33), (i31, i32, i33) = terms.linear[:, 6:9]
+    if terms.mounted:
+        np.multiply(ss, a31, out=neg_r31)
+        np.multiply(sc, b31, out=tmp)
+        np.add(neg_r31, tmp, out=neg_r31)
+        np.add(neg_r31, i31, out=neg_r31)
+        np.negative(neg_r31, out=neg_r31)
+    else:
+        np.multiply(ss, -a31, out=neg_r31)
+        np.multiply(sc, -b31, out=tmp)
+        np.add(neg_r31, tmp, out=neg_r31)
     np.multiply(ss, a32, out=r32)
     np.multiply(sc, b32, out=tmp)
     np.add(r32, tmp, out=r32)
     np.multiply(ss, a33, out=r33)
-    np.add(r33, 1.0, out=r33)
+    if terms.mounted:
+        np.add(r32, i32, out=r32)
+        np.multiply(sc, b33, out=tmp)
+        np.add(r33, tmp, out=r33)
+    np.add(r33, i33, out=r33)
     np.multiply(neg_r31, neg_r31, out=n)
     np.multiply(r33, r33, out=tmp)
     np.add(n, tmp, out=n)
@@ -416,18 +546,27 @@ def _solve_chunk(terms, radius, delta, rows, out, cosine_sine=None):
 
     # n is 0 for a disc lying flat and NaN for a non-finite delta; both are rare.
     unusual = not n.min() > 0.0
-    np.divide(radius, n, out=n)
-    np.multiply(n, neg_r31, out=a)
-    np.multiply(n, r33, out=b)
+    if terms.mounted:   # as _lowest_rim_point: T(0) = T0 to the bit
+        np.divide(neg_r31, n, out=a)
+        np.multiply(a, radius, out=a)
+        np.divide(r33, n, out=b)
+        np.multiply(b, radius, out=b)
+    else:
+        np.divide(radius, n, out=n)
+        np.multiply(n, neg_r31, out=a)
+        np.multiply(n, r33, out=b)
     np.multiply(a, ss, out=a_ss)
     np.multiply(a, sc, out=a_sc)
     np.multiply(b, ss, out=b_ss)
     np.multiply(b, sc, out=b_sc)
     np.matmul(rows[:9].T, terms.contact_point, out=contact)
     np.matmul(rows[9:11].T, terms.quaternion, out=quaternion)
-    if unusual:
-        contact[np.isinf(n)] = original[np.isinf(n)]
-    np.subtract(-radius, contact[:, 2], out=jacking)
+    if terms.mounted:   # w >= 0
+        np.negative(quaternion, out=quaternion, where=quaternion[:, 3:] < 0.0)
+    if unusual:     # a disc lying flat: T = T0 (1 / n, which a or b holds, is infinite)
+        flat = ~np.isfinite(b) if terms.mounted else np.isinf(n)
+        contact[flat] = original[flat]
+    np.subtract(terms.ground_height, contact[:, 2], out=jacking)
     if unusual:
         for field in out:
             field[~np.isfinite(delta)] = np.nan
@@ -533,18 +672,24 @@ class _RoadWheelTerms(NamedTuple):
     Constants of one geometry for steering_angle_from_road_wheel_angle.
 
     The projection of x_w on the ground, (r11, r21) = Q + cos(delta) a1 + sin(delta) a2 with
-    Q = (u1^2, u1 u2), a1 = (1 - u1^2, -u1 u2), a2 = (0, u3) (eq. 5), runs round an ellipse
-    as delta turns; psi is its heading seen from the origin. If the origin lies inside the
+    v = x_w(0) = (cos(tau0), sin(tau0), 0), Q = (u . v) (u1, u2), a1 = v_xy - Q and
+    a2 = (u x v)_xy (eq. 5; for tau0 = 0, Q = (u1^2, u1 u2), a1 = (1 - u1^2, -u1 u2),
+    a2 = (0, u3)), runs round an ellipse, counter-clockwise ((a1 x a2)_z = u3 |v - (u . v) u|^2
+    > 0), as delta turns; psi is its heading seen from the origin. If the origin lies inside the
     ellipse, psi increases through every angle (full_turn); else it swings between the headings
     of the two tangents from the origin, reached at the two delta where the branch through 0
     on which psi increases ends.
     """
 
-    u1u2: float
-    u1_sq: float
-    w: float
-    """1 - u1^2 = u2^2 + u3^2."""
-    u3: float
+    q_x: float
+    q_y: float
+    a1_x: float
+    a2_y: float
+    v_y: float
+    """sin(tau0): with a2_x, the terms that vanish for tau0 = 0, added only where tau0 != 0."""
+    a2_x: float
+    toe: float
+    """tau0, rad: psi at delta = 0."""
     full_turn: bool
     branch: tuple
     """(delta_lo, delta_hi), rad: the branch through 0; (-inf, inf) for a full turn."""
@@ -552,29 +697,64 @@ class _RoadWheelTerms(NamedTuple):
     """(psi_lo, psi_hi), rad: psi over the branch; (-inf, inf) for a full turn."""
 
 
+def _heading_vector(terms, cos_d, sin_d):
+    """
+    Return (r11, r21) = Q + cos(delta) a1 + sin(delta) a2 of _RoadWheelTerms; floats or arrays.
+
+    r21 as Q_y (1 - cos(delta)) + a2_y sin(delta) + v_y cos(delta) (a1_y = v_y - Q_y).
+    """
+    r11 = terms.q_x + terms.a1_x * cos_d
+    r21 = terms.q_y * (1.0 - cos_d) + terms.a2_y * sin_d
+    if terms.toe != 0.0:
+        r11 = r11 + terms.a2_x * sin_d
+        r21 = r21 + terms.v_y * cos_d
+    return r11, r21
+
+
+def _heading_turn(terms, r11, r21, cos_d, sin_d):
+    """
+    Return r11 d(r21)/d(delta) - r21 d(r11)/d(delta) of _RoadWheelTerms; floats or arrays.
+
+    d(psi)/d(delta) is this over r11^2 + r21^2.
+    """
+    turn = r11 * (terms.q_y * sin_d + terms.a2_y * cos_d) + r21 * terms.a1_x * sin_d
+    if terms.toe != 0.0:
+        turn = turn - r11 * terms.v_y * sin_d - r21 * terms.a2_x * cos_d
+    return turn
+
+
 def _heading(terms, delta):
     """Return psi = atan2(r21, r11), rad, of a float delta from _RoadWheelTerms."""
-    cos_d = math.cos(delta)
-    return math.atan2(terms.u1u2 * (1.0 - cos_d) + terms.u3 * math.sin(delta),
-                      terms.u1_sq + terms.w * cos_d)
+    r11, r21 = _heading_vector(terms, math.cos(delta), math.sin(delta))
+    return math.atan2(r21, r11)
 
 
-def _road_wheel_terms(axis):
-    """Return the _RoadWheelTerms of the kingpin unit vector u."""
+def _road_wheel_terms(axis, toe=0.0):
+    """Return the _RoadWheelTerms of the kingpin unit vector u and static toe tau0 (rad)."""
     u1, u2, u3 = axis
-    u1u2, u1_sq, w = u1 * u2, u1 * u1, 1.0 - u1 * u1
-    # The origin in the ellipse's circle coordinates (cos(delta), sin(delta)).
-    c0, s0 = -u1_sq / w, -u1u2 / (w * u3)
+    if toe == 0.0:
+        q_x, q_y, a1_x, a2_y, v_y, a2_x = u1 * u1, u1 * u2, 1.0 - u1 * u1, u3, 0.0, 0.0
+        # The origin in the ellipse's circle coordinates (cos(delta), sin(delta)).
+        c0, s0 = -q_x / a1_x, -q_y / (a1_x * u3)
+    else:
+        v_x, v_y = math.cos(toe), math.sin(toe)
+        along = u1 * v_x + u2 * v_y
+        q_x, q_y = along * u1, along * u2
+        a1_x, a1_y, a2_x, a2_y = v_x - q_x, v_y - q_y, -u3 * v_y, u3 * v_x
+        # c0 a1 + s0 a2 = -Q, by Cramer's rule; the determinant is (a1 x a2)_z > 0.
+        determinant = a1_x * a2_y - a1_y * a2_x
+        c0 = (q_y * a2_x - q_x * a2_y) / determinant
+        s0 = (q_x * a1_y - q_y * a1_x) / determinant
     distance = math.hypot(c0, s0)
     if distance < 1.0:
         infinite = (-math.inf, math.inf)
-        return _RoadWheelTerms(u1u2, u1_sq, w, u3, True, infinite, infinite)
+        return _RoadWheelTerms(q_x, q_y, a1_x, a2_y, v_y, a2_x, toe, True, infinite, infinite)
     # The tangents from the origin touch the circle at atan2(s0, c0) -+ acos(1 / distance); the
     # branch through 0 runs between the nearest of them on each side of 0.
     tangents = [math.atan2(s0, c0) + sign * math.acos(1.0 / distance) for sign in (-1.0, 1.0)]
     high = min(tangent % (2.0 * math.pi) for tangent in tangents)
     low = -min(-tangent % (2.0 * math.pi) for tangent in tangents)
-    terms = _RoadWheelTerms(u1u2, u1_sq, w, u3, False, (low, high), ())
+    terms = _RoadWheelTerms(q_x, q_y, a1_x, a2_y, v_y, a2_x, toe, False, (low, high), ())
     return terms._replace(reach=(_heading(terms, low), _heading(terms, high)))
 
 
@@ -595,15 +775,17 @@ def steering_angle_from_road_wheel_angle(geometry, psi):
     Return the steering angle delta, rad, at which the road-wheel angle is psi, rad.
 
     The delta with atan2(r21, r11) = psi on the branch through delta = 0 on which psi increases
-    (positive left, as delta); NaN where psi is beyond road_wheel_angle_reach or not finite. In
-    closed form, no iteration: tan(psi) = r21 / r11 is linear in cos(delta) and sin(delta),
-    A sin(delta) + B cos(delta) + D = 0 with A = u3 cos(psi), B = -(u1 u2 cos(psi) + (1 - u1^2)
-    sin(psi)), D = u1 u2 cos(psi) - u1^2 sin(psi), whose root on the rising branch is
-    atan2(A, B) - acos(-D / hypot(A, B)); of the roots of tan, the one ahead of the origin
-    (r11 cos(psi) + r21 sin(psi) > 0) is the heading psi. For a full turn psi is unwrapped: psi
-    + 2 pi gives delta + 2 pi; else the reach is narrower than a half turn and psi + 2 pi, of
-    the same cosine and sine, beyond it (NaN). psi: a float (gives a float, no numpy) or an
-    array.
+    (positive left, as delta; psi is a total, tau0 at delta = 0); NaN where psi is beyond
+    road_wheel_angle_reach or not finite. In closed form, no iteration: with (r11, r21) = Q +
+    cos(delta) a1 + sin(delta) a2 (_RoadWheelTerms), tan(psi) = r21 / r11 is linear in
+    cos(delta) and sin(delta), A sin(delta) + B cos(delta) + D = 0 with A = a2_y cos(psi) -
+    a2_x sin(psi), B = a1_y cos(psi) - a1_x sin(psi), D = Q_y cos(psi) - Q_x sin(psi) (for
+    tau0 = 0: A = u3 cos(psi), B = -(u1 u2 cos(psi) + (1 - u1^2) sin(psi)), D = u1 u2 cos(psi) -
+    u1^2 sin(psi)), whose root on the rising branch is atan2(A, B) - acos(-D / hypot(A, B)); of
+    the roots of tan, the one ahead of the origin (r11 cos(psi) + r21 sin(psi) > 0) is the
+    heading psi. For a full turn psi is unwrapped: psi + 2 pi gives delta + 2 pi, delta near
+    psi - tau0; else the reach is narrower than a half turn and psi + 2 pi, of the same cosine
+    and sine, beyond it (NaN). psi: a float (gives a float, no numpy) or an array.
     """
     terms = geometry._road_wheel_terms
     if isinstance(psi, (int, float)):
@@ -621,36 +803,48 @@ def _beyond_a_half_turn(terms, psi):
     return abs(psi - 0.5 * (low + high)) > math.pi
 
 
+def _tangent_equation(terms, cos_p, sin_p, lib):
+    """Return (A, B, -D / hypot(A, B)) of A sin(delta) + B cos(delta) + D = 0 at psi (lib's)."""
+    a = terms.a2_y * cos_p
+    b = -(terms.q_y * cos_p + terms.a1_x * sin_p)
+    if terms.toe != 0.0:
+        a = a - terms.a2_x * sin_p
+        b = b + terms.v_y * cos_p
+    return a, b, -(terms.q_y * cos_p - terms.q_x * sin_p) / lib.hypot(a, b)
+
+
+def _ahead(terms, root, cos_p, sin_p, lib):
+    """Return r11 cos(psi) + r21 sin(psi) at delta = root: > 0 where the heading is psi."""
+    r11, r21 = _heading_vector(terms, lib.cos(root), lib.sin(root))
+    return r11 * cos_p + r21 * sin_p
+
+
+def _unwrap_centre(terms, psi):
+    """Return the delta, rad, the root is taken to the turn around: psi - tau0 or the branch's."""
+    return psi - terms.toe if terms.full_turn else 0.5 * sum(terms.branch)
+
+
 def _steering_angle_float(terms, psi):
     if not math.isfinite(psi) or not terms.full_turn and _beyond_a_half_turn(terms, psi):
         return math.nan
     cos_p, sin_p = math.cos(psi), math.sin(psi)
-    a = terms.u3 * cos_p
-    b = -(terms.u1u2 * cos_p + terms.w * sin_p)
-    ratio = -(terms.u1u2 * cos_p - terms.u1_sq * sin_p) / math.hypot(a, b)
+    a, b, ratio = _tangent_equation(terms, cos_p, sin_p, math)
     if abs(ratio) > 1.0 + _ACOS_SLACK:
         return math.nan
     root = math.atan2(a, b) - math.acos(max(-1.0, min(1.0, ratio)))
-    cos_d, sin_d = math.cos(root), math.sin(root)
-    ahead = ((terms.u1_sq + terms.w * cos_d) * cos_p
-             + (terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d) * sin_p)
-    if not ahead > 0.0:
+    if not _ahead(terms, root, cos_p, sin_p, math) > 0.0:
         return math.nan
     # The rising root, taken into the turn centred on the branch (narrower than a turn).
-    centre = psi if terms.full_turn else 0.5 * sum(terms.branch)
+    centre = _unwrap_centre(terms, psi)
     return centre + math.remainder(root - centre, 2.0 * math.pi)
 
 
 def _steering_angle_array(terms, psi):
     cos_p, sin_p = np.cos(psi), np.sin(psi)
-    a = terms.u3 * cos_p
-    b = -(terms.u1u2 * cos_p + terms.w * sin_p)
-    ratio = -(terms.u1u2 * cos_p - terms.u1_sq * sin_p) / np.hypot(a, b)
+    a, b, ratio = _tangent_equation(terms, cos_p, sin_p, np)
     root = np.arctan2(a, b) - np.arccos(np.clip(ratio, -1.0, 1.0))
-    cos_d, sin_d = np.cos(root), np.sin(root)
-    ahead = ((terms.u1_sq + terms.w * cos_d) * cos_p
-             + (terms.u1u2 * (1.0 - cos_d) + terms.u3 * sin_d) * sin_p)
-    centre = psi if terms.full_turn else 0.5 * sum(terms.branch)
+    ahead = _ahead(terms, root, cos_p, sin_p, np)
+    centre = _unwrap_centre(terms, psi)
     with np.errstate(invalid='ignore'):
         delta = centre + np.remainder(root - centre + np.pi, 2.0 * np.pi) - np.pi
         valid = (np.abs(ratio) <= 1.0 + _ACOS_SLACK) & (ahead > 0.0)
@@ -667,6 +861,7 @@ def contact_drift(caster_angle, lean_angle, delta):
     tan(beta) = -r31 / r33 with R = R(u, delta). Its cosine is r33 / cos(gamma), which is what
     eqs. (18)-(20) give; eq. (21) as printed drops the 1 / cos(gamma) from the u3^2 vers term.
     Positive beta: T lies towards +x_w of T0. Depends on phi and theta only, not on s_a, s_b, R_w.
+    Of the paper's upright, straight wheel (no static camber or toe; solve gives beta of any).
     Angles in rad, floats or arrays.
     """
     u1, u2, u3 = kingpin_axis(caster_angle, lean_angle)
@@ -680,7 +875,8 @@ def paper_camber_eq15(caster_angle, lean_angle, delta):
 
     gamma = pi/2 - acos[cos(theta) sin(phi) / N sin(delta)
     - cos^2(phi) sin(theta) cos(theta) / N^2 vers(delta)], N^2 = cos^2(phi) + cos^2(theta)
-    sin^2(phi). Exact (it equals asin(r32)); kept as printed for comparison. Angles in rad.
+    sin^2(phi). Exact (it equals asin(r32)) for the paper's upright, straight wheel; kept as
+    printed for comparison. Angles in rad.
     """
     sin_phi, cos_phi = np.sin(caster_angle), np.cos(caster_angle)
     sin_theta, cos_theta = np.sin(lean_angle), np.cos(lean_angle)
@@ -695,7 +891,8 @@ def paper_original_contact_height_eq18(geometry, delta):
     Return z_c of the original contact point T0, m, as printed in the paper's eq. (18).
 
     z_T0 = -1/2 (s_a cos^2(theta) sin(2 phi) - s_b sin(2 theta) cos^2(phi)) / N^2 vers(delta)
-    - (s_a cos(phi) sin(theta) + s_b cos(theta) sin(phi)) / N sin(delta) - R_w. Exact.
+    - (s_a cos(phi) sin(theta) + s_b cos(theta) sin(phi)) / N sin(delta) - R_w. Exact for the
+    paper's upright, straight wheel; it ignores the geometry's static camber and toe.
     """
     phi, theta = geometry.caster_angle, geometry.lean_angle
     s_a, s_b = geometry.kingpin_offset_x, geometry.kingpin_offset_y

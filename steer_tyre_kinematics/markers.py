@@ -27,6 +27,8 @@ proportions for any wheel; colours are RGBA in [0, 1].
 import math
 from typing import NamedTuple
 
+from .kinematics import quaternion_product
+
 # One namespace; the ids are stable, so every MarkerArray replaces the one before in RViz.
 NAMESPACE = 'steer_tyre_kinematics'
 WHEEL_ID, KINGPIN_ID, CONTACT_POINT_ID, ORIGINAL_CONTACT_POINT_ID, CONTACT_DRIFT_ID = range(5)
@@ -82,16 +84,6 @@ class MarkerGeometry(NamedTuple):
     """RIM_ARC_POINTS rim points from T0 to T: W + R_w R (sin b, 0, -cos b), b in [0, beta]."""
     arc_width: float
     """Line width of the arc."""
-
-
-def quaternion_product(a, b):
-    """Return the quaternion a b, both (x, y, z, w): the rotation b, then a."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz)
 
 
 def kingpin_length(geometry):

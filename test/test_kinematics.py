@@ -406,7 +406,8 @@ def test_rotation_is_orthonormal_to_16_eps_where_generated_cases_found_it_furthe
 
 
 VALID_FIELDS = {'caster_angle': -0.1, 'lean_angle': 0.2, 'kingpin_offset_x': 0.03,
-                'kingpin_offset_y': -0.02, 'wheel_radius': 0.3}
+                'kingpin_offset_y': -0.02, 'wheel_radius': 0.3, 'static_camber': -0.02,
+                'static_toe': 0.01}
 
 
 def tuple_leaves(value):
@@ -431,6 +432,8 @@ def test_solve_float_gives_solves_numbers_as_python_floats(delta):
     ('wheel_radius', 0.0), ('wheel_radius', -0.3),
     ('caster_angle', math.pi / 2), ('caster_angle', -math.pi / 2), ('caster_angle', 2.0),
     ('lean_angle', math.pi / 2), ('lean_angle', -math.pi / 2), ('lean_angle', -2.0),
+    ('static_camber', math.pi / 2), ('static_camber', -math.pi / 2), ('static_camber', 3.0),
+    ('static_toe', math.pi / 2), ('static_toe', -math.pi / 2), ('static_toe', -3.0),
 ])
 def test_invalid_geometry_raises_naming_the_field(field, bad_value):
     with pytest.raises(ValueError, match=field):
@@ -441,6 +444,10 @@ def test_valid_geometry_stores_floats():
     geometry = KingpinGeometry(0, 1, 0, -1, 1)
     assert all(type(getattr(geometry, field)) is float for field in VALID_FIELDS)
     assert geometry.ground_point == (0.0, -1.0, -1.0)
+    assert (geometry.static_camber, geometry.static_toe) == (0.0, 0.0)
+    assert geometry.mounting is None
+    mounted = KingpinGeometry(0, 1, 0, -1, 1, static_toe=1)
+    assert type(mounted.static_toe) is float and mounted.mounting is not None
 
 
 @pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::3], ids=geometry_id)

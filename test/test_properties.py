@@ -17,9 +17,11 @@ Properties of the kinematics core over generated geometries and steering angles 
 
 Geometries span the parameter ranges of parameters.py, with extra weight on the hard corners:
 caster or lean near +-1.5 rad, lean at and near +-45 deg, where the disc can lie flat, and
-steering angles at and around the flattest one. Steering angles lie within +-4 pi. The profile
-(test/conftest.py) is 'ci' unless STEER_TYRE_HYPOTHESIS_PROFILE names another: a fixed number of
-examples per property, derandomised so that every run tries the same ones.
+steering angles at and around the flattest one. The properties that hold for any wheel take it
+mounted with static camber and toe too (MOUNTED_GEOMETRIES, within +-0.5 rad and often 0); the
+paper's closed forms are of the upright, straight wheel. Steering angles lie within +-4 pi. The
+profile (test/conftest.py) is 'ci' unless STEER_TYRE_HYPOTHESIS_PROFILE names another: a fixed
+number of examples per property, derandomised so that every run tries the same ones.
 ``pytest --hypothesis-show-statistics test/test_properties.py`` counts the examples tried.
 
 Tolerances are round-off scaled by the size of what is compared; where a quantity is
@@ -31,6 +33,8 @@ import math
 import sys
 
 from brute_force import kingpin_direction
+from brute_force import mounted_ground_height
+from brute_force import mounting_rotation
 from brute_force import rotation_exponential
 from hypothesis import event
 from hypothesis import given
@@ -42,6 +46,7 @@ from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import paper_camber_eq15
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
+from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
 from steer_tyre_kinematics.parameters import SPECS
 
 EPS = np.finfo(float).eps
@@ -72,17 +77,23 @@ LEAN = st.one_of(ANY_ANGLE, ANY_ANGLE, NEAR_LIMIT, NEAR_45_DEG, NEAR_45_DEG, st.
 OFFSET = st.one_of(st.floats(-OFFSET_LIMIT, OFFSET_LIMIT), st.just(0.0))
 RADIUS = st.one_of(st.floats(RADIUS_MIN, RADIUS_MAX), st.sampled_from([RADIUS_MIN, RADIUS_MAX]))
 GEOMETRIES = st.builds(KingpinGeometry, CASTER, LEAN, OFFSET, OFFSET, RADIUS)
+STATIC_LIMIT = 0.5
+STATIC_ANGLE = st.one_of(st.floats(-STATIC_LIMIT, STATIC_LIMIT),
+                         st.floats(-0.1, 0.1), st.just(0.0))
+MOUNTED_GEOMETRIES = st.builds(KingpinGeometry, CASTER, LEAN, OFFSET, OFFSET, RADIUS,
+                               STATIC_ANGLE, STATIC_ANGLE)
 
 
 def flattest_angle(geometry):
     """
     Return the steering angle, rad, in (-pi, pi] that brings the spin axis y_w nearest vertical.
 
-    Rotating j about u brings it nearest k (or -k) where their components across u line up; from
-    the brute-force kingpin direction, not the core's.
+    Rotating y_w(0) about u brings it nearest k (or -k) where their components across u line
+    up; from the brute-force kingpin direction and mounting, not the core's.
     """
     axis = kingpin_direction(geometry.caster_angle, geometry.lean_angle)
-    spin, up = np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])
+    spin = mounting_rotation(geometry.static_camber, geometry.static_toe)[:, 1]
+    up = np.array([0.0, 0.0, 1.0])
     if axis[1] * axis[2] < 0.0:
         up = -up
     across_spin, across_up = spin - (spin @ axis) * axis, up - (up @ axis) * axis
@@ -90,9 +101,9 @@ def flattest_angle(geometry):
 
 
 @st.composite
-def geometries_and_angles(draw):
+def geometries_and_angles(draw, geometries=MOUNTED_GEOMETRIES):
     """Draw (geometry, delta): delta anywhere in +-4 pi, or at or near the flattest angle."""
-    geometry = draw(GEOMETRIES)
+    geometry = draw(geometries)
     kind = draw(st.sampled_from(['any', 'any', 'flattest', 'near flattest', 'special']))
     if kind == 'any':
         delta = draw(st.floats(-DELTA_LIMIT, DELTA_LIMIT))
@@ -110,11 +121,18 @@ def geometries_and_angles(draw):
 # --- A reference pose independent of the core -------------------------------------------------
 
 def reference_pose(geometry, delta):
-    """Return (R, W): the matrix exponential about the brute-force u, and W = P - R P."""
+    """
+    Return (R, W): R = exp(delta [u]x) R0 and W = P - exp(delta [u]x) P, from brute_force.
+
+    u, R0 and the ground's height (the lowest point of the disc as mounted) from brute_force;
+    P on that ground at (s_a, s_b).
+    """
     axis = kingpin_direction(geometry.caster_angle, geometry.lean_angle)
     (rotation,) = rotation_exponential(axis, [delta])
-    ground = np.array(geometry.ground_point)
-    return rotation, ground - rotation @ ground
+    ground = np.array([geometry.kingpin_offset_x, geometry.kingpin_offset_y,
+                       mounted_ground_height(geometry)])
+    mount = mounting_rotation(geometry.static_camber, geometry.static_toe)
+    return rotation @ mount, ground - rotation @ ground
 
 
 def lowest_rim_height(rotation, wheel_center, radius, samples=720):
@@ -164,8 +182,10 @@ def test_rotation_is_proper_orthonormal_and_the_reference_one(case):
     # R is a sum of products of rounded terms: 10 eps is the worst seen over 4 10^5 states.
     np.testing.assert_allclose(rotation @ rotation.T, np.eye(3), rtol=0, atol=16 * EPS)
     assert abs(np.linalg.det(rotation) - 1.0) <= 16 * EPS
+    # The steering R R0^T turns about u.
     axis = np.array(geometry.kingpin_axis)
-    np.testing.assert_allclose(rotation @ axis, axis, rtol=0, atol=16 * EPS)
+    mount = mounting_rotation(geometry.static_camber, geometry.static_toe)
+    np.testing.assert_allclose(rotation @ mount.T @ axis, axis, rtol=0, atol=16 * EPS)
     reference_rotation, reference_center = reference_pose(geometry, delta)
     np.testing.assert_allclose(rotation, reference_rotation, rtol=0, atol=1e-13)
     np.testing.assert_allclose(state.wheel_center, reference_center, rtol=0,
@@ -198,12 +218,14 @@ def test_contact_point_is_the_lowest_point_of_the_rim(case):
     reference_rotation, reference_center = reference_pose(geometry, delta)
     lowest = lowest_rim_height(reference_rotation, reference_center, radius)
     assert abs(state.contact_point[2] - lowest) <= 1e-13 * scale
-    assert state.jacking_height == -radius - state.contact_point[2]
+    assert state.jacking_height == geometry.ground_point[2] - state.contact_point[2]
+    if geometry.mounting is None:
+        assert geometry.ground_point[2] == -radius
     np.testing.assert_allclose(state.original_contact_point, center - radius * rotation[:, 2],
                                rtol=0, atol=8 * EPS * scale)
 
 
-@given(geometries_and_angles())
+@given(geometries_and_angles(GEOMETRIES))
 def test_drift_and_camber_agree_with_their_closed_forms(case):
     geometry, delta = case
     phi, theta = geometry.caster_angle, geometry.lean_angle
@@ -253,8 +275,8 @@ def test_float_path_equals_array_path_to_round_off(case):
         np.testing.assert_allclose(value, expected, rtol=0, atol=16 * EPS * size, err_msg=field)
 
 
-@given(GEOMETRIES, st.lists(geometries_and_angles().map(lambda case: case[1]), min_size=1,
-                            max_size=40), st.sampled_from([(-1,), (2, -1)]))
+@given(MOUNTED_GEOMETRIES, st.lists(geometries_and_angles().map(lambda case: case[1]),
+                                    min_size=1, max_size=40), st.sampled_from([(-1,), (2, -1)]))
 def test_solve_into_out_equals_solve_to_the_bit(geometry, deltas, shape):
     if len(deltas) % 2:
         shape = (-1,)
@@ -313,9 +335,50 @@ def test_moment_of_a_wrench_is_its_power_about_the_axis(case, force, torque):
     assert abs(array_moment[0] - expected) <= 16 * EPS * size
 
 
-@given(GEOMETRIES, st.sampled_from([0.0, -0.0]))
+@given(MOUNTED_GEOMETRIES, st.sampled_from([0.0, -0.0]))
 def test_jacking_height_at_zero_steering_is_zero(geometry, zero):
+    """At delta = 0, T is T0, the lowest point of the disc as mounted, and h = 0 exactly."""
     assert solve_float(geometry, zero).jacking_height == 0.0
     assert solve(geometry, np.array([zero])).jacking_height[0] == 0.0
-    np.testing.assert_array_equal(solve_float(geometry, zero).contact_point,
-                                  (0.0, 0.0, -geometry.wheel_radius))
+    state = solve_float(geometry, zero)
+    np.testing.assert_array_equal(state.contact_point, state.original_contact_point)
+    assert state.contact_drift == 0.0
+    if geometry.mounting is None:
+        np.testing.assert_array_equal(state.contact_point, (0.0, 0.0, -geometry.wheel_radius))
+    else:
+        mount = mounting_rotation(geometry.static_camber, geometry.static_toe)
+        np.testing.assert_allclose(state.contact_point, -geometry.wheel_radius * mount[:, 2],
+                                   rtol=0, atol=4 * EPS * geometry.wheel_radius)
+
+
+@given(MOUNTED_GEOMETRIES)
+def test_static_angles_are_the_totals_at_zero_steering(geometry):
+    """camber(0) = gamma0, psi(0) = tau0, and its inverse 0 (to eps over d(psi)/d(delta) = u3)."""
+    state = solve_float(geometry, 0.0)
+    assert abs(state.camber - geometry.static_camber) <= 2 * EPS
+    assert abs(state.road_wheel_angle - geometry.static_toe) <= 2 * EPS
+    assert abs(steering_angle_from_road_wheel_angle(geometry, geometry.static_toe)) <= \
+        8 * EPS / geometry.kingpin_axis[2]
+
+
+@given(MOUNTED_GEOMETRIES, st.floats(-1.0, 1.0))
+def test_road_wheel_angle_round_trips_through_its_inverse(geometry, fraction):
+    """
+    The round trip delta -> psi -> delta on the branch through 0, where psi is not flat in delta.
+
+    For a full turn the inverse gives delta within a half turn of psi - tau0: delta mod 2 pi.
+    """
+    low, high = geometry._road_wheel_terms.branch
+    delta = fraction * min(-low, high, math.pi) * (1.0 - 1e-3)
+    psi = solve_float(geometry, delta).road_wheel_angle
+    back = steering_angle_from_road_wheel_angle(geometry, psi)
+    assert abs(math.remainder(solve_float(geometry, back).road_wheel_angle - psi,
+                              2.0 * math.pi)) <= 1e-12
+    step = 1e-6
+    slope = (solve_float(geometry, delta + step).road_wheel_angle
+             - solve_float(geometry, delta - step).road_wheel_angle) / (2.0 * step)
+    if abs(slope) > 0.05:
+        error = back - delta
+        if geometry._road_wheel_terms.full_turn:
+            error = math.remainder(error, 2.0 * math.pi)
+        assert abs(error) <= 1e-12 / abs(slope) + 1e-13

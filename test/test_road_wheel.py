@@ -29,17 +29,34 @@ from test_kinematics import FULL_TURNS
 from test_kinematics import geometry_id
 from test_kinematics import GRID_GEOMETRIES
 
+EPS = np.finfo(float).eps
 ROUND_TRIP = 1e-12
 """rad: the round trip psi -> delta -> psi, and delta -> psi -> delta on the branch."""
 # Steep kingpins whose road-wheel angle does not reach every heading, and ordinary ones.
 STEEP_GEOMETRIES = [KingpinGeometry(math.radians(phi), math.radians(theta), 0.03, -0.02, 0.3)
                     for phi, theta in ((-60.0, 20.0), (-80.0, 0.0), (70.0, -40.0),
                                        (-50.0, 50.0), (85.0, 85.0))]
-GEOMETRIES = GRID_GEOMETRIES + STEEP_GEOMETRIES
+# Wheels mounted with static toe (and camber, which does not change psi's reach): ordinary and
+# steep kingpins, toe up to 3 deg and far beyond.
+MOUNTED_GEOMETRIES = [
+    KingpinGeometry(math.radians(phi), math.radians(theta), 0.03, -0.02, 0.3,
+                    math.radians(camber), math.radians(toe))
+    for phi, theta, camber, toe in ((-5.0, 13.0, -1.5, 0.5), (-5.0, -13.0, 1.5, -0.5),
+                                    (20.0, 30.0, 0.0, 3.0), (-30.0, -5.0, 5.0, -3.0),
+                                    (0.0, 0.0, 2.0, 1.0), (-60.0, 20.0, -1.0, 3.0),
+                                    (-60.0, 20.0, 2.0, -3.0), (70.0, -40.0, 0.0, 2.0),
+                                    (-80.0, 0.0, 4.0, 1.5), (-50.0, 50.0, -3.0, 25.0),
+                                    (40.0, -35.0, 10.0, -28.0))]
+GEOMETRIES = GRID_GEOMETRIES + STEEP_GEOMETRIES + MOUNTED_GEOMETRIES
 
 
 def sampled_branch(geometry):
-    """Return (delta, unwrapped psi) sampled densely over the branch through 0 (or a turn)."""
+    """
+    Return (delta, unwrapped psi) sampled densely over the branch through 0 (or a turn).
+
+    psi from solve, which test_psi_is_the_heading_of_x_w_in_the_ground_plane checks against the
+    brute-force wheel.
+    """
     low, high = geometry._road_wheel_terms.branch
     samples = 200001  # for the extremes of psi at the ends of a branch to 1e-9 rad
     if math.isinf(low):
@@ -50,7 +67,7 @@ def sampled_branch(geometry):
 
 
 def test_psi_is_the_heading_of_x_w_in_the_ground_plane():
-    for geometry in GRID_GEOMETRIES[::4]:
+    for geometry in GRID_GEOMETRIES[::4] + STEEP_GEOMETRIES + MOUNTED_GEOMETRIES:
         reference = steered_wheel(geometry, FULL_TURNS)
         x_w = reference.rotation[:, :, 0]
         np.testing.assert_allclose(
@@ -58,9 +75,12 @@ def test_psi_is_the_heading_of_x_w_in_the_ground_plane():
                              np.arctan2(x_w[:, 1], x_w[:, 0])), 0.0, rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize('geometry', GEOMETRIES[::3], ids=geometry_id)
-def test_psi_is_zero_unsteered_and_rises_at_u3(geometry):
-    assert solve_float(geometry, 0.0).road_wheel_angle == 0.0
+@pytest.mark.parametrize('geometry', GEOMETRIES[::3] + MOUNTED_GEOMETRIES, ids=geometry_id)
+def test_psi_is_the_static_toe_unsteered_and_rises_at_u3(geometry):
+    """psi(0) = tau0 (0 unless toed); d(psi)/d(delta) = (v x (u x v))_z = u3 for any toe."""
+    toe = geometry.static_toe
+    assert abs(solve_float(geometry, 0.0).road_wheel_angle - toe) <= 2 * EPS * abs(toe)
+    assert abs(steering_angle_from_road_wheel_angle(geometry, toe)) <= 4 * EPS
     step = 1e-6
     slope = (solve_float(geometry, step).road_wheel_angle
              - solve_float(geometry, -step).road_wheel_angle) / (2.0 * step)
@@ -106,10 +126,14 @@ def test_reach_of_the_documented_steep_kingpin():
     assert (round(math.degrees(low), 2), round(math.degrees(high), 2)) == (-25.09, 48.83)
 
 
-def test_full_turn_is_unwrapped():
-    geometry = GRID_GEOMETRIES[0]
-    for psi in (0.3, 2.9, -3.1):
+@pytest.mark.parametrize('geometry', [GRID_GEOMETRIES[0], *MOUNTED_GEOMETRIES[:5]],
+                         ids=geometry_id)
+def test_full_turn_is_unwrapped(geometry):
+    """The road-wheel angle psi + 2 pi k gives delta + 2 pi k, delta within pi of psi - tau0."""
+    for psi in (0.3, 2.9, -3.1, geometry.static_toe + math.pi - 1e-3,
+                geometry.static_toe - math.pi + 1e-3):
         delta = steering_angle_from_road_wheel_angle(geometry, psi)
+        assert abs(delta - (psi - geometry.static_toe)) < math.pi
         assert steering_angle_from_road_wheel_angle(geometry, psi + 2.0 * math.pi) == \
             pytest.approx(delta + 2.0 * math.pi, abs=ROUND_TRIP)
         assert steering_angle_from_road_wheel_angle(geometry, psi - 4.0 * math.pi) == \
@@ -118,7 +142,8 @@ def test_full_turn_is_unwrapped():
 
 def test_a_narrower_reach_is_not_unwrapped():
     # psi + 2 pi k has psi's cosine and sine, but a steep kingpin's wheel never heads there.
-    for geometry in STEEP_GEOMETRIES:
+    for geometry in STEEP_GEOMETRIES + [geometry for geometry in MOUNTED_GEOMETRIES
+                                        if math.isfinite(road_wheel_angle_reach(geometry)[0])]:
         low, high = road_wheel_angle_reach(geometry)
         inside = np.linspace(low, high, 9)[1:-1]
         deltas = steering_angle_from_road_wheel_angle(geometry, inside)
@@ -131,7 +156,7 @@ def test_a_narrower_reach_is_not_unwrapped():
 
 
 def test_float_and_array_paths_agree_and_non_finite_is_nan():
-    for geometry in (GRID_GEOMETRIES[7], *STEEP_GEOMETRIES):
+    for geometry in (GRID_GEOMETRIES[7], *STEEP_GEOMETRIES, *MOUNTED_GEOMETRIES):
         psi = np.linspace(-3.5, 3.5, 141)
         array = steering_angle_from_road_wheel_angle(geometry, psi)
         floats = [steering_angle_from_road_wheel_angle(geometry, value) for value in psi.tolist()]
