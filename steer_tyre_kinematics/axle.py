@@ -673,6 +673,29 @@ def within_reach(axle, theta):
     return _within(theta, axle.reach)
 
 
+def reach_within_limits(axle, limits):
+    """
+    Return (theta_lo, theta_hi), rad: the reach narrowed to where each delta_i is within limits.
+
+    limits: ((low, high) of delta_L, the same of delta_R), rad, such as a URDF's steering joint
+    limits; (-inf, inf) for none. Each delta_i rises with theta over the reach (theta > 0 steers
+    both wheels left), so each end of the reach is kept, or moved in to where the first wheel
+    meets its limit (bisection from theta = 0, _INVERSE_ITERATIONS halvings). The ends are
+    included; theta = 0 must be within the limits.
+    """
+    def within(theta):
+        return all(low <= delta <= high
+                   for delta, (low, high) in zip(_linkage(axle, theta)[1], limits))
+    ends = []
+    for end in axle.reach:
+        inside, outside = (end, end) if within(end) else (0.0, end)
+        for _ in range(_INVERSE_ITERATIONS if inside != outside else 0):
+            middle = 0.5 * (inside + outside)
+            inside, outside = (middle, outside) if within(middle) else (inside, middle)
+        ends.append(inside)
+    return tuple(ends)
+
+
 def _within(value, interval):
     """Return value, NaN outside the closed interval (low, high); floats or arrays."""
     low, high = interval

@@ -191,6 +191,67 @@ def wheel_mounting(static_camber, static_toe):
         quaternion_product((0.0, 0.0, half_sin_t, half_cos_t), (half_sin_c, 0.0, 0.0, half_cos_c)))
 
 
+@dataclass(frozen=True)
+class PlacedKingpin:
+    """
+    A wheel's KingpinGeometry placed in another frame, such as a URDF's base frame B.
+
+    The frame has C's axes and C's origin at ``origin``; everything that takes a KingpinGeometry
+    (solve, solve_float, kingpin_moment_at, the road-wheel inverse, the markers) takes this, and
+    gives every position (W, T, T0, P, the ground of the jacking height) in that frame. Angles
+    are the same in both frames.
+
+    Attributes
+    ----------
+    kingpin : KingpinGeometry
+        phi, theta, s_a, s_b, R_w and the static camber and toe of the wheel, in its frame C.
+    origin : tuple
+        (x, y, z), m: C's origin in the frame the positions are wanted in.
+
+    """
+
+    kingpin: KingpinGeometry
+    origin: tuple
+
+    def __post_init__(self):
+        if not isinstance(self.kingpin, KingpinGeometry):
+            raise ValueError(f'kingpin must be a KingpinGeometry, got '
+                             f'{type(self.kingpin).__name__}')
+        origin = tuple(self.origin)
+        if len(origin) != 3 or not all(isinstance(c, (int, float)) and not isinstance(c, bool)
+                                       and math.isfinite(c) for c in origin):
+            raise ValueError(f'origin must be 3 finite real numbers (x, y, z) in m, got '
+                             f'{self.origin!r}')
+        object.__setattr__(self, 'origin', tuple(float(c) for c in origin))
+
+    @property
+    def kingpin_axis(self):
+        """Kingpin unit vector u, the same as in C (eq. 2)."""
+        return self.kingpin.kingpin_axis
+
+    @property
+    def wheel_radius(self):
+        """R_w, m."""
+        return self.kingpin.wheel_radius
+
+    @cached_property
+    def ground_point(self):
+        """P, m, in the placed frame: C's ground_point plus origin (eq. 3)."""
+        return tuple(p + o for p, o in zip(self.kingpin.ground_point, self.origin))
+
+    @property
+    def _road_wheel_terms(self):
+        """Return the kingpin's _RoadWheelTerms: the road-wheel angle is the same in any frame."""
+        return self.kingpin._road_wheel_terms
+
+    @cached_property
+    def _terms(self):
+        """Return the kingpin's _SteeringTerms, positions in the placed frame."""
+        kingpin = self.kingpin
+        return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
+                               self.origin, kingpin.mounting)
+
+
 class WheelState(NamedTuple):
     """Kinematic state of the steered wheel; every vector is expressed in C, in m."""
 
