@@ -36,9 +36,17 @@
     input_qos: 'reliable'
     # Executor the node spins on: events (rclpy.experimental.EventsExecutor) or single_threaded (rclpy's SingleThreadedExecutor); read-only
     executor: 'events'
+    # The vehicle's URDF (XML text, as robot_state_publisher takes it), read while left.urdf_steering_joint and right.urdf_steering_joint are set; empty: the latest on the robot_description topic (std_msgs/msg/String, transient local) instead
+    robot_description: ''
+    # URDF link of frame B, the frame of the outputs with a URDF geometry; empty: base_link if the URDF has it, else its root link
+    urdf_base_frame: ''
     left:
       # Left wheel: TF child frame: when set, the TFMessage that the node publishes on /tf per input holds the transforms from frame_id to it (this wheel's pose in A) and from it to its name with the suffix _contact (its tyre contact frame); empty: none of this wheel's
       tf_child_frame: ''
+      # Left wheel: URDF joint (revolute or continuous) this wheel steers about: with both wheels' set, the axle's geometry (track, wheel_radius, each wheel's kingpin, static camber and toe) and frame_id come from the URDF, set by the node, and the outputs are in frame B; both empty: from the parameters
+      urdf_steering_joint: ''
+      # Left wheel: URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin axis; empty: the wheel link below this wheel's urdf_steering_joint
+      urdf_wheel_link: ''
       # Left wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647
       # Left wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta
@@ -56,6 +64,10 @@
     right:
       # Right wheel: TF child frame: when set, the TFMessage that the node publishes on /tf per input holds the transforms from frame_id to it (this wheel's pose in A) and from it to its name with the suffix _contact (its tyre contact frame); empty: none of this wheel's
       tf_child_frame: ''
+      # Right wheel: URDF joint (revolute or continuous) this wheel steers about: with both wheels' set, the axle's geometry (track, wheel_radius, each wheel's kingpin, static camber and toe) and frame_id come from the URDF, set by the node, and the outputs are in frame B; both empty: from the parameters
+      urdf_steering_joint: ''
+      # Right wheel: URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin axis; empty: the wheel link below this wheel's urdf_steering_joint
+      urdf_wheel_link: ''
       # Right wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647
       # Right wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta

@@ -30,6 +30,14 @@
     tf_child_frame: ''
     # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead
     steering_joint: ''
+    # The vehicle's URDF (XML text, as robot_state_publisher takes it), read while urdf_steering_joint is set; empty: the latest on the robot_description topic (std_msgs/msg/String, transient local) instead
+    robot_description: ''
+    # URDF joint (revolute or continuous) the wheel steers about: when set, the geometry (caster_angle to wheel_radius, static camber and toe) and frame_id come from the URDF, set by the node, and the outputs are in frame B; empty: from the parameters
+    urdf_steering_joint: ''
+    # URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin axis; empty: the wheel link below urdf_steering_joint
+    urdf_wheel_link: ''
+    # URDF link of frame B, the frame of the outputs with a URDF geometry; empty: base_link if the URDF has it, else its root link
+    urdf_base_frame: ''
     # What the steering input is: kingpin (delta [rad], the rotation about the kingpin axis) or road_wheel (psi [rad], the heading of the wheel in the ground plane, positive left; the node solves delta from it)
     input_angle: 'kingpin'
     # Reliability of the input subscription, reliable or best_effort; read-only

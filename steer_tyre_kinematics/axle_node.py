@@ -53,18 +53,19 @@ Everything but solving an input and the pieces of the logs, markers and diagnost
 axle's is publishing.SteeringNode's, shared with the wheel node (node.py).
 """
 
-import math
 import sys
 
 from visualization_msgs.msg import MarkerArray
 
 from .axle import AxleState
+from .axle import reach_within_limits
 from .axle import SIDES
 from .axle import solve_axle
 from .axle import steering_wheel_angle_from_bicycle_angle
 from .diagnostics import AXLE_IGNORE_CAUSES
 from .diagnostics import UNREACHABLE_BICYCLE_ANGLE
 from .diagnostics import UNREACHABLE_STEERING_WHEEL_ANGLE
+from .geometry_source import AXLE_DOOR
 from .interface import ACKERMANN_CMD_TOPIC
 from .interface import AXLE_INPUT_TOPICS
 from .interface import AXLE_NODE_NAME
@@ -120,6 +121,7 @@ class SteerAxleNode(SteeringNode):
     """Solves the steered axle for every steering input it receives."""
 
     TABLE = AXLE_TABLE
+    URDF_DOOR = AXLE_DOOR
     IGNORED = AXLE_IGNORE_CAUSES
 
     def _configure(self, old_values):
@@ -130,14 +132,22 @@ class SteerAxleNode(SteeringNode):
         # The wheels (indices into SIDES) whose transforms go on /tf.
         self._tf_wheels = tuple(index for index, side in enumerate(SIDES)
                                 if values[f'{side}.tf_child_frame'])
+        axle = self._geometry
+        if axle is not None:
+            # The linkage's reach of theta and of psi_b, within the URDF joints' limits if any.
+            self._reach = reach_within_limits(axle, self._source.steering_limits())
+            self._bicycle_reach = axle.bicycle_angle_reach if self._reach == axle.reach else \
+                tuple(solve_axle(axle, theta).bicycle_angle for theta in self._reach)
+            self._reach_owner = f'{axle.linkage} linkage' + (
+                '' if self._source.urdf is None else ' within the URDF joint limits')
         if self._outputs is not None:
-            outputs = advertised_outputs(values, self._geometry.linkage)
+            outputs = advertised_outputs(values, values['linkage'])
             if outputs != self._outputs.outputs:
                 self._outputs.advertise(outputs)
 
     def _create_interfaces(self):
         self._outputs = OutputPublishers(
-            self, advertised_outputs(self._values, self._geometry.linkage), AXLE_QUANTITIES)
+            self, advertised_outputs(self._values, self._values['linkage']), AXLE_QUANTITIES)
         for topic in AXLE_TYRE_WRENCH_TOPICS:
             self._subscribe_wrench(topic)
 
@@ -153,12 +163,11 @@ class SteerAxleNode(SteeringNode):
         return angle
 
     def _model_description(self):
-        axle = self._geometry
         geometry = ', '.join(f'{spec.name} {describe_value(spec, self._values[spec.name])}'
                              for spec in AXLE_PARAMETERS_OWN)
         loads = ', '.join(f'{side} {force[2]!r} N'
                           for side, force in zip(SIDES, self._static_forces))
-        low, high = axle.reach
+        low, high = self._reach
         return (f'axle {geometry}; reach of theta [{low:.6g}, {high:.6g}] rad; static loads '
                 f'{loads}')
 
@@ -166,16 +175,17 @@ class SteerAxleNode(SteeringNode):
         """Solve for the input angle and publish every read output with this header stamp."""
         axle = self._geometry
         theta = angle
+        low, high = self._reach
         if self._bicycle_input:
             theta = steering_wheel_angle_from_bicycle_angle(axle, angle)
-            if math.isnan(theta):
+            if not low <= theta <= high:    # NaN beyond the linkage's own reach
                 self._ignore_unreachable(UNREACHABLE_BICYCLE_ANGLE, f'bicycle angle {angle}',
-                                         axle.bicycle_angle_reach, f'{axle.linkage} linkage')
+                                         self._bicycle_reach, self._reach_owner)
                 return
-        elif not axle.reach[0] <= theta <= axle.reach[1]:
+        elif not low <= theta <= high:
             self._ignore_unreachable(UNREACHABLE_STEERING_WHEEL_ANGLE,
-                                     f'steering-wheel angle {angle}', axle.reach,
-                                     f'{axle.linkage} linkage')
+                                     f'steering-wheel angle {angle}', self._reach,
+                                     self._reach_owner)
             return
         wrenches = tuple(self._wrench_in_force(topic, force)
                          for topic, force in zip(AXLE_TYRE_WRENCH_TOPICS, self._static_forces))
@@ -219,8 +229,8 @@ class SteerAxleNode(SteeringNode):
         axle = self._geometry
         return ([('input', self._values['input']),
                  ('linkage', axle.linkage),
-                 ('reach of the steering-wheel angle (rad)', repr(list(axle.reach))),
-                 ('reach of the bicycle angle (rad)', repr(list(axle.bicycle_angle_reach)))]
+                 ('reach of the steering-wheel angle (rad)', repr(list(self._reach))),
+                 ('reach of the bicycle angle (rad)', repr(list(self._bicycle_reach)))]
                 + [(f'{spec.name} ({spec.unit})' if spec.unit else spec.name,
                     repr(self._values[spec.name])) for spec in AXLE_PARAMETERS_OWN
                    if spec.name != 'linkage']

@@ -35,12 +35,18 @@ UNREACHABLE_ANGLE = 'road-wheel angle beyond reach'
 # The axle node's (axle_node.py) inputs beyond the linkage's reach.
 UNREACHABLE_STEERING_WHEEL_ANGLE = 'steering-wheel angle beyond reach'
 UNREACHABLE_BICYCLE_ANGLE = 'bicycle angle beyond reach'
+# A kingpin angle beyond the limits of the URDF's steering joint (geometry from a URDF).
+BEYOND_JOINT_LIMITS = 'beyond the joint limits'
 # Bytes on the input topic that do not decode as its message type (the node takes them raw).
 MALFORMED = 'malformed message'
+# An input before the node has a geometry: from the robot_description topic, none yet.
+NO_GEOMETRY = 'no geometry yet'
 IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
-                 UNREACHABLE_ANGLE, MALFORMED)
+                 UNREACHABLE_ANGLE, BEYOND_JOINT_LIMITS, MALFORMED, NO_GEOMETRY)
+# The axle's reach is narrowed to its URDF joints' limits: an input beyond them is unreachable.
 AXLE_IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
-                      UNREACHABLE_STEERING_WHEEL_ANGLE, UNREACHABLE_BICYCLE_ANGLE, MALFORMED)
+                      UNREACHABLE_STEERING_WHEEL_ANGLE, UNREACHABLE_BICYCLE_ANGLE, MALFORMED,
+                      NO_GEOMETRY)
 # Why a tyre_wrench is ignored.
 WRONG_FRAME = 'wrong frame'
 NON_FINITE_COMPONENT = 'non-finite component'

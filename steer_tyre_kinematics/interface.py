@@ -54,6 +54,13 @@ TF_TYPE = 'tf2_msgs/msg/TFMessage'
 # (DynamicBroadcasterQoS), which ros2 bag record keeps as the /tf topic's offered QoS.
 TF_QOS_DEPTH = 100
 
+# The vehicle's URDF as robot_state_publisher publishes it: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST
+# of this depth, so a node that subscribes later gets the latest. Read by the nodes whose
+# geometry comes from a URDF while their parameter robot_description is empty.
+ROBOT_DESCRIPTION_TOPIC = 'robot_description'
+ROBOT_DESCRIPTION_TYPE = 'std_msgs/msg/String'
+ROBOT_DESCRIPTION_QOS_DEPTH = 1
+
 FLOAT64 = 'std_msgs/msg/Float64'
 POINT_STAMPED = 'geometry_msgs/msg/PointStamped'
 POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'

@@ -57,7 +57,9 @@ publishing.SteeringNode's, which the axle node (axle_node.py) shares.
 import math
 import sys
 
+from .diagnostics import BEYOND_JOINT_LIMITS
 from .diagnostics import UNREACHABLE_ANGLE
+from .geometry_source import WHEEL_DOOR
 from .interface import OUTPUTS
 from .interface import QUANTITIES
 from .interface import quantity_values
@@ -89,10 +91,16 @@ class SteerTyreNode(SteeringNode):
     """Solves the steering tyre kinematics for every steering angle it receives."""
 
     TABLE = WHEEL_TABLE
+    URDF_DOOR = WHEEL_DOOR
 
     def _configure(self, old_values):
-        self._static_force = (0.0, 0.0, self._values['vertical_load'])
-        self._road_wheel_input = self._values['input_angle'] == 'road_wheel'
+        values, urdf = self._values, self._source.urdf
+        self._static_force = (0.0, 0.0, values['vertical_load'])
+        self._road_wheel_input = values['input_angle'] == 'road_wheel'
+        # The URDF steering joint's own position in joint_states is q = joint_sign delta.
+        self._input_sign = urdf.joint_sign if urdf is not None and not self._road_wheel_input \
+            and values['steering_joint'] == urdf.steering_joint else 1.0
+        (self._steering_limits,) = self._source.steering_limits()
 
     def _create_interfaces(self):
         self._outputs = OutputPublishers(self, OUTPUTS, QUANTITIES)
@@ -114,13 +122,19 @@ class SteerTyreNode(SteeringNode):
     def _publish(self, angle, sec, nanosec):
         """Solve for the input angle and publish every read output with this header stamp."""
         geometry = self._geometry
-        delta = angle
+        delta = angle * self._input_sign
         if self._road_wheel_input:
             delta = steering_angle_from_road_wheel_angle(geometry, angle)
             if math.isnan(delta):
                 self._ignore_unreachable(UNREACHABLE_ANGLE, f'road-wheel angle {angle}',
                                          road_wheel_angle_reach(geometry), 'kingpin')
                 return
+        low, high = self._steering_limits
+        if not low <= delta <= high:
+            self._ignore_unreachable(BEYOND_JOINT_LIMITS, f'steering angle {delta}',
+                                     self._steering_limits,
+                                     f'limits of URDF joint {self._source.urdf.steering_joint!r}')
+            return
         state = solve_float(geometry, delta)
         values = quantity_values(geometry, state,
                                  *self._wrench_in_force(TYRE_WRENCH_TOPIC, self._static_force))

@@ -178,6 +178,24 @@ PARAMETERS = (
         'JointState joint whose position is the steering angle delta [rad]; empty: subscribe '
         'to steering_angle (std_msgs/msg/Float64) instead'),
     ParameterSpec(
+        'robot_description', '',
+        "The vehicle's URDF (XML text, as robot_state_publisher takes it), read while "
+        'urdf_steering_joint is set; empty: the latest on the robot_description topic '
+        '(std_msgs/msg/String, transient local) instead'),
+    ParameterSpec(
+        'urdf_steering_joint', '',
+        'URDF joint (revolute or continuous) the wheel steers about: when set, the geometry '
+        '(caster_angle to wheel_radius, static camber and toe) and frame_id come from the '
+        'URDF, set by the node, and the outputs are in frame B; empty: from the parameters'),
+    ParameterSpec(
+        'urdf_wheel_link', '',
+        "URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin "
+        'axis; empty: the wheel link below urdf_steering_joint'),
+    ParameterSpec(
+        'urdf_base_frame', '',
+        'URDF link of frame B, the frame of the outputs with a URDF geometry; empty: base_link '
+        'if the URDF has it, else its root link'),
+    ParameterSpec(
         'input_angle', INPUT_ANGLE_CHOICES[0],
         'What the steering input is: kingpin (delta [rad], the rotation about the kingpin '
         'axis) or road_wheel (psi [rad], the heading of the wheel in the ground plane, positive '
@@ -271,9 +289,17 @@ SIDE_NODE_PARAMETERS = (
         'TF child frame: when set, the TFMessage that the node publishes on /tf per input '
         "holds the transforms from frame_id to it (this wheel's pose in A) and from it to its "
         "name with the suffix _contact (its tyre contact frame); empty: none of this wheel's")),
+    replace(SPECS['urdf_steering_joint'], meaning=(
+        "URDF joint (revolute or continuous) this wheel steers about: with both wheels' set, "
+        "the axle's geometry (track, wheel_radius, each wheel's kingpin, static camber and toe) "
+        'and frame_id come from the URDF, set by the node, and the outputs are in frame B; '
+        'both empty: from the parameters')),
+    replace(SPECS['urdf_wheel_link'], meaning=(
+        "URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin "
+        "axis; empty: the wheel link below this wheel's urdf_steering_joint")),
 )
 # The axle node's own parameters: its input, then the wheel node's where they mean the same,
-# then each wheel's TF frame.
+# then each wheel's TF frame and URDF joint and link.
 AXLE_NODE_PARAMETERS = (
     ParameterSpec(
         'input', AXLE_INPUT_CHOICES[0],
@@ -290,7 +316,13 @@ AXLE_NODE_PARAMETERS = (
         'unsteered wheel centres')),
 ) + tuple(SPECS[name] for name in (
     'tyre_wrench_timeout', 'marker_rate', 'wheel_width', 'diagnostics_period', 'input_timeout',
-    'input_qos', 'executor')) + tuple(
+    'input_qos', 'executor')) + (
+    replace(SPECS['robot_description'], meaning=(
+        "The vehicle's URDF (XML text, as robot_state_publisher takes it), read while "
+        'left.urdf_steering_joint and right.urdf_steering_joint are set; empty: the latest on '
+        'the robot_description topic (std_msgs/msg/String, transient local) instead')),
+    SPECS['urdf_base_frame'],
+) + tuple(
     spec for side in SIDES for spec in _side_parameters(side, SIDE_NODE_PARAMETERS))
 
 # Per wheel: the wheel's own kingpin and load parameters, then its tie rod in frame A.

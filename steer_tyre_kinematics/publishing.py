@@ -17,15 +17,17 @@ What the wheel node (node.py) and the axle node (axle_node.py) share.
 
 SteeringNode is a node of one parameter table (parameters.ParameterTable) and one outputs table
 (interface.OUTPUTS, interface.AXLE_OUTPUTS). It declares the table's parameters and changes them
-all or none; takes its steering input raw (an AngleInput, FLOAT64_INPUT or ACKERMANN_INPUT, on a
-topic of the subclass's, or the position of joint ``steering_joint`` in ``joint_states``) and
-decodes it itself (wire.py), stamping the outputs with its header stamp when it has a non-zero
-one, else with the node clock; checks, counts and expires tyre wrenches; publishes through
-OutputPublishers, one pre-serialised publisher per output, skipping those nobody subscribes to;
-and runs the ``markers`` and ``/diagnostics`` timers. A subclass says what its geometry and
-state are: it solves an input in _publish and gives its input (_angle_input) and the pieces of
-its markers, logs and diagnostics that are its own, and which transforms it broadcasts on /tf
-(tf_publisher.TfPublisher; none unless the subclass says so).
+all or none, its geometry from where a geometry_source.GeometrySource says (the parameters or
+the vehicle's URDF: the robot_description parameter or topic); takes its steering input raw (an
+AngleInput, FLOAT64_INPUT or ACKERMANN_INPUT, on a topic of the subclass's, or the position of
+joint ``steering_joint`` in ``joint_states``) and decodes it itself (wire.py), stamping the
+outputs with its header stamp when it has a non-zero one, else with the node clock; checks,
+counts and expires tyre wrenches; publishes through OutputPublishers, one pre-serialised
+publisher per output, skipping those nobody subscribes to; and runs the ``markers`` and
+``/diagnostics`` timers. A subclass says what its geometry and state are: it solves an input in
+_publish and gives its input (_angle_input) and the pieces of its markers, logs and diagnostics
+that are its own, and which transforms it broadcasts on /tf (tf_publisher.TfPublisher; none
+unless the subclass says so).
 
 When the node clock jumps back (``use_sim_time`` with ``ros2 bag play --loop``), a tyre wrench
 received after the new time is dropped, the ages of the inputs restart from the jump, one INFO
@@ -80,12 +82,14 @@ from .diagnostics import input_status
 from .diagnostics import JOINT_ABSENT
 from .diagnostics import LENGTH_MISMATCH
 from .diagnostics import MALFORMED
+from .diagnostics import NO_GEOMETRY
 from .diagnostics import NON_FINITE_ANGLE
 from .diagnostics import NON_FINITE_COMPONENT
 from .diagnostics import NON_FINITE_POSITION
 from .diagnostics import Tally
 from .diagnostics import WRENCH_IGNORE_CAUSES
 from .diagnostics import WRONG_FRAME
+from .geometry_source import GeometrySource
 from .interface import ACKERMANN_TYPE
 from .interface import DIAGNOSTICS_TASK
 from .interface import DIAGNOSTICS_TOPIC
@@ -180,6 +184,34 @@ def describe_wrench(force, torque):
             else f'no: vertical_load {force[2]!r} N')
 
 
+def guard_clock_topic(node):
+    """
+    Have the node's rclpy time source ignore a /clock that no header stamp holds, with a warning.
+
+    rclpy's callback raises on a negative time (and the node would end), and the outputs'
+    stamps (builtin_interfaces/msg/Time) hold 0 to 2**31 - 1 s. rclpy 7.1.6's TimeSource
+    subscribes its clock_callback while use_sim_time is true: the guard replaces it, and
+    the subscription if there is one already.
+    """
+    source = node._time_source
+    clock_callback = source.clock_callback
+
+    def guarded(message):
+        seconds = message.clock.sec + message.clock.nanosec // 10**9
+        if not 0 <= seconds <= STAMP_SEC_MAX:
+            node.get_logger().warning(
+                f'ignoring a {CLOCK_TOPIC} message at {seconds} s: stamps hold 0 to '
+                f'{STAMP_SEC_MAX} s', throttle_duration_sec=WARNING_THROTTLE_S)
+            return
+        clock_callback(message)
+
+    source.clock_callback = guarded
+    if source._clock_sub is not None:
+        node.destroy_subscription(source._clock_sub)
+        source._clock_sub = None
+        source._subscribe_to_clock_topic()
+
+
 class OutputPublishers:
     """
     A node's publishers of the rows of an outputs table, and the encoders of their bytes.
@@ -264,19 +296,21 @@ class SteeringNode(Node):
 
     Subclasses set TABLE (a parameters.ParameterTable whose parameters include frame_id,
     steering_joint, tyre_wrench_timeout, marker_rate, wheel_width, diagnostics_period,
-    input_timeout, input_qos and executor) and IGNORED (the causes of ignored inputs they count,
-    diagnostics.IGNORE_CAUSES or more) and implement _configure, _create_interfaces,
-    _angle_input, _publish, _new_marker_array, _fill_markers, _angle_description,
-    _model_description and _status_values; and, to broadcast on /tf, _tf_frames,
-    _tf_transforms and _tf_problem.
+    input_timeout, input_qos, executor and robot_description), URDF_DOOR (how its geometry
+    comes from a URDF: geometry_source.WHEEL_DOOR, AXLE_DOOR) and IGNORED (the causes of ignored
+    inputs they count, diagnostics.IGNORE_CAUSES or more) and implement _configure,
+    _create_interfaces, _angle_input, _publish, _new_marker_array, _fill_markers,
+    _angle_description, _model_description and _status_values; and, to broadcast on /tf,
+    _tf_frames, _tf_transforms and _tf_problem. Inputs come to _publish only while there is a
+    geometry (from the robot_description topic, none before its first message).
     """
 
-    TABLE = None
+    TABLE = URDF_DOOR = None
     IGNORED = IGNORE_CAUSES
 
     def __init__(self):
         super().__init__(self.TABLE.node_name)
-        self._guard_clock_topic()
+        guard_clock_topic(self)
         self._specs = self.TABLE.specs
         # Accepted parameter values; the callback checks new ones against them and the specs.
         self._values = dict(self.TABLE.defaults)
@@ -311,11 +345,12 @@ class SteeringNode(Node):
         self._marker_timer = self._diagnostics_timer = None
         # The /tf publisher while the subclass has transforms to broadcast, else None.
         self._tf_publisher = None
+        self._source = GeometrySource(self, self.TABLE, self.URDF_DOOR, WARNING_THROTTLE_S)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in self.TABLE.parameters:
             self._declare(spec)
-        self._declaring = False
         self._geometry = self._declared_geometry()
+        self._source.commit(self._values)
         self._configure(None)
         self._update_tf_publisher()
 
@@ -337,33 +372,6 @@ class SteeringNode(Node):
                           on_clock_change=True), post_callback=self._on_clock_jump)
         self._running = True
         self.get_logger().info(self._start_up_line())
-
-    def _guard_clock_topic(self):
-        """
-        Have rclpy's time source ignore a /clock that no header stamp holds, with a warning.
-
-        rclpy's callback raises on a negative time (and the node would end), and the outputs'
-        stamps (builtin_interfaces/msg/Time) hold 0 to 2**31 - 1 s. rclpy 7.1.6's TimeSource
-        subscribes its clock_callback while use_sim_time is true: the guard replaces it, and
-        the subscription if there is one already.
-        """
-        source = self._time_source
-        clock_callback = source.clock_callback
-
-        def guarded(message):
-            seconds = message.clock.sec + message.clock.nanosec // 10**9
-            if not 0 <= seconds <= STAMP_SEC_MAX:
-                self.get_logger().warning(
-                    f'ignoring a {CLOCK_TOPIC} message at {seconds} s: stamps hold 0 to '
-                    f'{STAMP_SEC_MAX} s', throttle_duration_sec=WARNING_THROTTLE_S)
-                return
-            clock_callback(message)
-
-        source.clock_callback = guarded
-        if source._clock_sub is not None:
-            self.destroy_subscription(source._clock_sub)
-            source._clock_sub = None
-            source._subscribe_to_clock_topic()
 
     def _configure(self, old_values):
         """Derive the subclass's state from self._values; old_values None at start-up."""
@@ -422,9 +430,20 @@ class SteeringNode(Node):
                                  f"{str(error).removesuffix(': ' + spec.name)}") from None
 
     def _declared_geometry(self):
-        """Return the geometry of the declared values; raise ParameterError if they give none."""
+        """
+        Return the geometry of the declared values, the URDF's derived ones set; None: none yet.
+
+        Raises ParameterError if they give none, or set a value the URDF derives to another.
+        """
         try:
-            geometry = self.TABLE.build(self._values)
+            derived = self._source.derived(self._values, self._parameter_overrides)
+            result = self.set_parameters_atomically(
+                [Parameter(name, value=value) for name, value in derived.items()]) \
+                if derived else SetParametersResult(successful=True)
+            self._declaring = False
+            if not result.successful:
+                raise ParameterError(result.reason)
+            geometry = self._source.build(self._values)
         except ParameterError as error:
             raise ParameterError(f'invalid parameters: {error}') from None
         reason = self._tf_problem(self._values)
@@ -465,7 +484,7 @@ class SteeringNode(Node):
             self._values = values
             return SetParametersResult(successful=True)
         try:
-            geometry = self.TABLE.build(values)
+            geometry = self._source.build(values, [parameter.name for parameter in parameters])
         except ParameterError as error:
             return SetParametersResult(successful=False, reason=str(error))
         reason = self._tf_problem(values)
@@ -473,6 +492,7 @@ class SteeringNode(Node):
             return SetParametersResult(successful=False, reason=reason)
         old_values = self._values
         self._values, self._geometry = values, geometry
+        self._source.commit(values)
         self._configure(old_values)
         self._update_tf_publisher()
         if self._input_subscription is not None and (
@@ -551,9 +571,11 @@ class SteeringNode(Node):
         if self._tf_publisher is not None:
             outputs += f', {TF_TOPIC} (' + ', '.join(
                 f'{parent} -> {child}' for parent, child in self._tf_publisher.frames) + ')'
-        return (f'started: {self._model_description()}; input '
-                f'{self._input_description()}; outputs in frame {self._values["frame_id"]!r}: '
-                f'{outputs} per input, {markers}, {diagnostics}')
+        model = (self._model_description() if self._geometry is not None
+                 else 'inputs are ignored until one arrives')
+        return (f'started: geometry from the {self._source.description(self._values)}: {model}; '
+                f'input {self._input_description()}; outputs in frame '
+                f'{self._values["frame_id"]!r}: {outputs} per input, {markers}, {diagnostics}')
 
     def _input_source(self, values):
         """Return (topic, AngleInput) of the input of values; (joint_states, None) for a joint."""
@@ -604,6 +626,13 @@ class SteeringNode(Node):
 
     def _publish_stamped(self, angle, sec, nanosec):
         """_publish the input angle at its header stamp, or at the node clock for (0, 0)."""
+        if self._geometry is None:
+            self.get_logger().warning(
+                f'ignoring a steering input: no geometry yet, from the '
+                f'{self._source.description(self._values)}',
+                throttle_duration_sec=WARNING_THROTTLE_S)
+            self._ignored[NO_GEOMETRY] += 1
+            return
         if sec == 0 and nanosec == 0:
             sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
         self._input_steady_ns = time.monotonic_ns()
@@ -805,7 +834,8 @@ class SteeringNode(Node):
                    ('input type', self._input_type()),
                    ('steering joint', self._values['steering_joint'])]
                   + values
-                  + self._status_values()
+                  + self._source.status_values(self._values)
+                  + (self._status_values() if self._geometry is not None else [])
                   + [('markers published', str(self._markers_published))])
         status = DiagnosticStatus(
             level=DIAGNOSTIC_LEVELS[level], name=f'{self.get_name()}: {DIAGNOSTICS_TASK}',

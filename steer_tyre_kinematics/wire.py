@@ -128,3 +128,23 @@ def decode_ackermann_drive_stamped(data):
     if offset + ACKERMANN_DRIVE_SIZE > len(body):
         return None
     return sec, nanosec, _FLOAT32[order].unpack_from(body, offset)[0]
+
+
+def decode_string(data):
+    """
+    Return the UTF-8 bytes of a serialised std_msgs/msg/String, without its NUL; None if malformed.
+
+    The bytes are returned as they are: whether they are UTF-8 text is the reader's to check.
+    """
+    order = BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None:
+        return None
+    try:
+        (length,) = _UINT32[order].unpack_from(data, HEADER_SIZE)
+    except struct.error:
+        return None
+    start = HEADER_SIZE + 4
+    if start + length > len(data):
+        return None
+    # The length counts the NUL; Fast CDR reads a length of 0 as ''.
+    return bytes(data[start:start + length - 1]) if length else b''
