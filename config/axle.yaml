@@ -6,7 +6,7 @@
     track: 1.6
     # Wheelbase: the distance from this axle back to the rear axle, on whose line ideal Ackermann steering places the turn centre [m]
     wheelbase: 2.7
-    # Radius of both rigid wheel discs; the ground is at z_A = -R_w [m], paper symbol R_w
+    # Radius of both rigid wheel discs; the ground under each is the plane through its lowest point at zero steer, z_A = -R_w for upright wheels [m], paper symbol R_w
     wheel_radius: 0.3
     # How the steering-wheel angle steers the wheels: rack (a rack and two tie rods, from the hardpoints) or ackermann (bicycle angle = steering-wheel angle / steering_ratio, then an Ackermann map of ackermann_percentage)
     linkage: 'rack'
@@ -47,6 +47,10 @@
       kingpin_offset_x: 0.03
       # Left wheel: y_c of the point P where the kingpin axis meets the ground; negative is to the right, inboard of a left wheel [m], paper symbol s_b
       kingpin_offset_y: -0.02
+      # Left wheel: static camber gamma0: the camber of the wheel as mounted on the knuckle, at delta = 0; positive tilts its spin axis up, the top of the wheel towards -y (inwards for a left wheel, which vehicle engineers call negative camber); 0: upright. Camber outputs include it [rad]
+      static_camber: 0.0
+      # Left wheel: static toe tau0: the road-wheel angle of the wheel as mounted on the knuckle, at delta = 0; positive heads it left, towards +y (toe-out for a left wheel); 0: straight ahead. Road-wheel angle outputs and inputs include it [rad]
+      static_toe: 0.0
       # Left wheel: vertical load of the ground on the tyre at T, used for kingpin_moment while no tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on the front axle) [N], paper symbol F_z
       vertical_load: 4000.0
       # Left wheel: rack-end ball joint of the tie rod, (x, y, z) in the axle frame A with the rack centred (rack linkage) [m]
@@ -64,6 +68,10 @@
       kingpin_offset_x: 0.03
       # Right wheel: y_c of the point P where the kingpin axis meets the ground; negative is to the right, inboard of a left wheel [m], paper symbol s_b
       kingpin_offset_y: 0.02
+      # Right wheel: static camber gamma0: the camber of the wheel as mounted on the knuckle, at delta = 0; positive tilts its spin axis up, the top of the wheel towards -y (inwards for a left wheel, which vehicle engineers call negative camber); 0: upright. Camber outputs include it [rad]
+      static_camber: 0.0
+      # Right wheel: static toe tau0: the road-wheel angle of the wheel as mounted on the knuckle, at delta = 0; positive heads it left, towards +y (toe-out for a left wheel); 0: straight ahead. Road-wheel angle outputs and inputs include it [rad]
+      static_toe: 0.0
       # Right wheel: vertical load of the ground on the tyre at T, used for kingpin_moment while no tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on the front axle) [N], paper symbol F_z
       vertical_load: 4000.0
       # Right wheel: rack-end ball joint of the tie rod, (x, y, z) in the axle frame A with the rack centred (rack linkage) [m]

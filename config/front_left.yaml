@@ -10,8 +10,12 @@
     kingpin_offset_x: 0.03
     # y_c of the point P where the kingpin axis meets the ground; negative is to the right, inboard of a left wheel [m], paper symbol s_b
     kingpin_offset_y: -0.02
-    # Radius of the rigid wheel disc; the ground is at z_c = -R_w [m], paper symbol R_w
+    # Radius of the rigid wheel disc; the ground is the plane through its lowest point at delta = 0, z_c = -R_w for an upright wheel (-R_w cos(gamma0) with static camber) [m], paper symbol R_w
     wheel_radius: 0.3
+    # Static camber gamma0: the camber of the wheel as mounted on the knuckle, at delta = 0; positive tilts its spin axis up, the top of the wheel towards -y (inwards for a left wheel, which vehicle engineers call negative camber); 0: upright. Camber outputs include it [rad]
+    static_camber: 0.0
+    # Static toe tau0: the road-wheel angle of the wheel as mounted on the knuckle, at delta = 0; positive heads it left, towards +y (toe-out for a left wheel); 0: straight ahead. Road-wheel angle outputs and inputs include it [rad]
+    static_toe: 0.0
     # Vertical load of the ground on the tyre at T, used for kingpin_moment while no tyre_wrench is in force (4000 N: the front-left load of a 1,600 kg car with 51 % on the front axle) [N], paper symbol F_z
     vertical_load: 4000.0
     # Age on the node clock after which the last tyre_wrench no longer applies and the static vertical_load does again; 0: it never expires [s]

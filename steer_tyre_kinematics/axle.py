@@ -22,18 +22,29 @@ engineer asks of the pair.
 Frames (REP-103 axes, x forward, y left, z up):
 
 * A, the axle frame, fixed to the car midway between the two unsteered wheel centres; the ground
-  is at z_A = -R_w, one wheel radius for both wheels.
-* C_L = A shifted by (0, +track/2, 0) and C_R = A shifted by (0, -track/2, 0): each wheel's frame
-  C, in which its kingpin geometry (phi, theta, s_a, s_b) is the paper's. Their axes are A's, so
-  angles (camber, road-wheel angle psi) are the same in C_i and in A. Every position this module
-  returns (wheel centres, contact points, hardpoints) is in A.
+  under each wheel is the plane through its lowest point at zero steer (z_A = -R_w for upright
+  wheels from the parameters), one wheel radius for both wheels.
+* C_L and C_R: each wheel's frame C, in which its kingpin geometry (phi, theta, s_a, s_b, static
+  camber and toe) is the paper's; its origin in A is AxleSide.origin, (0, +-track/2, 0) from the
+  parameters. Their axes are A's, so angles (camber, road-wheel angle psi) are the same in C_i
+  and in A. Every position this module returns (wheel centres, contact points, hardpoints) is in
+  A.
+* The knuckle of each wheel turns with R(u, delta_i) (the paper's C_T_W); the wheel is mounted on
+  it with its static camber and toe. The wheels' states (road-wheel angle, camber, contact point,
+  jacking height) are the mounted wheels', totals; the linkage's own quantities (bicycle angle,
+  Ackermann error and percentage, the ackermann map and its inverse, the reach) are the
+  knuckles', the road-wheel angles the wheels have without static camber and toe
+  (AxleSide.knuckle). With toe, the totals of a straight axle are two small opposite angles,
+  whose mean turn centre is on the car's centre line: a bicycle angle of them would be +-90 deg at
+  centre.
 
 Sign conventions:
 
 * steering-wheel angle theta (rad): positive turns left (counter-clockwise seen by the driver).
 * kingpin angles delta_L, delta_R (rad): each wheel's delta, positive steers left.
 * bicycle angle psi_b (rad), in (-pi/2, pi/2): cot(psi_b) = (cot(psi_L) + cot(psi_R)) / 2, the
-  single road-wheel angle whose turn centre on the rear-axle line is the mean of the two wheels'.
+  single road-wheel angle whose turn centre on the rear-axle line is the mean of the two wheels'
+  (the knuckles' road-wheel angles psi_i).
 * Ackermann error (rad): |psi_o| - |psi_o*|, the outer wheel's road-wheel angle against the one
   ideal Ackermann wants for the inner wheel's actual angle (cot(psi_o*) = cot(psi_i) +
   track / wheelbase); positive: the outer wheel steers more than ideal, towards parallel steer.
@@ -41,8 +52,9 @@ Sign conventions:
   Q = M_L d(delta_L)/d(theta) + M_R d(delta_R)/d(theta), M_i each wheel's kingpin moment
   (kinematics.kingpin_moment); positive turns the steering wheel left. Rack force (N): the same
   loads as a force on the rack along +y_A, Q = rack force * dr/d(theta).
-* body lift (h_L + h_R) / 2 (m) and body roll atan2(h_L - h_R, track) (rad, positive: the left
-  side rises more), h_i each wheel's jacking height: rigid tyres, no suspension compliance.
+* body lift (h_L + h_R) / 2 (m) and body roll atan2(h_L - h_R, y_L - y_R) (rad, positive: the left
+  side rises more), h_i each wheel's jacking height, y_i the y_A of C_i's origin (y_L - y_R =
+  track from the parameters): rigid tyres, no suspension compliance.
 
 Linkages:
 
@@ -54,13 +66,14 @@ Linkages:
   cos(delta) and sin(delta): closed form, no iteration.
 * ackermann: psi_b = theta / steering_ratio, cot(psi_L) = cot(psi_b) - k, cot(psi_R) =
   cot(psi_b) + k, k = (ackermann_percentage / 100) track / (2 wheelbase); then each delta_i from
-  the wheel's exact inverse of the road-wheel angle.
+  the knuckle's exact inverse of the road-wheel angle.
 
 Every function takes theta (or psi_b) as a Python float, giving floats without a numpy call per
 operation, or as a numpy array of any shape. Beyond the linkage's reach there is no answer: NaN.
 """
 
 from dataclasses import dataclass
+from dataclasses import replace
 from functools import cached_property
 import math
 from typing import NamedTuple
@@ -132,9 +145,9 @@ class AxleSide:
     name : str
         'left' or 'right': what error messages call its fields (left.tie_rod_inner).
     kingpin : KingpinGeometry
-        phi, theta, s_a, s_b and R_w of this wheel, in its frame C_i.
-    offset_y : float
-        y_A of the origin of C_i, m: +track/2 for the left wheel, -track/2 for the right.
+        phi, theta, s_a, s_b, R_w, static camber and toe of this wheel, in its frame C_i.
+    origin : tuple
+        (x, y, z) of the origin of C_i in A, m: (0, +-track/2, 0) from the parameters (left +).
     tie_rod_inner : tuple
         J_i, m, in A: the rack-end ball joint of the tie rod, rack centred.
     tie_rod_outer : tuple
@@ -144,7 +157,7 @@ class AxleSide:
 
     name: str
     kingpin: KingpinGeometry
-    offset_y: float
+    origin: tuple
     tie_rod_inner: tuple
     tie_rod_outer: tuple
 
@@ -152,8 +165,7 @@ class AxleSide:
         if not isinstance(self.kingpin, KingpinGeometry):
             raise ValueError(f'{self.name}: kingpin must be a KingpinGeometry, got '
                              f'{type(self.kingpin).__name__}')
-        object.__setattr__(self, 'offset_y', _real(f'{self.name}.offset_y', self.offset_y))
-        for field_name in ('tie_rod_inner', 'tie_rod_outer'):
+        for field_name in ('origin', 'tie_rod_inner', 'tie_rod_outer'):
             object.__setattr__(self, field_name, _vector(f'{self.name}.{field_name}',
                                                          getattr(self, field_name)))
 
@@ -170,20 +182,32 @@ class AxleSide:
     @cached_property
     def ground_point(self):
         """P, m, in A: where the kingpin axis meets the ground (eq. 3)."""
-        p_x, p_y, p_z = self.kingpin.ground_point
-        return (p_x, p_y + self.offset_y, p_z)
+        (p_x, p_y, p_z), (o_x, o_y, o_z) = self.kingpin.ground_point, self.origin
+        return (p_x + o_x, p_y + o_y, p_z + o_z)
+
+    @cached_property
+    def knuckle(self):
+        """
+        Return the KingpinGeometry of the knuckle: the wheel's without static camber and toe.
+
+        Its road-wheel angle is the linkage's psi_i (the bicycle angle's, the ackermann map's);
+        the kingpin itself when the wheel is upright and straight.
+        """
+        if self.kingpin.mounting is None:
+            return self.kingpin
+        return replace(self.kingpin, static_camber=0.0, static_toe=0.0)
 
     @cached_property
     def _terms(self):
         """Return the kingpin's _SteeringTerms, positions in A, for solve_float(side, delta)."""
         kingpin = self.kingpin
         return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
-                               (0.0, self.offset_y, 0.0))
+                               self.origin, kingpin.mounting)
 
     @cached_property
     def _heading_terms(self):
-        """Return (2, 3): the (ss, sc, 1) coefficients of r21 and r11 (see _SteeringTerms)."""
-        return np.ascontiguousarray(self._terms.linear[:, [3, 0]].T)
+        """Return (2, 3): the (ss, sc, 1) coefficients of the knuckle's r21 and r11 (eq. 5)."""
+        return np.ascontiguousarray(self.knuckle._terms.linear[:, [3, 0]].T)
 
     @cached_property
     def tie_rod_length(self):
@@ -319,6 +343,9 @@ class AxleGeometry:
         if self.linkage not in LINKAGES:
             raise ValueError(f'linkage must be one of {", ".join(map(repr, LINKAGES))}, '
                              f'got {self.linkage!r}')
+        if not self.left.origin[1] > self.right.origin[1]:
+            raise ValueError('left.origin must lie to the left (+y) of right.origin, got '
+                             f'{self.left.origin!r} and {self.right.origin!r}')
         if self.left.wheel_radius != self.right.wheel_radius:
             raise ValueError('left and right wheels must have one wheel_radius, got '
                              f'{self.left.wheel_radius!r} and {self.right.wheel_radius!r}')
@@ -339,6 +366,11 @@ class AxleGeometry:
     def wheel_radius(self):
         """R_w, m, of both wheels."""
         return self.left.wheel_radius
+
+    @cached_property
+    def lateral_distance(self):
+        """y_L - y_R of the origins of C_L and C_R in A, m: the track from the parameters."""
+        return self.left.origin[1] - self.right.origin[1]
 
     @cached_property
     def rack_rate(self):
@@ -397,7 +429,7 @@ def _bicycle_angle_defined(axle, theta):
     |psi_L + psi_R| < pi (at pi the mean turn centre, and so psi_b, is at 90 deg).
     """
     rack = axle.rack_rate * theta
-    left, right = (solve_float(side.kingpin, _rack_solution(side, rack)[0]).road_wheel_angle
+    left, right = (solve_float(side.knuckle, _rack_solution(side, rack)[0]).road_wheel_angle
                    for side in axle.sides)
     return left * theta >= 0.0 and right * theta >= 0.0 and abs(left + right) < math.pi
 
@@ -464,7 +496,7 @@ def _ackermann_bicycle_reach(axle):
     for side, shift in zip(axle.sides, (axle.ackermann_shift, -axle.ackermann_shift)):
         # psi_b of a wheel angle psi: cot(psi_b) = cot(psi) + shift for the left wheel (-k ->
         # +k), the mirror for the right; the map is increasing, so the ends map to the ends.
-        psi_low, psi_high = side.kingpin._road_wheel_terms.reach
+        psi_low, psi_high = side.knuckle._road_wheel_terms.reach
         if math.isfinite(psi_low):
             low = max(low, _shifted_cotangent(psi_low, shift))
         if math.isfinite(psi_high):
@@ -797,11 +829,11 @@ def _linkage(axle, theta):
                                                  axle.rack_rate * right_rate), (left_cs, right_cs)
     psi_b = theta / axle.steering_ratio
     shifts = (-axle.ackermann_shift, axle.ackermann_shift)
-    deltas = tuple(steering_angle_from_road_wheel_angle(side.kingpin, psi) for side, psi in
+    deltas = tuple(steering_angle_from_road_wheel_angle(side.knuckle, psi) for side, psi in
                    zip(axle.sides, ackermann_road_wheel_angles(axle, psi_b)))
     with np.errstate(invalid='ignore', divide='ignore'):
         rates = tuple(_divided(_ackermann_wheel_gain(psi_b, shift),
-                               road_wheel_rate(side.kingpin, delta) * axle.steering_ratio)
+                               road_wheel_rate(side.knuckle, delta) * axle.steering_ratio)
                       for side, delta, shift in zip(axle.sides, deltas, shifts))
     return math.nan * theta, deltas, rates, (None, None)
 
@@ -837,17 +869,46 @@ def solve_axle(axle, theta):
     rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
     left, right = wheels = tuple(solve_float(side, delta)
                                  for side, delta in zip(axle.sides, deltas))
-    psi_b, error, percentage = _ackermann_terms(
-        axle, left.road_wheel_angle, right.road_wheel_angle,
-        left.rotation[1][0], left.rotation[0][0], right.rotation[1][0], right.rotation[0][0])
+    (psi_left, y_left, x_left), (psi_right, y_right, x_right) = (
+        _knuckle_heading(side, wheel, delta)
+        for side, wheel, delta in zip(axle.sides, wheels, deltas))
+    psi_b, error, percentage = _ackermann_terms(axle, psi_left, psi_right, y_left, x_left,
+                                                y_right, x_right)
     return AxleState(float(theta), rack, psi_b, deltas, rates, wheels,
                      *_body_terms(axle, left.jacking_height, right.jacking_height), error,
                      percentage)
 
 
+def _knuckle_heading(side, wheel, delta):
+    """
+    Return (psi_i, r21, r11) of the knuckle at a float delta_i (rad): the linkage's heading.
+
+    The wheel state's own (solve_float's) for an upright, straight wheel; else from the
+    knuckle's (r11, r21) = Q + cos(delta) a1 + sin(delta) a2 (kinematics._RoadWheelTerms).
+    """
+    if side.kingpin.mounting is None:
+        return wheel.road_wheel_angle, wheel.rotation[1][0], wheel.rotation[0][0]
+    r11, r21 = _heading_vector(side.knuckle._road_wheel_terms, math.cos(delta), math.sin(delta))
+    return math.atan2(r21, r11), r21, r11
+
+
+def _knuckle_road_wheel_angles(axle, state):
+    """Return (psi_L, psi_R), rad, of the knuckles of an array AxleState."""
+    angles = []
+    for side, wheel, delta in zip(axle.sides, state.wheels, state.steering_angles):
+        if side.kingpin.mounting is None:
+            angles.append(wheel.road_wheel_angle)
+        else:
+            r11, r21 = _heading_vector(side.knuckle._road_wheel_terms, np.cos(delta),
+                                       np.sin(delta))
+            angles.append(np.arctan2(r21, r11))
+    return angles
+
+
 def _body_terms(axle, height_left, height_right):
     """Return (body lift, m, body roll, rad) of the two jacking heights (floats, m)."""
-    return 0.5 * (height_left + height_right), math.atan((height_left - height_right) / axle.track)
+    return 0.5 * (height_left + height_right), math.atan((height_left - height_right)
+                                                         / axle.lateral_distance)
 
 
 def _solve_axle_array(axle, theta):
@@ -886,12 +947,17 @@ def _solve_axle_array(axle, theta):
                     (headings[:2], headings[2:])):
                 own_rows = own_rows[:, :stop - start]
                 _solve_chunk(side._terms, side.wheel_radius, delta, own_rows, fields, cosine_sine)
-                # (r21, r11) = (their columns of linear) @ (ss, sc, 1), the rows solve left
+                # The knuckle's (r21, r11) = (their columns of linear) @ (ss, sc, 1), the rows
+                # solve left
                 np.matmul(side._heading_terms, own_rows[:3], out=heading)
-            _ackermann_terms_array(axle, left[8], right[8], headings, (psi_b, error, percentage),
-                                   rows[:5])
+            # The knuckles' psi_i: the wheels' own where upright and straight.
+            psis = [fields[8] if side.kingpin.mounting is None
+                    else np.arctan2(heading[0], heading[1], out=row)
+                    for side, fields, heading, row in zip(
+                        axle.sides, (left, right), (headings[:2], headings[2:]), rows[9:11])]
+            _ackermann_terms_array(axle, *psis, headings, (psi_b, error, percentage), rows[:5])
             np.subtract(left[7], right[7], out=roll)
-            roll /= axle.track
+            roll /= axle.lateral_distance
             _small_atan_into(roll, rows[:2])
             np.add(left[7], right[7], out=lift)
             lift *= 0.5
@@ -1105,7 +1171,7 @@ def _rack_bicycle_angle_and_rate(axle, theta):
     headings, sines, rates = [], [], []
     for side in axle.sides:
         delta, delta_rate, (cos_d, sin_d) = _rack_solution(side, rack)
-        terms = side.kingpin._road_wheel_terms
+        terms = side.knuckle._road_wheel_terms
         r11, r21 = _heading_vector(terms, cos_d, sin_d)
         norm = r11 * r11 + r21 * r21
         headings += [r21, r11]
@@ -1129,9 +1195,8 @@ def _bicycle_rate(axle, state):
     2 sin^2(psi_L) d(psi_R)) / ((2 sin(psi_L) sin(psi_R))^2 + sin^2(psi_L + psi_R)), which
     tends to the mean of the two at centre.
     """
-    left, right = state.wheels
-    psi_left, psi_right = left.road_wheel_angle, right.road_wheel_angle
-    rate_left, rate_right = (rate * road_wheel_rate(side.kingpin, delta) for rate, side, delta in
+    psi_left, psi_right = _knuckle_road_wheel_angles(axle, state)
+    rate_left, rate_right = (rate * road_wheel_rate(side.knuckle, delta) for rate, side, delta in
                              zip(state.steering_rates, axle.sides, state.steering_angles))
     sin_left, sin_right = np.sin(psi_left), np.sin(psi_right)
     denominator = (2.0 * sin_left * sin_right) ** 2 + np.sin(psi_left + psi_right) ** 2

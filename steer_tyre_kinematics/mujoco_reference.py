@@ -363,7 +363,7 @@ class MujocoAxle:
             f'\n      <site name="{side.name}_inner" pos="{_xml_floats(*side.tie_rod_inner)}"/>'
             for side in sides)
         knuckles = ''.join(f"""
-    <body name="{side.name}_knuckle" pos="{_xml_floats(0, side.offset_y, 0)}">
+    <body name="{side.name}_knuckle" pos="{_xml_floats(*side.origin)}">
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
       <joint name="{side.name}_kingpin" type="hinge"
              pos="{_xml_floats(*side.kingpin.ground_point)}"
@@ -371,8 +371,7 @@ class MujocoAxle:
       <geom name="{side.name}_disc" type="ellipsoid"
             size="{_xml_floats(radius, disc_half_thickness, radius)}"/>
       <site name="{side.name}_outer" pos="{_xml_floats(
-                side.tie_rod_outer[0], side.tie_rod_outer[1] - side.offset_y,
-                side.tie_rod_outer[2])}"/>
+                *(outer - origin for outer, origin in zip(side.tie_rod_outer, side.origin)))}"/>
     </body>""" for side in sides)
         self.mjcf = f"""<mujoco model="steered_axle">
   <worldbody>
@@ -684,7 +683,7 @@ def generated_axle(rng, linkage='rack'):
                 math.radians(rng.uniform(-20.0, 10.0)), y_sign * math.radians(rng.uniform(
                     -5.0, 20.0)), rng.uniform(-0.05, 0.08), y_sign * rng.uniform(-0.08, 0.06),
                 radius)
-            sides.append(AxleSide(name, kingpin, y_sign * 0.5 * track, inner, outer))
+            sides.append(AxleSide(name, kingpin, (0.0, y_sign * 0.5 * track, 0.0), inner, outer))
         try:
             return AxleGeometry(*sides, track=track, wheelbase=wheelbase, linkage=linkage,
                                 rack_gain=rng.uniform(0.005, 0.012),

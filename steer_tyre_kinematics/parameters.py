@@ -138,7 +138,20 @@ PARAMETERS = (
         'inboard of a left wheel', 'm', 's_b', -2.0, 2.0),
     ParameterSpec(
         'wheel_radius', 0.3,
-        'Radius of the rigid wheel disc; the ground is at z_c = -R_w', 'm', 'R_w', 0.01, 5.0),
+        'Radius of the rigid wheel disc; the ground is the plane through its lowest point at '
+        'delta = 0, z_c = -R_w for an upright wheel (-R_w cos(gamma0) with static camber)', 'm',
+        'R_w', 0.01, 5.0),
+    ParameterSpec(
+        'static_camber', 0.0,
+        'Static camber gamma0: the camber of the wheel as mounted on the knuckle, at delta = 0; '
+        'positive tilts its spin axis up, the top of the wheel towards -y (inwards for a left '
+        'wheel, which vehicle engineers call negative camber); 0: upright. Camber outputs '
+        'include it', 'rad', '', -0.5, 0.5),
+    ParameterSpec(
+        'static_toe', 0.0,
+        'Static toe tau0: the road-wheel angle of the wheel as mounted on the knuckle, at '
+        'delta = 0; positive heads it left, towards +y (toe-out for a left wheel); 0: straight '
+        'ahead. Road-wheel angle outputs and inputs include it', 'rad', '', -0.5, 0.5),
     ParameterSpec(
         'vertical_load', 4000.0,
         'Vertical load of the ground on the tyre at T, used for kingpin_moment while no '
@@ -196,9 +209,9 @@ PARAMETERS = (
 SPECS = {spec.name: spec for spec in PARAMETERS}
 DEFAULTS = {spec.name: spec.default for spec in PARAMETERS}
 GEOMETRY_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
-                       'wheel_radius')
+                       'wheel_radius', 'static_camber', 'static_toe')
 # Negated in the mirror-image wheel (y -> -y); of the arrays, the y component.
-MIRRORED_PARAMETERS = ('lean_angle', 'kingpin_offset_y')
+MIRRORED_PARAMETERS = ('lean_angle', 'kingpin_offset_y', 'static_camber', 'static_toe')
 MIRRORED_ARRAYS = ('tie_rod_inner', 'tie_rod_outer')
 
 # The steered axle's own parameters; each wheel's come after, under left. and right.
@@ -213,7 +226,8 @@ AXLE_PARAMETERS_OWN = (
         'Ackermann steering places the turn centre', 'm', '', 0.1, 20.0),
     ParameterSpec(
         'wheel_radius', 0.3,
-        'Radius of both rigid wheel discs; the ground is at z_A = -R_w', 'm', 'R_w', 0.01, 5.0),
+        'Radius of both rigid wheel discs; the ground under each is the plane through its '
+        'lowest point at zero steer, z_A = -R_w for upright wheels', 'm', 'R_w', 0.01, 5.0),
     ParameterSpec(
         'linkage', LINKAGES[0],
         'How the steering-wheel angle steers the wheels: rack (a rack and two tie rods, from '
@@ -242,7 +256,7 @@ def mirrored(values):
     """Return the parameter values of the mirror-image wheel (y -> -y)."""
     def mirror(name, value):
         if name in MIRRORED_PARAMETERS:
-            return -value
+            return 0.0 - value      # 0.0, not -0.0, for an upright, straight wheel
         if name in MIRRORED_ARRAYS:
             return [value[0], -value[1], value[2]]
         return value
@@ -295,7 +309,9 @@ AXLE_NODE_PARAMETERS = (
 
 # Per wheel: the wheel's own kingpin and load parameters, then its tie rod in frame A.
 SIDE_WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
-                         'vertical_load')
+                         'static_camber', 'static_toe', 'vertical_load')
+# A wheel's geometry parameters of its own; the axle has one wheel_radius for both.
+SIDE_GEOMETRY_PARAMETERS = tuple(name for name in GEOMETRY_PARAMETERS if name != 'wheel_radius')
 TIE_ROD_PARAMETERS = (
     ParameterSpec(
         'tie_rod_inner', [-0.14, 0.38, -0.05],
@@ -350,10 +366,10 @@ def axle_from_parameters(values):
     try:
         sides = tuple(
             AxleSide(side, KingpinGeometry(**{
-                name: merged[f'{side}.{name}'] for name in GEOMETRY_PARAMETERS[:4]},
+                name: merged[f'{side}.{name}'] for name in SIDE_GEOMETRY_PARAMETERS},
                 wheel_radius=merged['wheel_radius']),
-                offset * 0.5 * merged['track'], tuple(merged[f'{side}.tie_rod_inner']),
-                tuple(merged[f'{side}.tie_rod_outer']))
+                (0.0, offset * 0.5 * merged['track'], 0.0),
+                tuple(merged[f'{side}.tie_rod_inner']), tuple(merged[f'{side}.tie_rod_outer']))
             for side, offset in zip(SIDES, (1.0, -1.0)))
         axle = AxleGeometry(*sides, **{name: merged[name] for name in (
             'track', 'wheelbase', 'linkage', 'rack_gain', 'steering_ratio',

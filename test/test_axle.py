@@ -14,10 +14,12 @@
 
 """The steered axle's core against a brute-force linkage, statics and its own identities."""
 
+from dataclasses import replace
 import math
 import warnings
 
 from brute_force import kingpin_direction
+from brute_force import mounted_ground_height
 from brute_force import rotation_exponential
 import numpy as np
 import pytest
@@ -71,7 +73,7 @@ def generated_axle(rng, linkage='rack', symmetric=False):
     def side(name, values, mirror):
         return AxleSide(name, KingpinGeometry(
             math.radians(values['caster']), mirror * math.radians(values['lean']),
-            values['s_a'], mirror * values['s_b'], radius), mirror * 0.5 * track,
+            values['s_a'], mirror * values['s_b'], radius), (0.0, mirror * 0.5 * track, 0.0),
             tuple(c * m for c, m in zip(values['inner'], (1.0, mirror, 1.0))),
             tuple(c * m for c, m in zip(values['outer'], (1.0, mirror, 1.0))))
     return AxleGeometry(side('left', left, 1.0), side('right', right, -1.0), track,
@@ -84,12 +86,39 @@ GENERATED_ACKERMANN = [generated_axle(np.random.default_rng(100 + seed), 'ackerm
                        for seed in range(6)]
 
 
+def mounted_axle(axle, rng, move_origins=False):
+    """
+    Return axle with each wheel mounted at random: static camber to +-5 deg, toe to +-3 deg.
+
+    move_origins: also move each C_i's origin off (0, +-track/2, 0) by up to 2 cm each way.
+    """
+    def mounted(side):
+        kingpin = replace(side.kingpin, static_camber=math.radians(rng.uniform(-5.0, 5.0)),
+                          static_toe=math.radians(rng.uniform(-3.0, 3.0)))
+        origin = (tuple(np.array(side.origin) + rng.uniform(-0.02, 0.02, 3)) if move_origins
+                  else side.origin)
+        return replace(side, kingpin=kingpin, origin=tuple(float(c) for c in origin))
+    return replace(axle, left=mounted(axle.left), right=mounted(axle.right))
+
+
+_MOUNT_RNG = np.random.default_rng(30)
+MOUNTED = ([mounted_axle(axle, _MOUNT_RNG) for axle in GENERATED[:8:2]]
+           + [mounted_axle(axle, _MOUNT_RNG, move_origins=True) for axle in GENERATED[1:8:2]])
+MOUNTED_ACKERMANN = [mounted_axle(axle, _MOUNT_RNG) for axle in GENERATED_ACKERMANN[:2]] + [
+    mounted_axle(GENERATED_ACKERMANN[2], _MOUNT_RNG, move_origins=True)]
+
+
+def axle_id(axle):
+    mounted = '_mounted' if axle.left.kingpin.mounting is not None else ''
+    return f'{axle.linkage}{axle.track:.3f}{mounted}'
+
+
 def brute_force_arm_point(side, deltas):
     """Return K_i(delta) by the brute-force rotation about the kingpin through P, (n, 3), in A."""
     kingpin = side.kingpin
     axis = kingpin_direction(kingpin.caster_angle, kingpin.lean_angle)
-    ground = np.array([kingpin.kingpin_offset_x, kingpin.kingpin_offset_y + side.offset_y,
-                       -kingpin.wheel_radius])
+    ground = np.array([kingpin.kingpin_offset_x, kingpin.kingpin_offset_y,
+                       mounted_ground_height(kingpin)]) + side.origin
     rotations = rotation_exponential(axis, deltas)
     return ground + rotations @ (np.array(side.tie_rod_outer) - ground)
 
@@ -128,7 +157,7 @@ def brute_force_steering_angles(side, racks, samples=4001, bisections=60):
     return np.array(roots)
 
 
-@pytest.mark.parametrize('axle', GENERATED[:8], ids=lambda axle: f'track{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED[:8] + MOUNTED[3:], ids=axle_id)
 def test_rack_linkage_matches_a_brute_force_linkage(axle):
     low, high = axle.reach
     for ends in ((0.0, 0.995 * high), (0.0, 0.995 * low)):
@@ -144,13 +173,13 @@ def test_rack_linkage_matches_a_brute_force_linkage(axle):
             np.testing.assert_allclose(side.steering_arm_point(deltas), arm, rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize('axle', GENERATED, ids=lambda axle: f'track{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED + MOUNTED + MOUNTED_ACKERMANN, ids=axle_id)
 def test_each_wheel_is_the_wheel_core_moved_into_the_axle_frame(axle):
     thetas = np.linspace(*axle.reach, 41)[1:-1]
     state = solve_axle(axle, thetas)
     for side, deltas, wheel in zip(axle.sides, state.steering_angles, state.wheels):
         own = solve(side.kingpin, deltas)
-        shift = np.array([0.0, side.offset_y, 0.0])
+        shift = np.array(side.origin)
         np.testing.assert_allclose(wheel.wheel_center, own.wheel_center + shift, atol=1e-15)
         np.testing.assert_allclose(wheel.contact_point, own.contact_point + shift, atol=1e-15)
         np.testing.assert_allclose(wheel.original_contact_point,
@@ -163,6 +192,51 @@ def test_each_wheel_is_the_wheel_core_moved_into_the_axle_frame(axle):
         np.testing.assert_allclose(wheel.road_wheel_angle, own.road_wheel_angle, atol=1e-15)
         heading = np.arctan2(wheel.rotation[:, 1, 0], wheel.rotation[:, 0, 0])
         np.testing.assert_allclose(wheel.road_wheel_angle, heading, atol=1e-15)
+        np.testing.assert_allclose(wheel.jacking_height, own.jacking_height, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize('axle', MOUNTED[:3] + MOUNTED_ACKERMANN[:2], ids=axle_id)
+def test_mounting_changes_the_wheels_and_not_the_linkage(axle):
+    """
+    The knuckles turn as the upright, straight wheels' would; the wheels on them are mounted.
+
+    The linkage's numbers (kingpin angles, rates, rack travel, bicycle angle, Ackermann error
+    and percentage) are those of the axle with upright, straight wheels on the same kingpin axes
+    (their P, on the ground R_w below the wheel centre, moved along the axis); the wheels' camber
+    and road-wheel angle at centre are the static ones.
+    """
+    def upright(side):
+        kingpin = side.kingpin
+        u1, u2, u3 = kingpin.kingpin_axis
+        along = (-kingpin.wheel_radius - kingpin.ground_point[2]) / u3
+        return replace(side, kingpin=replace(
+            side.knuckle, kingpin_offset_x=kingpin.kingpin_offset_x + along * u1,
+            kingpin_offset_y=kingpin.kingpin_offset_y + along * u2))
+    twin = replace(axle, left=upright(axle.left), right=upright(axle.right))
+    np.testing.assert_allclose(twin.left._circle, axle.left._circle, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(twin.reach, axle.reach, rtol=1e-13)
+    # At a toggle d(delta)/d(theta) is infinite: round-off in the reach grows to its square root.
+    np.testing.assert_allclose(twin.bicycle_angle_reach, axle.bicycle_angle_reach, rtol=0,
+                               atol=1e-7)
+    thetas = np.concatenate([np.linspace(*axle.reach, 41)[1:-1], [0.0]])
+    state, reference = solve_axle(axle, thetas), solve_axle(twin, thetas)
+    for field in ('rack_travel', 'bicycle_angle', 'ackermann_error', 'steering_angles',
+                  'steering_rates'):
+        np.testing.assert_allclose(getattr(state, field), getattr(reference, field), rtol=0,
+                                   atol=1e-12, err_msg=field)
+    np.testing.assert_allclose(state.ackermann_percentage, reference.ackermann_percentage,
+                               rtol=1e-9)
+    centre = solve_axle(axle, 0.0)
+    assert centre.bicycle_angle == 0.0 and centre.body_lift == 0.0 and centre.body_roll == 0.0
+    for side, wheel in zip(axle.sides, centre.wheels):
+        assert wheel.road_wheel_angle == pytest.approx(side.kingpin.static_toe, abs=1e-15)
+        assert wheel.camber == pytest.approx(side.kingpin.static_camber, abs=1e-15)
+    for index, theta in enumerate(thetas.tolist()):
+        plain = solve_axle(axle, theta)
+        np.testing.assert_allclose(
+            (plain.bicycle_angle, plain.ackermann_error, plain.ackermann_percentage),
+            (reference.bicycle_angle[index], reference.ackermann_error[index],
+             reference.ackermann_percentage[index]), rtol=1e-9, atol=1e-12)
 
 
 def test_toggle_bounds_the_reach():
@@ -214,8 +288,8 @@ def test_a_wheels_reach_end_gives_an_infinite_rate_on_the_ackermann_linkage():
     assert axle_module._divided(3.0, 2.0) == 1.5
 
 
-@pytest.mark.parametrize('axle', GENERATED[::3] + GENERATED_ACKERMANN[::2],
-                         ids=lambda axle: f'{axle.linkage}{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED[::3] + GENERATED_ACKERMANN[::2] + MOUNTED[::3]
+                         + MOUNTED_ACKERMANN[::2], ids=axle_id)
 def test_steering_rates_are_the_derivatives_of_the_kingpin_angles(axle):
     thetas = np.linspace(*axle.reach, 61)[3:-3]
     step = 1e-6
@@ -226,8 +300,8 @@ def test_steering_rates_are_the_derivatives_of_the_kingpin_angles(axle):
         np.testing.assert_allclose(rate, (high - low) / (2.0 * step), rtol=1e-7)
 
 
-@pytest.mark.parametrize('axle', GENERATED + GENERATED_ACKERMANN,
-                         ids=lambda axle: f'{axle.linkage}{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED + GENERATED_ACKERMANN + MOUNTED + MOUNTED_ACKERMANN,
+                         ids=axle_id)
 def test_torque_of_vertical_loads_is_minus_the_derivative_of_their_potential(axle):
     thetas = np.linspace(*axle.reach, 41)[2:-2]
     loads = (3900.0, 4300.0)
@@ -245,7 +319,7 @@ def test_torque_of_vertical_loads_is_minus_the_derivative_of_their_potential(axl
     assert np.all(np.abs(torque + derivative) <= 1e-6 * scale)
 
 
-@pytest.mark.parametrize('axle', GENERATED, ids=lambda axle: f'track{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED + MOUNTED, ids=axle_id)
 def test_rack_force_balances_the_tie_rods_statically(axle):
     """Each knuckle's load moment is held by its tie rod; the rods' pulls sum on the rack."""
     rng = np.random.default_rng(7)
@@ -273,8 +347,8 @@ def test_rack_force_balances_the_tie_rods_statically(axle):
     np.testing.assert_allclose(torque, rack_force * axle.rack_rate, rtol=1e-12)
 
 
-@pytest.mark.parametrize('axle', GENERATED[:4] + GENERATED_ACKERMANN[:3],
-                         ids=lambda axle: f'{axle.linkage}{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED[:4] + GENERATED_ACKERMANN[:3] + MOUNTED[::2]
+                         + MOUNTED_ACKERMANN[1:], ids=axle_id)
 def test_steering_values_alone_are_the_full_solves(axle):
     """axle_steering_values (float and array) equal axle_quantity_values' numbers of them."""
     rng = np.random.default_rng(11)
@@ -314,8 +388,8 @@ def test_centring_torque_of_the_default_car():
     np.testing.assert_allclose(torque[:2], -torque[:1:-1], rtol=1e-12)
 
 
-@pytest.mark.parametrize('axle', GENERATED + GENERATED_ACKERMANN,
-                         ids=lambda axle: f'{axle.linkage}{axle.track:.3f}')
+@pytest.mark.parametrize('axle', GENERATED + GENERATED_ACKERMANN + MOUNTED + MOUNTED_ACKERMANN,
+                         ids=axle_id)
 def test_bicycle_angle_round_trip(axle):
     thetas = np.linspace(*axle.reach, 401)[1:-1]
     psi_b = solve_axle(axle, thetas).bicycle_angle
@@ -368,7 +442,7 @@ def test_ideal_ackermann_puts_both_turn_centres_on_one_point():
         state = solve_axle(axle, psi_b * axle.steering_ratio)
         # Each wheel's lateral line through its kingpin station (x = 0, y = +-track/2) meets
         # the rear-axle line x = -wheelbase at y = +-track/2 + wheelbase cot(psi).
-        centres = [side.offset_y + axle.wheelbase / np.tan(wheel.road_wheel_angle)
+        centres = [side.origin[1] + axle.wheelbase / np.tan(wheel.road_wheel_angle)
                    for side, wheel in zip(axle.sides, state.wheels)]
         # 1e-12 m at a turn radius of a metre, relative beyond (cot amplifies round-off).
         scale = np.maximum(1.0, np.abs(centres[0]))
@@ -398,15 +472,19 @@ def test_ackermann_error_signs_and_symmetry():
     np.testing.assert_allclose(left_turn.bicycle_angle, -right_turn.bicycle_angle, atol=1e-15)
 
 
-def test_body_lift_and_roll_follow_the_jacking_heights():
-    thetas = np.linspace(*GENERATED[0].reach, 30)[1:-1]
-    state = solve_axle(GENERATED[0], thetas)
+@pytest.mark.parametrize('axle', [GENERATED[0], MOUNTED[1], MOUNTED[5]], ids=axle_id)
+def test_body_lift_and_roll_follow_the_jacking_heights(axle):
+    """Roll over the lateral distance of the wheels' origins: the track, unless they moved."""
+    thetas = np.linspace(*axle.reach, 30)[1:-1]
+    state = solve_axle(axle, thetas)
     left, right = state.wheels
     np.testing.assert_allclose(state.body_lift,
                                0.5 * (left.jacking_height + right.jacking_height), atol=1e-16)
+    lateral = axle.left.origin[1] - axle.right.origin[1]
+    assert (lateral == axle.track) == (axle.left.origin == (0.0, 0.5 * axle.track, 0.0))
     np.testing.assert_allclose(
-        np.tan(state.body_roll), (left.jacking_height - right.jacking_height)
-        / GENERATED[0].track, rtol=1e-13, atol=1e-17)
+        np.tan(state.body_roll), (left.jacking_height - right.jacking_height) / lateral,
+        rtol=1e-13, atol=1e-17)
 
 
 def test_the_default_car():
@@ -422,8 +500,10 @@ def test_the_default_car():
     assert centre.body_lift == 0.0 and centre.ackermann_error == 0.0
 
 
-@pytest.mark.parametrize('axle', [DEFAULT_AXLE, GENERATED[1], GENERATED_ACKERMANN[0]],
-                         ids=['default', 'rack', 'ackermann'])
+@pytest.mark.parametrize('axle', [DEFAULT_AXLE, GENERATED[1], GENERATED_ACKERMANN[0], MOUNTED[1],
+                                  MOUNTED[4], MOUNTED_ACKERMANN[2]],
+                         ids=['default', 'rack', 'ackermann', 'rack_mounted', 'rack_moved',
+                              'ackermann_moved'])
 def test_float_and_array_paths_agree(axle):
     thetas = np.concatenate([np.linspace(*axle.reach, 55), [0.0, 1.1 * axle.reach[1]]])
     array = solve_axle(axle, thetas.reshape(3, 19))
@@ -547,11 +627,16 @@ def test_bad_axle_geometry_raises_naming_the_field(field, value):
 def test_bad_sides_raise_naming_the_field():
     kingpin = DEFAULT_AXLE.left.kingpin
     with pytest.raises(ValueError, match=r'left\.tie_rod_inner'):
-        AxleSide('left', kingpin, 0.8, (0.0, 0.3), (0.0, 0.7, 0.0))
+        AxleSide('left', kingpin, (0.0, 0.8, 0.0), (0.0, 0.3), (0.0, 0.7, 0.0))
     with pytest.raises(ValueError, match=r'right\.tie_rod_outer'):
-        AxleSide('right', kingpin, -0.8, (0.0, -0.3, 0.0), (0.0, math.inf, 0.0))
+        AxleSide('right', kingpin, (0.0, -0.8, 0.0), (0.0, -0.3, 0.0), (0.0, math.inf, 0.0))
+    with pytest.raises(ValueError, match=r'left\.origin'):
+        AxleSide('left', kingpin, (0.0, math.nan, 0.0), (0.0, 0.3, 0.0), (0.0, 0.7, 0.0))
+    with pytest.raises(ValueError, match=r'left\.origin must lie to the left'):
+        AxleGeometry(replace(DEFAULT_AXLE.right, name='left'),
+                     replace(DEFAULT_AXLE.left, name='right'), 1.6, 2.7)
     with pytest.raises(ValueError, match='wheel_radius'):
-        other = AxleSide('right', KingpinGeometry(0.0, 0.0, 0.0, 0.0, 0.31), -0.8,
+        other = AxleSide('right', KingpinGeometry(0.0, 0.0, 0.0, 0.0, 0.31), (0.0, -0.8, 0.0),
                          DEFAULT_AXLE.right.tie_rod_inner, DEFAULT_AXLE.right.tie_rod_outer)
         AxleGeometry(DEFAULT_AXLE.left, other, 1.6, 2.7)
 

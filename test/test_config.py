@@ -149,3 +149,24 @@ def test_geometry_from_parameters_checks_ranges():
     assert geometry.caster_angle == DEFAULTS['caster_angle']
     with pytest.raises(ParameterError, match=r'caster_angle must be a double in \[-1.5, 1.5\]'):
         parameters.geometry_from_parameters({'caster_angle': 2.0})
+
+
+def test_static_camber_and_toe_are_mirrored_and_reach_the_geometries():
+    """The right wheel has both negated; 0 stays 0.0, not -0.0, in the files and defaults."""
+    mounted = {'static_camber': -0.02, 'static_toe': 0.004}
+    image = mirrored(mounted)
+    assert image == {'static_camber': 0.02, 'static_toe': -0.004}
+    assert math.copysign(1.0, mirrored(DEFAULTS)['static_toe']) == 1.0
+    assert 'static_toe: 0.0\n' in (CONFIG / 'front_right.yaml').read_text()
+    geometry = parameters.geometry_from_parameters(mounted)
+    assert (geometry.static_camber, geometry.static_toe) == (-0.02, 0.004)
+    axle = parameters.axle_from_parameters({f'left.{name}': value
+                                            for name, value in mounted.items()}
+                                           | {f'right.{name}': value
+                                              for name, value in image.items()})
+    assert (axle.left.kingpin.static_camber, axle.right.kingpin.static_toe) == (-0.02, -0.004)
+    assert axle.left.origin == (0.0, 0.8, 0.0) and axle.right.origin == (0.0, -0.8, 0.0)
+    assert parameters.AXLE_DEFAULTS['right.static_camber'] == 0.0
+    with pytest.raises(ParameterError, match=r'left\.static_toe must be a double in '
+                                             r'\[-0.5, 0.5\] rad'):
+        parameters.axle_from_parameters({'left.static_toe': 0.6})
