@@ -36,7 +36,8 @@ What is read, in B:
   centre is the wheel centre, its radius R_w, its length the wheel width and its axis the spin
   axis y_w, taken pointing left (+y of B).
 * the mounting: static camber gamma0 = asin(y_w . z) and static toe tau0 = atan2(-y_wx, y_wy),
-  the package's camber and road-wheel angle at delta = 0 (kinematics.py's signs).
+  the package's camber and road-wheel angle at delta = 0 (kinematics.py's signs). Angles within
+  ROUND_OFF (1e-14 rad) of zero are zero: the round-off of rotated frames.
 * the ground: the plane through the lowest point of the mounted disc at zero steer,
   z_c = -R_w cos(gamma0); the kingpin meets it at P = (s_a, s_b, -R_w cos(gamma0)) (eq. 3).
 
@@ -61,8 +62,8 @@ import numpy as np
 from urdf_parser_py import urdf as urdf_model
 from urdf_parser_py.xml_reflection import core as xml_reflection
 
-from .parameters import geometry_from_parameters
-from .parameters import ParameterError
+from .kinematics import KingpinGeometry
+from .parameters import SPECS
 
 # The largest description taken, in bytes of UTF-8.
 MAX_DESCRIPTION_BYTES = 10 * 1024 * 1024
@@ -76,6 +77,10 @@ WHEEL_PARAMETERS = ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_o
                     'wheel_radius', 'static_camber', 'static_toe')
 # Per axle wheel (left. and right.); the axle's track and wheel_radius come beside them.
 AXLE_SIDE_PARAMETERS = WHEEL_PARAMETERS[:4] + WHEEL_PARAMETERS[5:]
+
+# Angles (rad) closer to zero than this are the round-off of rotated frames (an rpy of
+# 1.5707963267948966 leaves 6e-17 rad) and are zero, so that an upright wheel is upright.
+ROUND_OFF = 1e-14
 
 # The kinematics.WheelState fields that are positions: in C, and in B with origin added.
 POSITION_FIELDS = ('wheel_center', 'contact_point', 'original_contact_point')
@@ -459,10 +464,25 @@ def wheel_parameters(axis, axis_point, centre, spin_axis, radius):
     ground = -radius * math.cos(static_camber)
     k1, k2, k3 = (float(a - c) for a, c in zip(axis_point, centre))
     along = (ground - k3) / u3
-    return {'caster_angle': math.atan2(u1, u3), 'lean_angle': math.atan2(-u2, u3),
+    return {'caster_angle': _snapped(math.atan2(u1, u3)),
+            'lean_angle': _snapped(math.atan2(-u2, u3)),
             'kingpin_offset_x': k1 + along * u1, 'kingpin_offset_y': k2 + along * u2,
-            'wheel_radius': float(radius), 'static_camber': static_camber,
-            'static_toe': math.atan2(-y1, y2)}
+            'wheel_radius': float(radius), 'static_camber': _snapped(static_camber),
+            'static_toe': _snapped(math.atan2(-y1, y2))}
+
+
+def _snapped(angle):
+    """Return an angle (rad), or 0.0 within ROUND_OFF of zero (round-off of rotated frames)."""
+    return 0.0 if abs(angle) < ROUND_OFF else angle
+
+
+def _checked_geometry(parameters):
+    """Return the KingpinGeometry of WHEEL_PARAMETERS, each within its node parameter's range."""
+    for name, value in parameters.items():
+        reason = SPECS[name].reason_to_reject(value) if name in SPECS else None
+        if reason:
+            raise ValueError(reason)
+    return KingpinGeometry(**parameters)
 
 
 def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
@@ -477,8 +497,8 @@ def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
     centre = cylinder[:3, 3]
     parameters = wheel_parameters(axis, axis_point, centre, spin, radius)
     try:
-        geometry = geometry_from_parameters(parameters)
-    except ParameterError as error:
+        geometry = _checked_geometry(parameters)
+    except ValueError as error:
         raise UrdfError(f'steering joint {steering_joint!r} with wheel link {link!r}: '
                         f'{error}') from None
     steering_limits = tuple(sorted(sign * limit for limit in limits))

@@ -88,9 +88,7 @@ def assert_pose_matches(wheel, pose, state, tolerance):
 
 
 @pytest.mark.parametrize('side', SIDES)
-@pytest.mark.parametrize('case', [
-    name for name, car in CASES.items() if car.left.written_cylinder_rpy is None and not any(
-        corner.static_camber or corner.static_toe for corner in (car.left, right_corner(car)))])
+@pytest.mark.parametrize('case', CASES)
 def test_core_poses_are_the_urdf_kinematics(case, side):
     car = CASES[case]
     text = car_urdf(car)

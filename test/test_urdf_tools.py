@@ -38,7 +38,6 @@ from urdf_cases import CASES
 from urdf_cases import Corner
 from urdf_cases import parse
 from urdf_cases import quaternion
-from urdf_cases import right_corner
 from urdf_cases import steering_joint
 from urdf_cases import urdf_wheel_pose
 
@@ -47,10 +46,6 @@ LOAD = 4000.0
 # The columns that do not depend on where frame C lies.
 FRAME_FREE = ('delta_rad', 'camber_rad', 'contact_drift_rad', 'qx', 'qy', 'qz', 'qw',
               'jacking_height_m', 'kingpin_moment_nm', 'road_wheel_angle_rad')
-# The cars the core can place until it has static camber and toe: none of theirs.
-UNMOUNTED = [name for name, car in CASES.items() if car.left.written_cylinder_rpy is None
-             and not any(corner.static_camber or corner.static_toe
-                         for corner in (car.left, right_corner(car)))]
 
 
 def read_csv(path):
@@ -70,7 +65,7 @@ def written(tmp_path):
 
 
 @pytest.mark.parametrize('side', SIDES)
-@pytest.mark.parametrize('case', UNMOUNTED)
+@pytest.mark.parametrize('case', CASES)
 def test_sweep_columns_are_the_urdf_kinematics(capsys, tmp_path, written, case, side):
     car, path = CASES[case], written(case)
     joint = steering_joint(car, side)
@@ -97,7 +92,9 @@ def test_sweep_columns_are_the_urdf_kinematics(capsys, tmp_path, written, case, 
             assert columns[name][row] == pytest.approx(value, abs=tolerance), (name, q)
 
 
-@pytest.mark.parametrize('case', CASES)
+@pytest.mark.parametrize('case', [name for name, car in CASES.items()
+                                  if (car.left.static_camber, car.left.static_toe) == (0, 0)
+                                  and car.left.written_cylinder_rpy is None])
 def test_import_then_sweep_gives_the_same_frame_free_columns(capsys, tmp_path, written, case):
     car, path = CASES[case], written(case)
     joint = steering_joint(car, 'left')
