@@ -224,12 +224,13 @@ class PlacedKingpin:
                              f'{self.origin!r}')
         object.__setattr__(self, 'origin', tuple(float(c) for c in origin))
 
-    @property
+    # Cached, as the kingpin's: each is read per input, at an attribute's cost.
+    @cached_property
     def kingpin_axis(self):
         """Kingpin unit vector u, the same as in C (eq. 2)."""
         return self.kingpin.kingpin_axis
 
-    @property
+    @cached_property
     def wheel_radius(self):
         """R_w, m."""
         return self.kingpin.wheel_radius
@@ -239,7 +240,7 @@ class PlacedKingpin:
         """P, m, in the placed frame: C's ground_point plus origin (eq. 3)."""
         return tuple(p + o for p, o in zip(self.kingpin.ground_point, self.origin))
 
-    @property
+    @cached_property
     def _road_wheel_terms(self):
         """Return the kingpin's _RoadWheelTerms: the road-wheel angle is the same in any frame."""
         return self.kingpin._road_wheel_terms
