@@ -44,7 +44,9 @@ the axle node with only steering_wheel_torque, interleaved, with the ratios of t
 input in each repetition, each on Fast DDS' defaults and with the package's Fast DDS profile
 (config/fastdds.xml). Its receiver is the native one (bench/native_receiver.c, C on rcl), which
 leaves the node more of the 2 cores than the Python receiver, as a stack's C++ consumers would;
-one more cell has the axle node's outputs all received by the Python receiver.
+one more cell has the axle node's outputs all received by the Python receiver. measure_urdf()
+runs the wheel node with its geometry from a URDF (robot_description) and with the same geometry
+from its parameters, interleaved, with the ratio of their CPU per input in each repetition.
 
 DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) on ROS_DOMAIN_ID 63 unless
 the environment names another domain.
@@ -73,6 +75,8 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from steer_tyre_kinematics.files import find_executable  # noqa: E402
 from steer_tyre_kinematics.node import SteerTyreNode  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
+from steer_tyre_kinematics.urdf import wheel_from_urdf  # noqa: E402
+import yaml  # noqa: E402
 
 BENCH = Path(__file__).resolve().parent
 # The package's Fast DDS profile, and the variable that makes a process load it (Fast DDS 2.14).
@@ -148,13 +152,16 @@ class SubjectProcess:
     and 'null_raw' (raw bytes) of bench/null_node.py, or steer_axle_node, 'axle'; in namespace
     /bench_<subject> (/bench_<subject>_profile with the profile) unless told another, its stderr
     where told (a file), else this process's; on Fast DDS' defaults, or with the package's
-    profile, config/fastdds.xml, for middleware 'profile' (middleware_environment).
+    profile, config/fastdds.xml, for middleware 'profile' (middleware_environment); ros_args:
+    more ROS arguments (a params file).
     """
 
-    def __init__(self, subject, executor, namespace=None, stderr=None, middleware='default'):
+    def __init__(self, subject, executor, namespace=None, stderr=None, middleware='default',
+                 ros_args=()):
         self.namespace = namespace or f'/bench_{subject}' + (
             '' if middleware == 'default' else f'_{middleware}')
-        ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}']
+        ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}',
+                    *ros_args]
         if subject in ('node', 'axle'):
             program = 'steer_tyre_node' if subject == 'node' else 'steer_axle_node'
             command = [find_executable(program), *ros_args, '-p', f'steering_joint:={JOINT}']
@@ -295,9 +302,13 @@ def highest_lossless_rate(subject, start_rate, duration):
     return best, False
 
 
-def callback_us(node_class, inputs=CALLBACK_INPUTS):
-    """Return the in-process time of one JointState input callback, us, without subscribers."""
-    rclpy.init(args=['--ros-args', '-p', f'steering_joint:={JOINT}'])
+def callback_us(node_class, inputs=CALLBACK_INPUTS, ros_args=()):
+    """
+    Return the in-process time of one JointState input callback, us, without subscribers.
+
+    ros_args: more ROS arguments of the node (a params file).
+    """
+    rclpy.init(args=['--ros-args', '-p', f'steering_joint:={JOINT}', *ros_args])
     try:
         node = node_class()
         messages = [JointState(name=[JOINT], position=[-0.7 + 1.4 * i / inputs])
@@ -489,6 +500,89 @@ def measure_axle(rate=1000, duration=60.0, repeats=1, executor='events',
                       for name, subject, subscribed, _, receiver, middleware in AXLE_CELLS},
             'cpu_ratio_to_wheel_all': {name: statistics.median(values)
                                        for name, values in ratios.items()},
+            'cpu_ratios_per_repetition': ratios}
+
+
+# measure_urdf(): the wheel node's steering joint 'steer' (JOINT) in a URDF, a tilted kingpin
+# above a wheel cylinder off the hinge's origin, its limits beyond the sender's +-0.6 rad.
+BENCH_URDF = f"""<?xml version="1.0"?>
+<robot name="bench_car">
+  <link name="base_link"/>
+  <link name="{JOINT}_hinge"/>
+  <joint name="{JOINT}" type="revolute">
+    <parent link="base_link"/><child link="{JOINT}_hinge"/>
+    <origin xyz="1.23 0.7 0.75" rpy="0 0 0"/><axis xyz="-0.087 -0.2245 0.97"/>
+    <limit lower="-0.7" upper="0.7" effort="10" velocity="1"/>
+  </joint>
+  <link name="{JOINT}_wheel">
+    <collision><origin xyz="0 0.01 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.3" length="0.2"/></geometry></collision>
+  </link>
+  <joint name="{JOINT}_wheel_joint" type="continuous">
+    <parent link="{JOINT}_hinge"/><child link="{JOINT}_wheel"/>
+    <origin xyz="-0.03 0.08 -0.45" rpy="0 0 0"/><axis xyz="0 1 0"/>
+  </joint>
+</robot>
+"""
+# Its cells: the geometry from the parameters that urdf.py derives from BENCH_URDF, and from
+# BENCH_URDF itself as robot_description.
+URDF_CELLS = ('parameters', 'urdf')
+
+
+def urdf_cell_parameters():
+    """Return {cell: the wheel node's parameters} of URDF_CELLS: the same geometry in both."""
+    wheel = wheel_from_urdf(BENCH_URDF, JOINT)
+    return {'parameters': dict(wheel.parameters, frame_id=wheel.base_frame),
+            'urdf': {'robot_description': BENCH_URDF, 'urdf_steering_joint': JOINT}}
+
+
+def measure_urdf(rate=1000, duration=30.0, repeats=2, executor='events',
+                 ack_timeout=SENDER_ACK_TIMEOUT_S):
+    """
+    Return the wheel node's CPU per input with its geometry from a URDF and from parameters.
+
+    Both at rate, Hz, every output subscribed, one node process per cell (URDF_CELLS), the two
+    trials of a repetition in an order that turns from one repetition to the next; the ratio
+    of the URDF cell's CPU per input to the parameters' is the median over repetitions of the
+    two in the same repetition. The URDF is parsed at start-up only: the per-input path is the
+    same code, placed in B. In process (callback_us), each repetition also times both cells'
+    input callbacks without DDS: the median of each and of their ratios.
+    """
+    trials = {cell: [] for cell in URDF_CELLS}
+    ratios = []
+    callbacks = {cell: [] for cell in URDF_CELLS}
+    with tempfile.TemporaryDirectory(prefix='bench_urdf_') as directory:
+        arguments = {}
+        for cell, values in urdf_cell_parameters().items():
+            path = Path(directory) / f'{cell}.yaml'
+            path.write_text(yaml.safe_dump({'/**': {'ros__parameters': values}}),
+                            encoding='utf-8')
+            arguments[cell] = ('--params-file', str(path))
+        for repetition in range(repeats):
+            processes = {cell: SubjectProcess('node', executor, f'/bench_urdf_{cell}',
+                                              ros_args=arguments[cell]) for cell in URDF_CELLS}
+            try:
+                order = URDF_CELLS if repetition % 2 == 0 else URDF_CELLS[::-1]
+                for cell in order:
+                    trial = run_trial(processes[cell], rate, duration, ack_timeout=ack_timeout)
+                    trials[cell].append(trial)
+                    print(f'  urdf {executor} {cell:10s} {rate:.0f} Hz: lost {trial["lost"]}, '
+                          f'cpu {trial["cpu_us_per_input"]:.1f} us/input (main thread '
+                          f'{trial["cpu_main_thread_us_per_input"]:.1f})', file=sys.stderr)
+            finally:
+                for process in processes.values():
+                    process.stop()
+            ratios.append(trials['urdf'][-1]['cpu_us_per_input']
+                          / trials['parameters'][-1]['cpu_us_per_input'])
+            for cell in order:
+                callbacks[cell].append(callback_us(SteerTyreNode, ros_args=arguments[cell]))
+    callback_ratios = [urdf / parameters for urdf, parameters
+                       in zip(callbacks['urdf'], callbacks['parameters'])]
+    return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
+            'cells': {cell: summarise(trials[cell]) for cell in URDF_CELLS},
+            'callback_us': {cell: statistics.median(callbacks[cell]) for cell in URDF_CELLS},
+            'callback_ratio_urdf_to_parameters': statistics.median(callback_ratios),
+            'cpu_ratio_urdf_to_parameters': statistics.median(ratios),
             'cpu_ratios_per_repetition': ratios}
 
 

@@ -30,6 +30,9 @@ repetitions; the floors are measured in the same run, interleaved with what they
   only steering_wheel_torque, beside steer_tyre_node with every output subscribed, received in
   C (bench/native_receiver.c), each on Fast DDS' defaults and with config/fastdds.xml, and the
   axle node's outputs all received in Python as above (bench_node.measure_axle);
+* urdf: at 1 kHz, steer_tyre_node with its geometry from a URDF (the robot_description
+  parameter) against the same geometry from its parameters, interleaved
+  (bench_node.measure_urdf);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics, for mcap each --compression of the chunks
   against none, in time and in output size, and steer_tyre_bag --axle on as many
@@ -40,7 +43,7 @@ repetitions; the floors are measured in the same run, interleaved with what they
 
 Usage: python bench/run.py [--output REPORT.json] [--quick] [--only SECTION]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures;
---only axle: that section alone, e.g. into docs/axle_benchmark.json.)
+--only axle, --only urdf: that section alone, e.g. into docs/axle_benchmark.json.)
 """
 
 import argparse
@@ -64,6 +67,7 @@ FULL = {
     'node': {'rates': (100, 500, 1000), 'duration': 10.0, 'repeats': 5, 'search_duration': 5.0},
     'outputs': {'rate': 1000, 'duration': 10.0, 'repeats': 3},
     'axle': {'rate': 1000, 'duration': 60.0, 'repeats': 3},
+    'urdf': {'rate': 1000, 'duration': 30.0, 'repeats': 2},
     'bag': {'messages': 1_000_000, 'repeats': 3},
     'fleet': {'bags': 16, 'messages': 100_000, 'repeats': 3},
 }
@@ -76,6 +80,7 @@ QUICK = {
              'ack_timeout': 0.2},
     'outputs': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
     'axle': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
+    'urdf': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
     'bag': {'messages': 10_000, 'repeats': 1},
     'fleet': {'bags': 4, 'messages': 2_000, 'repeats': 1},
     # The full soak is make soak (bench/soak.py, 10 minutes); --quick shows that it runs.
@@ -83,7 +88,8 @@ QUICK = {
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'core_axle_ratio': 2.5,
            'core_axle_scalar_us': 30.0, 'node_p50_ratio': 1.05,
-           'node_cpu_ratio': 1.05, 'axle_p99_us': 5000.0, 'axle_cpu_ratio_all': 1.8,
+           'node_cpu_ratio': 1.05, 'urdf_cpu_ratio': 1.05, 'axle_p99_us': 5000.0,
+           'axle_cpu_ratio_all': 1.8,
            'axle_cpu_ratio_torque': 0.8, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
            'bag_zstd_size_ratio': 3.0, 'bag_axle_msgs_per_s': 100_000,
            'fleet_jobs2_speedup': bench_fleet.TARGETS['jobs2_speedup'],
@@ -268,10 +274,31 @@ def lossless(subject):
     return 'none' if rate is None else f'{bound}{rate} Hz'
 
 
+def urdf_rows(urdf):
+    """Return the printed rows of the wheel node with a URDF geometry against parameters."""
+    cells = urdf['cells']
+    return [f"node, URDF     {urdf['rate_hz']:.0f} Hz, {urdf['duration_s']:g} s x "
+            f"{cells['urdf']['repetitions']}: cpu {cells['urdf']['cpu_us_per_input']:.1f} us "
+            'per input with the geometry from a URDF, '
+            f"{cells['parameters']['cpu_us_per_input']:.1f} us from parameters: paired ratio "
+            f"{urdf['cpu_ratio_urdf_to_parameters']:.3f} (target <= "
+            f"{TARGETS['urdf_cpu_ratio']}); lost {cells['urdf']['lost']} and "
+            f"{cells['parameters']['lost']}",
+            f"node, URDF     callback in process: {urdf['callback_us']['urdf']:.2f} us with the "
+            f"URDF geometry, {urdf['callback_us']['parameters']:.2f} us from parameters: "
+            f"ratio {urdf['callback_ratio_urdf_to_parameters']:.3f}"]
+
+
+# --only SECTION: what measures it, and its printed rows.
+SECTIONS = {'axle': (bench_node.measure_axle, axle_rows),
+            'urdf': (bench_node.measure_urdf, urdf_rows)}
+
+
 def table(report):
     """Return the printed table of a report."""
-    if 'core' not in report:  # --only axle
-        return '\n'.join(axle_rows(report['axle']))
+    if 'core' not in report:  # --only axle, --only urdf
+        return '\n'.join(row for name, (_, rows) in SECTIONS.items() if name in report
+                         for row in rows(report[name]))
     array, scalar, axle = (report['core'][part] for part in ('array', 'scalar', 'axle'))
     startup = report['node']['startup']
     rows = [f"core, arrays   solve {array['angles']} angles {array['solve_ms']:.1f} ms / floor "
@@ -293,6 +320,8 @@ def table(report):
     rows += outputs_rows(report['outputs'])
     if 'axle' in report:
         rows += axle_rows(report['axle'])
+    if 'urdf' in report:
+        rows += urdf_rows(report['urdf'])
     for storage, figures in report['bag'].items():
         rows.append(f"bag, {storage:8s}  {figures['tool_msgs_per_s']:9,.0f} msg/s / floor "
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
@@ -448,7 +477,7 @@ def main():
     parser.add_argument('--output', default='benchmark.json', help='JSON report to write')
     parser.add_argument('--quick', action='store_true',
                         help='a short run that checks the benchmark works; figures are noise')
-    parser.add_argument('--only', choices=('axle',),
+    parser.add_argument('--only', choices=tuple(SECTIONS),
                         help='measure this section alone (with the machine and settings)')
     parser.add_argument('--markdown-from', metavar='REPORT',
                         help='print the documented table of an earlier report; measure nothing')
@@ -460,7 +489,7 @@ def main():
     if arguments.only:
         settings = {arguments.only: settings[arguments.only]}
         report = {'machine': machine(), 'settings': settings, 'targets': TARGETS,
-                  'axle': bench_node.measure_axle(**settings['axle'])}
+                  arguments.only: SECTIONS[arguments.only][0](**settings[arguments.only])}
         write_atomically(arguments.output, json.dumps(report, indent=2) + '\n')
         print(table(report))
         return 0
@@ -469,6 +498,7 @@ def main():
               'node': bench_node.measure(**settings['node']),
               'outputs': bench_node.measure_outputs(**settings['outputs']),
               'axle': bench_node.measure_axle(**settings['axle']),
+              'urdf': bench_node.measure_urdf(**settings['urdf']),
               'bag': bench_bag.measure(**settings['bag']),
               'fleet': bench_fleet.measure(**settings['fleet'])}
     if 'soak' in settings:
