@@ -275,7 +275,10 @@ class GeometrySource:
             reason = f'{len(data)} bytes that are no {ROBOT_DESCRIPTION_TYPE}'
         else:
             # Bytes that are not UTF-8 stay so (lone surrogates), which urdf.py refuses.
-            self._candidate_text = text.decode('utf-8', errors='surrogateescape')
+            text = text.decode('utf-8', errors='surrogateescape')
+            if text == self._topic_text:
+                return      # the description in force again (robot_state_publisher republishes)
+            self._candidate_text = text
             # The change that takes it: the derived values that differ (the pre-set callback).
             result = self._node.set_parameters_atomically(
                 [Parameter('robot_description', value='')])

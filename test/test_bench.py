@@ -58,7 +58,7 @@ def quick_run(tmp_path_factory):
 def test_report_has_every_section_and_the_machine(quick_run):
     report, _, directory = quick_run
     assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'outputs', 'axle',
-                           'bag', 'fleet'}
+                           'urdf', 'bag', 'fleet'}
     assert report['machine']['cores'] >= 1 and report['machine']['ros-jazzy-rclpy']
     assert [path.name for path in directory.iterdir()] == ['report.json']
 
@@ -164,6 +164,25 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
     assert sum(run.PROFILE_WORDS in row for row in rows) == 3 + 2
     assert sum('p99 ≤ 5 ms, none lost' in row for row in rows) == 2
     assert sum('(the sender paused ' in row for row in rows) == len(axle['cells'])
+
+
+def test_urdf_cells_are_the_same_geometry_from_a_urdf_and_from_parameters(quick_run):
+    report, printed, _ = quick_run
+    urdf, settings = report['urdf'], run.QUICK['urdf']
+    assert list(urdf['cells']) == list(bench_node.URDF_CELLS)
+    for name, cell in urdf['cells'].items():
+        assert cell['repetitions'] == settings['repeats']
+        assert cell['lost'] == 0 and cell['cpu_us_per_input'] > 0.0
+        assert urdf['callback_us'][name] > 0.0
+    ratio = urdf['cells']['urdf']['cpu_us_per_input'] / urdf['cells']['parameters'][
+        'cpu_us_per_input']
+    assert urdf['cpu_ratios_per_repetition'] == [ratio]
+    assert urdf['cpu_ratio_urdf_to_parameters'] == ratio
+    assert all(row in printed for row in run.urdf_rows(urdf))
+    # Both cells' parameters give one geometry: the URDF's, derived by urdf.py.
+    parameters = bench_node.urdf_cell_parameters()
+    assert parameters['urdf']['robot_description'] == bench_node.BENCH_URDF
+    assert parameters['parameters']['frame_id'] == 'base_link'
 
 
 def test_axle_tables_give_each_repetitions_ratio_beside_their_median(quick_run):
@@ -308,7 +327,8 @@ def test_table_has_a_row_per_figure(quick_run):
     assert table.strip() == run.table(report)
     assert len(table.strip().splitlines()) == (
         5 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag']) + 1
-        + len(run.axle_rows(report['axle'])) + len(bench_fleet.table_rows(report['fleet'])))
+        + len(run.axle_rows(report['axle'])) + len(run.urdf_rows(report['urdf']))
+        + len(bench_fleet.table_rows(report['fleet'])))
 
 
 RATE_2 = round(1000 * bench_node.SEARCH_FACTOR)

@@ -33,6 +33,9 @@ from steer_tyre_kinematics.interface import axle_quantity_values
 from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import ROBOT_DESCRIPTION_QOS_DEPTH
+from steer_tyre_kinematics.interface import ROBOT_DESCRIPTION_TOPIC
+from steer_tyre_kinematics.interface import ROBOT_DESCRIPTION_TYPE
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS, axle_from_parameters, AXLE_PARAMETERS
 from steer_tyre_kinematics.parameters import AXLE_NODE_PARAMETERS
 from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
@@ -97,11 +100,19 @@ def test_topic_table(output):
 
 
 def test_topic_table_gives_the_inputs_depth():
+    description = f'| `{ROBOT_DESCRIPTION_TOPIC}` |'
     inputs = [line for line in WHEEL_TOPICS.splitlines()
-              if line.startswith('| `') and line.split('|')[3].strip().startswith('in')]
+              if line.startswith('| `') and line.split('|')[3].strip().startswith('in')
+              and not line.startswith(description)]
     assert len(inputs) == 3
     for line in inputs:
         assert line.endswith(f'| `input_qos`, depth {INPUT_QOS_DEPTH} |')
+    # The URDF, latched as robot_state_publisher offers it.
+    assert table_row(f'`{ROBOT_DESCRIPTION_TOPIC}`', WHEEL_TOPICS)[1:3] == [
+        ROBOT_DESCRIPTION_TYPE, 'in, when `urdf_steering_joint` is set and the parameter '
+        '`robot_description` is empty']
+    assert table_row(f'`{ROBOT_DESCRIPTION_TOPIC}`', WHEEL_TOPICS)[-1] == (
+        f'reliable, transient local, depth {ROBOT_DESCRIPTION_QOS_DEPTH}')
 
 
 def test_topic_table_lists_the_outputs_in_table_order():
