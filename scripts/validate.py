@@ -23,6 +23,7 @@ Needs the validation extra: pip install steer_tyre_kinematics[validation].
 """
 
 import argparse
+from dataclasses import replace
 import difflib
 import math
 import os
@@ -32,6 +33,7 @@ import sys
 import mujoco
 import numpy as np
 from steer_tyre_kinematics import figures
+from steer_tyre_kinematics.axle import bicycle_angle
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.files import write_atomically
 from steer_tyre_kinematics.kinematics import kingpin_moment
@@ -43,6 +45,7 @@ from steer_tyre_kinematics.kinematics import small_angle_camber
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.mujoco_reference import DEFAULT_DISC_HALF_THICKNESS
 from steer_tyre_kinematics.mujoco_reference import generated_axle
+from steer_tyre_kinematics.mujoco_reference import mounted_axle
 from steer_tyre_kinematics.mujoco_reference import MujocoAxle
 from steer_tyre_kinematics.mujoco_reference import MujocoWheel
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
@@ -99,6 +102,19 @@ MODELS = {
 # The checks of the jacking height and the kingpin moment: (what is compared, against what, unit).
 JACKING_CHECK = ('jacking height h, `WheelState.jacking_height`', "-R_w - z_T of MuJoCo's T",
                  'm')
+
+# Wheels mounted on their knuckles: every static camber and toe below (deg) on each kingpin
+# orientation of the grid, with these offsets and radius, left wheels and their mirror images;
+# random wrenches as above, from a generator of this seed.
+MOUNT_CAMBER_DEG = (-5.0, -1.5, 2.0)
+MOUNT_TOE_DEG = (-3.0, 0.5, 2.0)
+MOUNT_OFFSETS_M = (0.03, -0.02)
+MOUNT_RADIUS_M = 0.35
+MOUNT_WRENCH_SEED = 30
+# (quantity, unit): the mounted wheels' checks; the moment relative to abs(F) R_w.
+MOUNT_CHECKS = (('wheel centre', 'm'), ('rotation', '-'), ('camber', 'rad'),
+                ('road-wheel angle', 'rad'), ('contact point', 'm'), ('beta', 'rad'),
+                ('jacking height', 'm'), ('moment of a random wrench at T', '-'))
 WRENCH_CHECK = ('moment of a random wrench at T, `kingpin_moment`',
                 "MuJoCo's generalised force of the wrench at its T", 'relative to abs(F) R_w')
 FIXED_POINT_CHECK = ('moment of a vertical load at T0, `kingpin_moment_at`',
@@ -111,6 +127,9 @@ FIXED_POINT_CHECK = ('moment of a vertical load at T0, `kingpin_moment_at`',
 # vertical loads drawn uniformly from AXLE_LOADS_N, N.
 AXLE_SEED = 1515
 AXLE_COUNTS = (('rack', 40), ('ackermann', 20))
+# Then as many more of each, drawn after those, with their wheels mounted at random on the
+# knuckles (mujoco_reference.mounted_axle, the knuckles moved too).
+AXLE_MOUNTED_COUNTS = (('rack', 10), ('ackermann', 5))
 AXLE_REACH_SHARE = 0.999
 AXLE_SWEEP_ANGLES = 21
 AXLE_RANDOM_ANGLES = 4
@@ -126,6 +145,8 @@ TORQUE_UNIT = 'relative to sum F_z R_w abs(d(delta)/d(theta))'
 AXLE_CHECKS = (
     ('kingpin angles delta_L, delta_R', 'rad', ANGLE_TOLERANCE, False),
     ('road-wheel angles psi_L, psi_R (heading of x_w)', 'rad', ANGLE_TOLERANCE, False),
+    ("bicycle angle psi_b (of the knuckles' headings)", 'rad', ANGLE_TOLERANCE, False),
+    ('cambers gamma_L, gamma_R', 'rad', ANGLE_TOLERANCE, False),
     ("tie-rod length residual of the core's (r, delta_i) set on MuJoCo's joints", 'm',
      LENGTH_TOLERANCE, True),
     ("tie-rod length residual of the core's own hardpoints", 'm', LENGTH_TOLERANCE, True),
@@ -170,6 +191,77 @@ def grid_geometries():
                                       kingpin_offset_y=offset_y, wheel_radius=radius)
                         yield side, geometry_from_parameters(
                             mirrored(values) if side == 'right' else values)
+
+
+def mounted_geometries():
+    """Yield (side, KingpinGeometry) of the mounted wheels, left wheels then right wheels."""
+    for side in ('left', 'right'):
+        for caster in GRID_CASTER_DEG:
+            for lean in GRID_LEAN_DEG:
+                for camber in MOUNT_CAMBER_DEG:
+                    for toe in MOUNT_TOE_DEG:
+                        values = dict(DEFAULTS, caster_angle=math.radians(caster),
+                                      lean_angle=math.radians(lean),
+                                      kingpin_offset_x=MOUNT_OFFSETS_M[0],
+                                      kingpin_offset_y=MOUNT_OFFSETS_M[1],
+                                      wheel_radius=MOUNT_RADIUS_M,
+                                      static_camber=math.radians(camber),
+                                      static_toe=math.radians(toe))
+                        yield side, geometry_from_parameters(
+                            mirrored(values) if side == 'right' else values)
+
+
+def mounted_errors(geometry, deltas, wheel, reference, rng):
+    """
+    Return {quantity: ((n,) error of this model, (n,) error ignoring the mounting)}.
+
+    The quantities of MOUNT_CHECKS. wheel: the geometry's MujocoWheel; reference: its
+    MujocoWheelState at deltas (rad); rng: the generator of the random wrenches. Ignoring the
+    mounting: the same kingpin input with the wheel upright and straight (KingpinGeometry
+    without static camber and toe).
+    """
+    forces = rng.normal(scale=FORCE_SCALE_N, size=deltas.shape + (3,))
+    torques = rng.normal(scale=TORQUE_SCALE_NM, size=deltas.shape + (3,))
+    moment = wheel.kingpin_moment_many(deltas, forces, torques, reference.contact_point)
+    scale = np.linalg.norm(forces, axis=-1) * geometry.wheel_radius
+    errors = []
+    for candidate in (geometry, replace(geometry, static_camber=0.0, static_toe=0.0)):
+        model = solve(candidate, deltas)
+        errors.append({
+            'wheel centre': _distance(model.wheel_center, reference.wheel_center),
+            'rotation': np.abs(model.rotation - reference.rotation).max(axis=(-2, -1)),
+            'camber': np.abs(model.camber - reference.camber),
+            'road-wheel angle': _wrapped(model.road_wheel_angle - reference.road_wheel_angle),
+            'contact point': _distance(model.contact_point, reference.contact_point),
+            'beta': _wrapped(model.contact_drift - reference.contact_drift),
+            'jacking height': np.abs(model.jacking_height - reference.jacking_height),
+            'moment of a random wrench at T': np.abs(
+                kingpin_moment(candidate, deltas, forces, torques) - moment) / scale,
+        })
+    return {quantity: (errors[0][quantity], errors[1][quantity]) for quantity, _ in MOUNT_CHECKS}
+
+
+def mounted_results(deltas):
+    """Return ({quantity: (largest error, largest ignoring the mounting)}, geometries)."""
+    largest = {quantity: (0.0, 0.0) for quantity, _ in MOUNT_CHECKS}
+    rng = np.random.default_rng(MOUNT_WRENCH_SEED)
+    count = 0
+    for _, geometry in mounted_geometries():
+        wheel = MujocoWheel(geometry)
+        reference = wheel.solve_many(deltas)
+        for quantity, values in mounted_errors(geometry, deltas, wheel, reference, rng).items():
+            largest[quantity] = tuple(max(total, float(value.max()))
+                                      for total, value in zip(largest[quantity], values))
+        count += 1
+    return largest, count
+
+
+def _mounted_table(largest):
+    lines = ['| quantity | unit | this model | static camber and toe ignored |',
+             '| --- | --- | --- | --- |']
+    lines.extend(f'| {quantity} | {unit} | {_error(largest[quantity][0])} '
+                 f'| {_scientific(largest[quantity][1])} |' for quantity, unit in MOUNT_CHECKS)
+    return '\n'.join(lines)
 
 
 def grid_steering_angles():
@@ -436,14 +528,22 @@ def _degrees_list(values):
 def generated_axles():
     """Yield (axle, steering-wheel angles rad, vertical loads N) of the documented population."""
     rng = np.random.default_rng(AXLE_SEED)
-    for linkage, count in AXLE_COUNTS:
-        for _ in range(count):
-            axle = generated_axle(rng, linkage)
-            low, high = axle.reach
-            thetas = np.concatenate([
-                np.linspace(AXLE_REACH_SHARE * low, AXLE_REACH_SHARE * high, AXLE_SWEEP_ANGLES),
-                rng.uniform(low, high, AXLE_RANDOM_ANGLES)])
-            yield axle, thetas, tuple(rng.uniform(*AXLE_LOADS_N, 2))
+    for mounted, counts in ((False, AXLE_COUNTS), (True, AXLE_MOUNTED_COUNTS)):
+        for linkage, count in counts:
+            for _ in range(count):
+                axle = generated_axle(rng, linkage)
+                if mounted:
+                    axle = mounted_axle(axle, rng, move_origins=True)
+                yield (axle, *_axle_angles_and_loads(axle, rng))
+
+
+def _axle_angles_and_loads(axle, rng):
+    """Return (steering-wheel angles rad, vertical loads N) of a generated axle, from rng."""
+    low, high = axle.reach
+    thetas = np.concatenate([
+        np.linspace(AXLE_REACH_SHARE * low, AXLE_REACH_SHARE * high, AXLE_SWEEP_ANGLES),
+        rng.uniform(low, high, AXLE_RANDOM_ANGLES)])
+    return thetas, tuple(rng.uniform(*AXLE_LOADS_N, 2))
 
 
 def axle_errors(axle, thetas, loads):
@@ -474,7 +574,10 @@ def axle_errors(axle, thetas, loads):
         per_wheel(lambda side: _wrapped(state.steering_angles[side]
                                         - reference.steering_angles[side])),
         per_wheel(lambda side: _wrapped(state.wheels[side].road_wheel_angle
-                                        - reference.road_wheel_angles[side])),
+                                        - reference.wheels[side].road_wheel_angle)),
+        _wrapped(state.bicycle_angle - bicycle_angle(*reference.road_wheel_angles)),
+        per_wheel(lambda side: np.abs(state.wheels[side].camber
+                                      - reference.wheels[side].camber)),
         None, None,
         distance('wheel_center'),
         distance('contact_point'),
@@ -486,14 +589,14 @@ def axle_errors(axle, thetas, loads):
         np.abs(fixed - reference.fixed_contact_torque) / scale,
         np.abs(exact - figures.virtual_work_torque(axle, thetas, loads)) / scale)))
     if axle.linkage == 'rack':
-        errors[names[2]] = np.abs(np.array([
+        errors[names[4]] = np.abs(np.array([
             wheel.tie_rod_residuals(float(rack), (float(left), float(right)))
             for rack, left, right in zip(state.rack_travel, *state.steering_angles)]))
-        errors[names[3]] = per_wheel(lambda side: np.abs(_distance(
+        errors[names[5]] = per_wheel(lambda side: np.abs(_distance(
             axle.sides[side].steering_arm_point(state.steering_angles[side]),
             axle.sides[side].rack_point(state.rack_travel)) - axle.sides[side].tie_rod_length))
     else:
-        del errors[names[2]], errors[names[3]]
+        del errors[names[4]], errors[names[5]]
     return errors
 
 
@@ -504,7 +607,7 @@ def axle_results():
     ({linkage: {check: largest error}}, {linkage: {'axles', 'poses', 'ahead', 'behind'}}).
     """
     largest = {linkage: {} for linkage, _ in AXLE_COUNTS}
-    counts = {linkage: dict.fromkeys(('axles', 'poses', 'ahead', 'behind'), 0)
+    counts = {linkage: dict.fromkeys(('axles', 'poses', 'ahead', 'behind', 'mounted'), 0)
               for linkage, _ in AXLE_COUNTS}
     for axle, thetas, loads in generated_axles():
         totals, tally = largest[axle.linkage], counts[axle.linkage]
@@ -513,6 +616,7 @@ def axle_results():
         tally['axles'] += 1
         tally['poses'] += thetas.size
         tally['ahead' if axle.left.tie_rod_outer[0] > 0.0 else 'behind'] += 1
+        tally['mounted'] += axle.left.kingpin.mounting is not None
     return largest, counts
 
 
@@ -636,6 +740,7 @@ def render_document():
     ((totals, counts), (practical_totals, practical_counts)), (
         moment_errors, exact, fixed) = grid_results(deltas, (np.ones_like(practical), practical))
     fixed_rows = fixed_contact_rows(deltas, exact, fixed)
+    mounted_largest, mounted_count = mounted_results(deltas)
     coarse_step_error, fine_step_error = (
         moment_errors[virtual_work_check(step)] for step in JACKING_STEPS_RAD)
     geometry = paper_geometry()
@@ -699,6 +804,18 @@ def render_document():
         'percent_floor_load': f'{PERCENT_FLOOR_M * figures.DEFAULT_VERTICAL_LOAD:g}',
         'fixed_contact_table': _fixed_contact_table(fixed_rows),
         'fixed_contact_ratio_table': _fixed_contact_ratio_table(fixed_rows),
+        'mount_camber': _degrees_list(MOUNT_CAMBER_DEG),
+        'mount_camber_right': _degrees_list(-camber + 0.0 for camber in MOUNT_CAMBER_DEG),
+        'mount_toe': _degrees_list(MOUNT_TOE_DEG),
+        'mount_toe_right': _degrees_list(-toe + 0.0 for toe in MOUNT_TOE_DEG),
+        'mount_offsets': '({:g}, {:g})'.format(*(1e3 * x for x in MOUNT_OFFSETS_M)),
+        'mount_offsets_right': '({:g}, {:g})'.format(1e3 * MOUNT_OFFSETS_M[0],
+                                                     -1e3 * MOUNT_OFFSETS_M[1] + 0.0),
+        'mount_radius': f'{1e3 * MOUNT_RADIUS_M:g}',
+        'mount_geometries': mounted_count,
+        'mount_points': mounted_count * counts['angles'],
+        'mount_wrench_seed': MOUNT_WRENCH_SEED,
+        'mount_table': _mounted_table(mounted_largest),
     }
     fields.update(zip(('figure_drift', 'figure_kingpin', 'figure_camber', 'figure_jacking',
                        'figure_moment', 'figure_jacking_height', 'figure_road_wheel'),
@@ -771,13 +888,19 @@ paper, with an independent multibody model built in MuJoCo.
 ## Method
 
 * **This model**: `steer_tyre_kinematics.kinematics.solve`, the homogeneous transformation
-  C_T_W = [R(u, delta), d_P - R d_P; 0 1] (eqs. 4-5) and the lowest point of the rigid rim.
+  C_T_W = [R(u, delta) R0, d_P - R(u, delta) d_P; 0 1] (eqs. 4-5; R0 the wheel's mounting,
+  the identity for the paper's upright, straight wheel) and the lowest point of the rigid rim.
 * **Reference**: `steer_tyre_kinematics.mujoco_reference.MujocoWheel` (MuJoCo $mujoco_version):
-  a body hinged about u through P = (s_a, s_b, -R_w), carrying a flat ellipsoid disc of
-  semi-axes (R_w, $disc_half_thickness m, R_w). For each delta it sets `qpos`, runs
-  `mj_kinematics` and reads the wheel centre (`xpos`) and rotation (`xmat`); the contact point
-  is the disc point nearest a ground plane, from `mj_geomDistance`. Camber is asin(j_z) and beta
-  the angle in the wheel plane from T0 = W - R_w k to T. It uses none of the core's formulas.
+  a knuckle body hinged about u through P = (s_a, s_b, z of the ground), carrying the wheel body
+  (turned by the static toe about the vertical and then by the static camber about its own
+  forward axis, `axisangle`; neither for the grid's upright wheels) with a flat ellipsoid disc
+  of semi-axes (R_w, $disc_half_thickness m, R_w). The ground's height is MuJoCo's own: the z of
+  the disc point nearest a ground plane at delta = 0 (-R_w for an upright wheel). For each delta
+  it sets `qpos`, runs `mj_kinematics` and reads the wheel centre (`xpos`) and rotation
+  (`xmat`); the contact point is the disc point nearest a ground plane, from
+  `mj_geomDistance`. Camber is asin(j_z), beta the angle in the wheel plane from
+  T0 = W - R_w k to T, the road-wheel angle the heading of x_w. It uses none of the core's
+  formulas.
 * **Paper's closed forms**, as printed: eq. (15) camber, eq. (18) the height z_c of the
   original contact point T0, eq. (21) cos(beta). Eq. (21) gives no sign, and for steep
   kingpins its value can leave [-1, 1], where acos is undefined: it is compared as abs(beta)
@@ -873,12 +996,36 @@ zero):
 
 $fixed_contact_ratio_table
 
+## Wheels mounted with static camber and toe
+
+A wheel mounted on its knuckle with static camber gamma0 and toe tau0 (`static_camber`,
+`static_toe`) is W at delta = 0 turned by R0 = Rz(tau0) Rx(gamma0); the ground is the plane
+through its lowest point then, z_c = -R_w cos(gamma0), and camber and road-wheel angle are
+totals. Each kingpin orientation of the grid with every mounting below, against MuJoCo's
+knuckle carrying the wheel body so turned (random wrenches as above, numpy generator seed
+$mount_wrench_seed):
+
+| | left wheel | right wheel (mirror image) |
+| --- | --- | --- |
+| static camber gamma0 [deg] | $mount_camber | $mount_camber_right |
+| static toe tau0 [deg] | $mount_toe | $mount_toe_right |
+| kingpin offsets (s_a, s_b) [mm] | $mount_offsets | $mount_offsets_right |
+| wheel radius R_w [mm] | $mount_radius | $mount_radius |
+
+$mount_geometries geometries at the grid's steering angles, $mount_points poses. Largest errors,
+of this model and of the same kingpin with the wheel taken upright and straight (what a model
+without static camber and toe gives for this wheel):
+
+$mount_table
+
 ## Sign conventions
 
 Frames C (fixed to the car at the centre of the unsteered wheel) and W (fixed to the wheel
 centre, following the steering but not the spin) have REP-103 axes: x forward, y left, z up.
-They coincide at delta = 0. The wheel plane is x_w z_w; y_w is the spin axis. The ground is the
-plane z_c = -R_w; P = (s_a, s_b, -R_w) is where the kingpin meets it. The node publishes in C.
+They coincide at delta = 0 for an upright, straight wheel (else W at delta = 0 is the wheel as
+mounted, R0 = Rz(tau0) Rx(gamma0)). The wheel plane is x_w z_w; y_w is the spin axis. The
+ground is the plane z_c = -R_w (-R_w cos(gamma0) for a cambered wheel); P = (s_a, s_b, z_c of
+the ground) is where the kingpin meets it. The node publishes in C.
 
 ```text
   Side view from the right (y_c into the page)    Rear view, looking forward (x_c into the page)
@@ -913,7 +1060,7 @@ plane z_c = -R_w; P = (s_a, s_b, -R_w) is where the kingpin meets it. The node p
 * gamma, camber: asin(j . K), positive when the spin axis y_w points upwards, i.e. the top of
   the wheel leans towards -y (inwards on a left wheel, outwards on a right one).
 * beta, contact drift: signed angle in the wheel plane from T0 to T, positive towards +x_w.
-* h, jacking height: -R_w - z_T; positive: the body rises.
+* h, jacking height: -R_w - z_T (z_c of the ground - z_T); positive: the body rises.
 * M, moment about the kingpin: right-handed about u, positive towards positive delta.
 
 ## Figures
@@ -986,7 +1133,11 @@ track, wheelbase, wheel radius, each wheel's caster (-20 to 10 deg), lean (-5 to
 mirrored on the right), kingpin offsets and tie-rod hardpoints drawn independently (the sides
 are not mirror images), the rack ahead of or behind the axle; the geometries AxleGeometry
 rejects are drawn again. $rack_axles rack axles ($rack_ahead with the rack ahead of the axle,
-$rack_behind behind), $ackermann_axles ackermann axles; each at $axle_sweep_angles
+$rack_behind behind), $ackermann_axles ackermann axles; of them, the last $rack_mounted and
+$ackermann_mounted (drawn after the others) have their wheels mounted on the knuckles with
+static camber (within +-5 deg) and toe (within +-3 deg) and each knuckle's origin moved up to
+2 cm each way off (0, +-track/2, 0) (`mujoco_reference.mounted_axle`; MuJoCo's wheel bodies
+turned on its knuckles, as above); each at $axle_sweep_angles
 steering-wheel angles evenly over $axle_reach_share of its reach and $axle_random_angles drawn
 anywhere in it ($rack_poses and $ackermann_poses poses), with vertical loads drawn from
 $axle_loads N per wheel. Largest errors (as a bound, a power of ten; round-off below

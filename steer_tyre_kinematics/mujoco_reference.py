@@ -15,20 +15,27 @@
 """
 An independent multibody reference for the kinematics core, built in MuJoCo.
 
-The MuJoCo world frame is C. The wheel is a body hinged about the kingpin unit vector u through
-P = (s_a, s_b, -R_w); its body frame is W, so it coincides with C at delta = 0. The wheel disc
-is a flat ellipsoid with semi-axes (R_w, h, R_w), h = 1e-8 m by default, and the ground is a
-plane parallel to z_c = -R_w but placed far enough below that it never touches the disc.
+The MuJoCo world frame is C. The knuckle is a body hinged about the kingpin unit vector u; the
+wheel is a body fixed to the knuckle as mounted: a body turned about the vertical by the static
+toe tau0 (axisangle), and in it the wheel body turned about its own forward axis by the static
+camber gamma0; the wheel's body frame is W (C itself at delta = 0 for an upright, straight
+wheel). The wheel disc is a flat ellipsoid with semi-axes (R_w, h, R_w), h = 1e-8 m by default.
+The ground height is MuJoCo's own: the height of the disc's point nearest a ground plane at
+delta = 0 (-R_w for an upright wheel), measured with a first model; the hinge passes through
+P = (s_a, s_b, that height). The ground plane itself is placed far enough below that it never
+touches the disc.
 
 For a steering angle delta the reference sets qpos = delta, runs mj_kinematics and reads
 
-* the wheel pose from the body's xpos (wheel centre W) and xmat (rotation W -> C),
+* the wheel pose from the wheel body's xpos (wheel centre W) and xmat (rotation W -> C),
 * the contact point T as the point of the disc nearest the ground, from mj_geomDistance,
 * camber gamma = asin(j_z), j the spin axis y_w (second column of xmat),
 * the original contact point T0 = W - R_w k, the rim point below W at delta = 0, carried with
   the wheel (k the third column of xmat),
 * contact drift beta, the signed angle in the wheel plane from T0 to T, positive towards +x_w,
-* jacking height h = -R_w - z_T, how far the body must rise for T to stay on the ground.
+* jacking height h = (the ground height) - z_T, how far the body must rise for T to stay on the
+  ground,
+* road-wheel angle psi = atan2(i_y, i_x), the heading of the wheel body's x axis.
 
 kingpin_moment() gives the moment about the kingpin of a wrench on the wheel as MuJoCo's
 generalised force on the hinge: after mj_kinematics and mj_comPos (which mj_jac needs),
@@ -43,6 +50,7 @@ cylinder of half-thickness h would return a point of its edge, h off the wheel p
 MuJoCo is an optional dependency: pip install steer_tyre_kinematics[validation].
 """
 
+from dataclasses import replace
 import math
 from typing import NamedTuple
 
@@ -68,11 +76,15 @@ class MujocoWheelState(NamedTuple):
     original_contact_point: np.ndarray
     """(..., 3): T0 = W - R_w k, the rim point below W at delta = 0, carried with the wheel."""
     jacking_height: object
-    """h, m: -R_w - z_T, the rise of the body that keeps T on the ground; positive: it rises."""
+    """h, m: the zero-steer ground height - z_T, the rise of the body that keeps T on the
+    ground; positive: it rises."""
+    road_wheel_angle: object
+    """psi, rad: atan2(xmat_yx, xmat_xx), the heading of the wheel body's x axis."""
 
 
 _FIELD_SHAPES = {'wheel_center': (3,), 'rotation': (3, 3), 'camber': (), 'contact_point': (3,),
-                 'contact_drift': (), 'original_contact_point': (3,), 'jacking_height': ()}
+                 'contact_drift': (), 'original_contact_point': (3,), 'jacking_height': (),
+                 'road_wheel_angle': ()}
 
 
 def _import_mujoco():
@@ -103,16 +115,52 @@ def _ground_placement(kingpins):
     return ground_height, 2.0 * (reach - ground_height)
 
 
+def _mounted_wheel(prefix, geometry, disc_half_thickness):
+    """
+    Return the MJCF of the wheel as mounted, to nest in its knuckle: bodies and the disc.
+
+    {prefix}toe turns about the knuckle's z axis by the static toe, {prefix}wheel (frame W) in
+    it about its own x axis by the static camber (rad: the model's compiler angle); the disc
+    {prefix}disc is the wheel body's.
+    """
+    radius = geometry.wheel_radius
+    return f"""
+      <body name="{prefix}toe" axisangle="0 0 1 {geometry.static_toe!r}">
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+        <body name="{prefix}wheel" axisangle="1 0 0 {geometry.static_camber!r}">
+          <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+          <geom name="{prefix}disc" type="ellipsoid"
+                size="{_xml_floats(radius, disc_half_thickness, radius)}"/>
+        </body>
+      </body>"""
+
+
+def _zero_steer_ground_heights(mujoco, mjcf, prefixes, max_distance):
+    """
+    Return the z (m, world frame) of each wheel's disc point nearest the ground at qpos = 0.
+
+    mjcf: a model's text whose wheels are {prefix}wheel with discs {prefix}disc; its hinges may
+    pass anywhere, as they do not move the wheels at qpos = 0.
+    """
+    model = mujoco.MjModel.from_xml_string(mjcf)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    return [float(_WheelBody(model, f'{prefix}wheel', f'{prefix}disc', 0.0, max_distance,
+                             0.0).contact_point(mujoco, data)[2]) for prefix in prefixes]
+
+
 class _WheelBody:
     """A body of a model carrying a wheel disc, and what MujocoWheelState reads of it."""
 
-    def __init__(self, model, body, disc, radius, max_distance):
+    def __init__(self, model, body, disc, radius, max_distance, ground_height):
         self.model = model
         self.body = model.body(body).id
         self.disc = model.geom(disc).id
         self.ground = model.geom('ground').id
         self.radius = radius
         self.max_distance = max_distance
+        self.ground_height = ground_height
+        """m: z of the disc's point nearest the ground at delta = 0, the jacking's zero."""
 
     def contact_point(self, mujoco, data):
         """Return T (m, world frame) of the current pose: the disc point nearest the ground."""
@@ -137,7 +185,8 @@ class _WheelBody:
             contact_point=contact_point,
             contact_drift=math.atan2(rim_vector @ axis_x, -(rim_vector @ axis_z)),
             original_contact_point=wheel_center - self.radius * axis_z,
-            jacking_height=float(-self.radius - contact_point[2]),
+            jacking_height=float(self.ground_height - contact_point[2]),
+            road_wheel_angle=math.atan2(axis_x[1], axis_x[0]),
         )
 
     def generalised_force(self, mujoco, data, force, torque=None, point=None):
@@ -159,7 +208,7 @@ class _WheelBody:
 
 class MujocoWheel:
     """
-    MuJoCo model of a rigid wheel disc hinged about the kingpin of a KingpinGeometry.
+    MuJoCo model of a rigid wheel disc mounted on a knuckle hinged about a geometry's kingpin.
 
     Not thread-safe: the instance owns one mjData. mjcf holds the model's MJCF text.
     """
@@ -171,23 +220,30 @@ class MujocoWheel:
                 f'disc_half_thickness must be a finite number > 0 m, got {disc_half_thickness!r}')
         self._mujoco = _import_mujoco()
         radius = geometry.wheel_radius
-        ground_height, max_distance = _ground_placement((geometry,))
-        self.mjcf = f"""<mujoco model="steered_wheel">
+        plane_height, max_distance = _ground_placement((geometry,))
+
+        def mjcf(ground_height):
+            return f"""<mujoco model="steered_wheel">
+  <compiler angle="radian"/>
   <worldbody>
-    <geom name="ground" type="plane" size="0 0 1" pos="{_xml_floats(0, 0, ground_height)}"/>
-    <body name="wheel">
+    <geom name="ground" type="plane" size="0 0 1" pos="{_xml_floats(0, 0, plane_height)}"/>
+    <body name="knuckle">
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
-      <joint name="kingpin" type="hinge" pos="{_xml_floats(*geometry.ground_point)}"
-             axis="{_xml_floats(*geometry.kingpin_axis)}"/>
-      <geom name="disc" type="ellipsoid"
-            size="{_xml_floats(radius, disc_half_thickness, radius)}"/>
+      <joint name="kingpin" type="hinge" pos="{_xml_floats(
+                geometry.kingpin_offset_x, geometry.kingpin_offset_y, ground_height)}"
+             axis="{_xml_floats(*geometry.kingpin_axis)}"/>{_mounted_wheel(
+                '', geometry, disc_half_thickness)}
     </body>
   </worldbody>
 </mujoco>
 """
+        (ground_height,) = _zero_steer_ground_heights(self._mujoco, mjcf(0.0), [''],
+                                                      max_distance)
+        self.mjcf = mjcf(ground_height)
         self._model = self._mujoco.MjModel.from_xml_string(self.mjcf)
         self._data = self._mujoco.MjData(self._model)
-        self._wheel = _WheelBody(self._model, 'wheel', 'disc', radius, max_distance)
+        self._wheel = _WheelBody(self._model, 'wheel', 'disc', radius, max_distance,
+                                 ground_height)
         self._hinge_dof = self._model.joint('kingpin').dofadr[0]
 
     def _steer(self, delta):
@@ -269,13 +325,14 @@ class MujocoAxleState(NamedTuple):
     tie_rod_residuals: tuple
     """(|K_L - J_L| - l_L, |K_R - J_R| - l_R), m, of the sites; NaN for the ackermann linkage."""
     road_wheel_angles: tuple
-    """(psi_L, psi_R), rad: the heading of each knuckle's x axis, atan2(xmat_yx, xmat_xx)."""
+    """(psi_L, psi_R), rad: the heading of each knuckle's x axis, atan2(xmat_yx, xmat_xx): the
+    linkage's (each wheel's own, static toe included, is in wheels)."""
     wheels: tuple
     """(left, right) MujocoWheelState, in A."""
     body_lift: object
     """(h_L + h_R) / 2, m, of MuJoCo's jacking heights."""
     body_roll: object
-    """atan2(h_L - h_R, track), rad."""
+    """atan2(h_L - h_R, y_L - y_R), rad, y_i the y of each knuckle's origin."""
     kingpin_moments: tuple
     """(M_L, M_R), N m: the generalised force on each hinge of its vertical load at its T."""
     fixed_contact_moments: tuple
@@ -315,8 +372,9 @@ class MujocoAxle:
     MuJoCo model of a steered axle (axle.AxleGeometry): two knuckles, a rack and its tie rods.
 
     The world frame is A. Each knuckle is a body at the origin of its wheel's C_i (so its frame
-    is W_i), hinged about the kingpin unit vector u_i through P_i and carrying the wheel disc of
-    MujocoWheel and a site at the steering-arm ball joint K_i. The rack is a body on a slide
+    is C_i at delta_i = 0), hinged about the kingpin unit vector u_i through P_i (at MuJoCo's own
+    zero-steer ground height, as MujocoWheel) and carrying the wheel as mounted of MujocoWheel
+    (frame W_i) and a site at the steering-arm ball joint K_i. The rack is a body on a slide
     along y_A with a site at each rack-end ball joint J_i. MuJoCo gives the poses
     (mj_kinematics), the contact points (mj_geomDistance), the Jacobians (mj_jacSite,
     mj_jacBody) and the generalised forces (mj_applyFT); the linkage's constraint is solved
@@ -358,24 +416,28 @@ class MujocoAxle:
         self.axle = axle
         sides = axle.sides
         radius = axle.wheel_radius
-        ground_height, max_distance = _ground_placement([side.kingpin for side in sides])
+        plane_height, max_distance = _ground_placement([side.kingpin for side in sides])
+        plane_height += min(side.origin[2] for side in sides)
         rack_sites = ''.join(
             f'\n      <site name="{side.name}_inner" pos="{_xml_floats(*side.tie_rod_inner)}"/>'
             for side in sides)
-        knuckles = ''.join(f"""
+
+        def mjcf(ground_heights):
+            knuckles = ''.join(f"""
     <body name="{side.name}_knuckle" pos="{_xml_floats(*side.origin)}">
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
       <joint name="{side.name}_kingpin" type="hinge"
-             pos="{_xml_floats(*side.kingpin.ground_point)}"
-             axis="{_xml_floats(*side.kingpin_axis)}"/>
-      <geom name="{side.name}_disc" type="ellipsoid"
-            size="{_xml_floats(radius, disc_half_thickness, radius)}"/>
+             pos="{_xml_floats(side.kingpin.kingpin_offset_x, side.kingpin.kingpin_offset_y,
+                               ground_height - side.origin[2])}"
+             axis="{_xml_floats(*side.kingpin_axis)}"/>{_mounted_wheel(
+                f'{side.name}_', side.kingpin, disc_half_thickness)}
       <site name="{side.name}_outer" pos="{_xml_floats(
                 *(outer - origin for outer, origin in zip(side.tie_rod_outer, side.origin)))}"/>
-    </body>""" for side in sides)
-        self.mjcf = f"""<mujoco model="steered_axle">
+    </body>""" for side, ground_height in zip(sides, ground_heights))
+            return f"""<mujoco model="steered_axle">
+  <compiler angle="radian"/>
   <worldbody>
-    <geom name="ground" type="plane" size="0 0 1" pos="{_xml_floats(0, 0, ground_height)}"/>
+    <geom name="ground" type="plane" size="0 0 1" pos="{_xml_floats(0, 0, plane_height)}"/>
     <body name="rack">
       <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
       <joint name="rack" type="slide" axis="0 1 0"/>{rack_sites}
@@ -383,12 +445,18 @@ class MujocoAxle:
   </worldbody>
 </mujoco>
 """
+        ground_heights = _zero_steer_ground_heights(
+            mujoco, mjcf([side.origin[2] for side in sides]),
+            [f'{side.name}_' for side in sides], max_distance)
+        self.mjcf = mjcf(ground_heights)
         model = self._model = mujoco.MjModel.from_xml_string(self.mjcf)
         self._data = mujoco.MjData(model)
         self._rack_qpos = model.joint('rack').qposadr[0]
         self._rack_dof = model.joint('rack').dofadr[0]
-        self._wheels = [_WheelBody(model, f'{side.name}_knuckle', f'{side.name}_disc', radius,
-                                   max_distance) for side in sides]
+        self._wheels = [_WheelBody(model, f'{side.name}_wheel', f'{side.name}_disc', radius,
+                                   max_distance, ground_height)
+                        for side, ground_height in zip(sides, ground_heights)]
+        self._knuckles = [model.body(f'{side.name}_knuckle').id for side in sides]
         self._hinge_qpos = [model.joint(f'{side.name}_kingpin').qposadr[0] for side in sides]
         self._hinge_dofs = [model.joint(f'{side.name}_kingpin').dofadr[0] for side in sides]
         self._outer_sites = [model.site(f'{side.name}_outer').id for side in sides]
@@ -455,16 +523,16 @@ class MujocoAxle:
 
     def _heading(self, index):
         """Return psi_i, rad: the heading of knuckle index's x axis, of the current pose."""
-        rotation = self._data.xmat[self._wheels[index].body]
+        rotation = self._data.xmat[self._knuckles[index]]
         return math.atan2(rotation[3], rotation[0])
 
     def _heading_rate(self, index):
         """Return d(psi_i)/d(delta_i) of the current pose (after mj_comPos): mj_jacBody."""
         jacobian = np.zeros((3, self._model.nv))
         self._mujoco.mj_jacBody(self._model, self._data, None, jacobian,
-                                self._wheels[index].body)
+                                self._knuckles[index])
         spin = jacobian[:, self._hinge_dofs[index]]
-        axis_x = self._data.xmat[self._wheels[index].body].reshape(3, 3)[:, 0]
+        axis_x = self._data.xmat[self._knuckles[index]].reshape(3, 3)[:, 0]
         rate = np.cross(spin, axis_x)
         return float((axis_x[0] * rate[1] - axis_x[1] * rate[0])
                      / (axis_x[0] ** 2 + axis_x[1] ** 2))
@@ -595,7 +663,8 @@ class MujocoAxle:
             road_wheel_angles=tuple(self._heading(index) for index in range(2)),
             wheels=wheels,
             body_lift=0.5 * (height_left + height_right),
-            body_roll=math.atan2(height_left - height_right, axle.track),
+            body_roll=math.atan2(height_left - height_right,
+                                 axle.left.origin[1] - axle.right.origin[1]),
             kingpin_moments=moments,
             fixed_contact_moments=fixed_moments,
             steering_wheel_torque=moments[0] * rates[0] + moments[1] * rates[1],
@@ -691,3 +760,20 @@ def generated_axle(rng, linkage='rack'):
                                 ackermann_percentage=rng.uniform(-50.0, 150.0))
         except ValueError:
             continue
+
+
+def mounted_axle(axle, rng, move_origins=False):
+    """
+    Return axle with each wheel mounted at random, drawn from rng (a numpy Generator).
+
+    Static camber uniform within +-5 deg and static toe within +-3 deg, drawn for each wheel
+    independently; move_origins: each C_i's origin also moved off its place by up to 2 cm along
+    each axis (the knuckle, the kingpin and the wheel with it; the tie rods stay in A).
+    """
+    def mounted(side):
+        kingpin = replace(side.kingpin, static_camber=math.radians(rng.uniform(-5.0, 5.0)),
+                          static_toe=math.radians(rng.uniform(-3.0, 3.0)))
+        origin = (np.array(side.origin) + rng.uniform(-0.02, 0.02, 3) if move_origins
+                  else side.origin)
+        return replace(side, kingpin=kingpin, origin=tuple(float(c) for c in origin))
+    return replace(axle, left=mounted(axle.left), right=mounted(axle.right))

@@ -42,6 +42,7 @@ from steer_tyre_kinematics.interface import axle_steering_values
 from steer_tyre_kinematics.kinematics import kingpin_moment_at
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
+from steer_tyre_kinematics.mujoco_reference import mounted_axle
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import axle_from_parameters
 from steer_tyre_kinematics.parameters import ParameterError
@@ -84,21 +85,6 @@ def generated_axle(rng, linkage='rack', symmetric=False):
 GENERATED = [generated_axle(np.random.default_rng(seed)) for seed in range(12)]
 GENERATED_ACKERMANN = [generated_axle(np.random.default_rng(100 + seed), 'ackermann')
                        for seed in range(6)]
-
-
-def mounted_axle(axle, rng, move_origins=False):
-    """
-    Return axle with each wheel mounted at random: static camber to +-5 deg, toe to +-3 deg.
-
-    move_origins: also move each C_i's origin off (0, +-track/2, 0) by up to 2 cm each way.
-    """
-    def mounted(side):
-        kingpin = replace(side.kingpin, static_camber=math.radians(rng.uniform(-5.0, 5.0)),
-                          static_toe=math.radians(rng.uniform(-3.0, 3.0)))
-        origin = (tuple(np.array(side.origin) + rng.uniform(-0.02, 0.02, 3)) if move_origins
-                  else side.origin)
-        return replace(side, kingpin=kingpin, origin=tuple(float(c) for c in origin))
-    return replace(axle, left=mounted(axle.left), right=mounted(axle.right))
 
 
 _MOUNT_RNG = np.random.default_rng(30)

@@ -14,6 +14,7 @@
 
 """The kinematics core against the MuJoCo multibody reference."""
 
+from dataclasses import replace
 import itertools
 import math
 import sys
@@ -45,15 +46,24 @@ GRID_GEOMETRIES = [
     for phi, theta, (s_a, s_b) in itertools.product(GRID_ANGLES_DEG, GRID_ANGLES_DEG,
                                                     GRID_OFFSETS)]
 FULL_TURNS = np.radians(np.concatenate([np.arange(-360.0, 360.1, 7.5), [-0.01, 0.01]]))
+# Wheels mounted on their knuckles with static camber and toe: a car's (to 5 deg and 3 deg) on
+# some of the grid's kingpins, and far beyond (0.5 rad).
+MOUNTED_GEOMETRIES = [
+    replace(geometry, static_camber=math.radians(camber), static_toe=math.radians(toe))
+    for geometry, (camber, toe) in zip(GRID_GEOMETRIES[1::9], itertools.cycle(
+        ((-5.0, 3.0), (1.5, -0.5), (2.0, 0.0), (0.0, -3.0), (-1.0, 1.0),
+         (math.degrees(0.5), math.degrees(-0.5)))))]
 
 
 def geometry_id(geometry):
+    mounting = (f'_camber{math.degrees(geometry.static_camber):+.1f}'
+                f'_toe{math.degrees(geometry.static_toe):+.1f}' if geometry.mounting else '')
     return (f'phi{math.degrees(geometry.caster_angle):+.0f}'
             f'_theta{math.degrees(geometry.lean_angle):+.0f}'
-            f'_sa{geometry.kingpin_offset_x:+.2f}_sb{geometry.kingpin_offset_y:+.2f}')
+            f'_sa{geometry.kingpin_offset_x:+.2f}_sb{geometry.kingpin_offset_y:+.2f}{mounting}')
 
 
-@pytest.mark.parametrize('geometry', GRID_GEOMETRIES, ids=geometry_id)
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES + MOUNTED_GEOMETRIES, ids=geometry_id)
 def test_solve_matches_mujoco(geometry):
     reference = MujocoWheel(geometry).solve_many(FULL_TURNS)
     state = solve(geometry, FULL_TURNS)
@@ -70,9 +80,13 @@ def test_solve_matches_mujoco(geometry):
     np.testing.assert_allclose(
         np.angle(np.exp(1j * (state.contact_drift - reference.contact_drift))), 0.0, rtol=0,
         atol=CONTACT_TOLERANCE)
+    np.testing.assert_allclose(
+        np.angle(np.exp(1j * (state.road_wheel_angle - reference.road_wheel_angle))), 0.0,
+        rtol=0, atol=POSE_TOLERANCE)
 
 
-@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::7], ids=geometry_id)
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[::7] + MOUNTED_GEOMETRIES[::2],
+                         ids=geometry_id)
 def test_kingpin_moment_is_mujocos_generalised_force_of_a_random_wrench(geometry):
     wheel = MujocoWheel(geometry)
     forces = RNG.normal(scale=3000.0, size=FULL_TURNS.shape + (3,))
@@ -104,7 +118,8 @@ def test_mujoco_moment_of_a_couple_about_the_axis_is_the_couple():
             pytest.approx(geometry.kingpin_axis[2], abs=1e-15))
 
 
-@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[3::11], ids=geometry_id)
+@pytest.mark.parametrize('geometry', GRID_GEOMETRIES[3::11] + MOUNTED_GEOMETRIES[1::3],
+                         ids=geometry_id)
 def test_mujoco_moment_of_a_vertical_load_is_the_virtual_work_of_the_jacking(geometry):
     """M = -F_z dh/d(delta), h by central differences in MuJoCo, error O(step^2)."""
     wheel, step, load = MujocoWheel(geometry), 1e-4, 4000.0

@@ -19,10 +19,12 @@ import math
 import mujoco  # noqa: F401  a missing MuJoCo fails this module rather than skipping it
 import numpy as np
 import pytest
+from steer_tyre_kinematics.axle import bicycle_angle
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.figures import vertical_load_torques
 from steer_tyre_kinematics.figures import virtual_work_torque
 from steer_tyre_kinematics.mujoco_reference import generated_axle
+from steer_tyre_kinematics.mujoco_reference import mounted_axle
 from steer_tyre_kinematics.mujoco_reference import MujocoAxle
 from steer_tyre_kinematics.parameters import axle_from_parameters
 
@@ -55,12 +57,20 @@ def axle_angles(axle, rng):
 
 CASES = [(axle, loads, axle_angles(axle, RNG))
          for axle, loads in zip(RACK_AXLES + ACKERMANN_AXLES, LOADS)]
+# Wheels mounted cambered (to +-5 deg) and toed (to +-3 deg) on their knuckles, and knuckles
+# moved off (0, +-track/2, 0) by up to 2 cm: axles drawn after the others, from their own draws.
+MOUNT_RNG = np.random.default_rng(30)
+MOUNTED_AXLES = [mounted_axle(axle, MOUNT_RNG, move_origins) for axle, move_origins in zip(
+    RACK_AXLES[:4] + ACKERMANN_AXLES[:2], (False, True, False, True, False, True))]
+CASES += [(axle, loads, axle_angles(axle, MOUNT_RNG))
+          for axle, loads in zip(MOUNTED_AXLES, LOADS[:4] + LOADS[14:16])]
 
 
 def case_id(case):
     axle = case[0]
     where = 'ahead' if axle.left.tie_rod_outer[0] > 0.0 else 'behind'
-    return f'{axle.linkage}_{where}_track{axle.track:.3f}'
+    mounted = '_mounted' if axle.left.kingpin.mounting is not None else ''
+    return f'{axle.linkage}_{where}_track{axle.track:.3f}{mounted}'
 
 
 @pytest.fixture(scope='module', params=CASES, ids=[case_id(case) for case in CASES])
@@ -89,11 +99,17 @@ def test_linkage_matches_mujoco(solved):
         core_wheel, wheel = state.wheels[side], reference.wheels[side]
         assert wrapped(state.steering_angles[side] - reference.steering_angles[side]).max() <= (
             ANGLE_TOLERANCE)
-        assert wrapped(core_wheel.road_wheel_angle - reference.road_wheel_angles[side]).max() <= (
-            ANGLE_TOLERANCE)
+        for field in ('road_wheel_angle', 'camber', 'contact_drift'):
+            assert wrapped(getattr(core_wheel, field) - getattr(wheel, field)).max() <= (
+                ANGLE_TOLERANCE), field
         for field in ('wheel_center', 'contact_point', 'original_contact_point'):
             assert np.linalg.norm(getattr(core_wheel, field) - getattr(wheel, field),
                                   axis=-1).max() <= LENGTH_TOLERANCE, field
+        assert np.abs(core_wheel.jacking_height - wheel.jacking_height).max() <= (
+            LENGTH_TOLERANCE)
+    # The linkage's bicycle angle is of the knuckles' headings.
+    assert wrapped(state.bicycle_angle - bicycle_angle(*reference.road_wheel_angles)).max() <= (
+        ANGLE_TOLERANCE)
     assert np.abs(state.body_lift - reference.body_lift).max() <= LENGTH_TOLERANCE
     assert np.abs(state.body_roll - reference.body_roll).max() <= ANGLE_TOLERANCE
 

@@ -78,6 +78,20 @@ def test_this_model_agrees_with_mujoco_to_rounding(fresh_document):
     assert validate.ROUNDOFF <= 1e-12
 
 
+def test_mounted_wheels_agree_with_mujoco_to_rounding_and_the_mounting_matters(fresh_document):
+    section = fresh_document.split('\n## Wheels mounted with static camber and toe\n')[1]
+    for quantity, unit in validate.MOUNT_CHECKS:
+        match = re.search(rf'^\| {re.escape(quantity)} \| {re.escape(unit)} \| (.+) \| (\S+) \|$',
+                          section, re.M)
+        assert match.group(1) == f'< {validate.ROUNDOFF:.0e}', quantity
+        # Taking the wheel upright and straight misses the mounting by far more than round-off.
+        assert float(match.group(2)) > 1e-4, quantity
+    geometries = [geometry for _, geometry in validate.mounted_geometries()]
+    assert all(geometry.mounting is not None for geometry in geometries)
+    assert max(abs(geometry.static_camber) for geometry in geometries) == math.radians(5.0)
+    assert max(abs(geometry.static_toe) for geometry in geometries) == math.radians(3.0)
+
+
 def test_grid_is_as_documented():
     sides = [side for side, _ in validate.grid_geometries()]
     geometries = [geometry for _, geometry in validate.grid_geometries()]
