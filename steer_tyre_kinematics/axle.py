@@ -368,6 +368,11 @@ class AxleGeometry:
         return self.left.wheel_radius
 
     @cached_property
+    def mounted(self):
+        """Whether a wheel has static camber or toe: its knuckle's heading is then not its own."""
+        return any(side.kingpin.mounting is not None for side in self.sides)
+
+    @cached_property
     def lateral_distance(self):
         """y_L - y_R of the origins of C_L and C_R in A, m: the track from the parameters."""
         return self.left.origin[1] - self.right.origin[1]
@@ -869,9 +874,15 @@ def solve_axle(axle, theta):
     rack, deltas, rates, _ = _linkage(axle, within_reach(axle, theta))
     left, right = wheels = tuple(solve_float(side, delta)
                                  for side, delta in zip(axle.sides, deltas))
-    (psi_left, y_left, x_left), (psi_right, y_right, x_right) = (
-        _knuckle_heading(side, wheel, delta)
-        for side, wheel, delta in zip(axle.sides, wheels, deltas))
+    if axle.mounted:
+        (psi_left, y_left, x_left), (psi_right, y_right, x_right) = (
+            _knuckle_heading(side, wheel, delta)
+            for side, wheel, delta in zip(axle.sides, wheels, deltas))
+    else:   # the knuckles' headings are the wheels'
+        psi_left, y_left, x_left = (left.road_wheel_angle, left.rotation[1][0],
+                                    left.rotation[0][0])
+        psi_right, y_right, x_right = (right.road_wheel_angle, right.rotation[1][0],
+                                       right.rotation[0][0])
     psi_b, error, percentage = _ackermann_terms(axle, psi_left, psi_right, y_left, x_left,
                                                 y_right, x_right)
     return AxleState(float(theta), rack, psi_b, deltas, rates, wheels,

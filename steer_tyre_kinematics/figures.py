@@ -66,12 +66,18 @@ CAMBER_ORIENTATIONS_DEG = ((-15.0, 0.0), (0.0, 15.0), (-25.0, 25.0))
 
 
 def describe(geometry):
-    """Return a one-line description of a KingpinGeometry, angles in deg, lengths in mm."""
+    """
+    Return a one-line description of a KingpinGeometry, angles in deg, lengths in mm.
+
+    The static camber and toe are named only when the wheel has them.
+    """
+    mounting = (f', static camber {math.degrees(geometry.static_camber):g} deg, '
+                f'toe {math.degrees(geometry.static_toe):g} deg' if geometry.mounting else '')
     return (f'phi = {math.degrees(geometry.caster_angle):g} deg, '
             f'theta = {math.degrees(geometry.lean_angle):g} deg, '
             f's_a = {1e3 * geometry.kingpin_offset_x:g} mm, '
             f's_b = {1e3 * geometry.kingpin_offset_y:g} mm, '
-            f'R_w = {1e3 * geometry.wheel_radius:g} mm')
+            f'R_w = {1e3 * geometry.wheel_radius:g} mm{mounting}')
 
 
 def _marker_angles(deltas, count=31):

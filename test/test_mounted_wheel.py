@@ -14,6 +14,7 @@
 
 """A wheel mounted with static camber and toe against the brute-force mounted disc."""
 
+from dataclasses import replace
 import math
 
 from brute_force import kingpin_direction
@@ -21,6 +22,7 @@ from brute_force import mounting_rotation
 from brute_force import steered_wheel
 import numpy as np
 import pytest
+from steer_tyre_kinematics.figures import describe
 from steer_tyre_kinematics.kinematics import contact_frame
 from steer_tyre_kinematics.kinematics import contact_point_float
 from steer_tyre_kinematics.kinematics import kingpin_moment
@@ -239,3 +241,10 @@ def test_tiny_static_angles_are_continuous_with_the_upright_wheel():
     for field in first._fields:
         np.testing.assert_allclose(getattr(second, field), getattr(first, field), rtol=0,
                                    atol=4e-12, err_msg=field)
+
+
+def test_figure_descriptions_name_the_mounting_of_a_mounted_wheel_only():
+    mounted = GEOMETRIES[32]
+    assert describe(mounted).endswith(', static camber -1.5 deg, toe 0.5 deg')
+    upright = replace(mounted, static_camber=0.0, static_toe=0.0)
+    assert 'static' not in describe(upright) and describe(upright).endswith('R_w = 300 mm')
