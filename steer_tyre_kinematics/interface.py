@@ -118,7 +118,8 @@ class Output(NamedTuple):
 
 OUTPUTS = (
     Output('camber', FLOAT64, ('camber',), 'rad',
-           'camber γ, positive when the top of the wheel leans towards −y',
+           'camber γ (static camber included), positive when the top of the wheel leans '
+           'towards −y',
            (Column('camber_rad', 'camber[deg]', DEGREES),)),
     Output('contact_drift', FLOAT64, ('contact_drift',), 'rad',
            'contact drift β along the rim from T0 to T, positive towards +x_w',
@@ -135,8 +136,8 @@ OUTPUTS = (
             Column('contact_y_m', 'contact_y[mm]', MILLIMETRES),
             Column('contact_z_m', 'contact_z[mm]', MILLIMETRES))),
     Output('jacking_height', FLOAT64, ('jacking_height',), 'm',
-           'steer jacking h = −R_w − z_T: how far the body at this wheel must rise to keep T '
-           'on the ground; positive: it rises',
+           'steer jacking h = −R_w cos γ0 − z_T (−R_w − z_T for an upright wheel): how far the '
+           'body at this wheel must rise to keep T on the ground; positive: it rises',
            (Column('jacking_height_m', 'jacking[mm]', MILLIMETRES),)),
     Output('kingpin_moment', FLOAT64, ('kingpin_moment',), 'N·m',
            "moment M = û·((T − P) × F + τ) about the kingpin of the ground's force F and couple "
@@ -144,8 +145,8 @@ OUTPUTS = (
            'turns the wheel towards positive δ',
            (Column('kingpin_moment_nm', 'moment[Nm]'),)),
     Output('road_wheel_angle', FLOAT64, ('road_wheel_angle',), 'rad',
-           'road-wheel angle ψ = atan2(r21, r11): the heading of the wheel in the ground plane, '
-           'positive left',
+           'road-wheel angle ψ = atan2(r21, r11): the heading of the wheel in the ground plane '
+           '(static toe included), positive left',
            (Column('road_wheel_angle_rad', 'psi[deg]', DEGREES),)),
 )
 
