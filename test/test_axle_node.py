@@ -321,6 +321,29 @@ def test_parameter_changes_apply_all_or_none(axle_node):
         reconfigure(process, client, {name: AXLE_DEFAULTS[name] for name in changes})
 
 
+@pytest.mark.parametrize('input_', ['steering_wheel', 'bicycle'])
+def test_mounted_wheels_give_the_cores_outputs(axle_node, input_):
+    """Static camber and toe per wheel: at centre each wheel heads at its toe, psi_b is 0."""
+    process, client = axle_node
+    changes = {'left.static_camber': -0.02, 'left.static_toe': -0.004,
+               'right.static_camber': 0.015, 'right.static_toe': 0.003}
+    try:
+        values = reconfigure(process, client, dict(changes, input=input_))
+        for angle in (0.0, 0.3, -0.2):
+            outputs = ask(client, values, angle)
+            assert_axle_outputs_match(outputs, values, input_theta(values, angle))
+        outputs = ask(client, values, 0.0)
+        for side in SIDES:
+            assert outputs[f'{side}/road_wheel_angle'].data == pytest.approx(
+                changes[f'{side}.static_toe'], abs=1e-16)
+            assert outputs[f'{side}/camber'].data == pytest.approx(
+                changes[f'{side}.static_camber'], abs=1e-16)
+        assert outputs['bicycle_angle'].data == 0.0
+    finally:
+        reconfigure(process, client, {name: AXLE_DEFAULTS[name]
+                                      for name in (*changes, 'input')})
+
+
 def test_markers_show_both_wheels_and_the_linkage(axle_node):
     process, client = axle_node
     values = dict(AXLE_DEFAULTS)

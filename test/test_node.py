@@ -257,7 +257,28 @@ def test_atomic_change_of_several_parameters(tunable_node):
                          -0.3, frame_id)
 
 
+def test_static_camber_and_toe_mount_the_wheel_at_run_time(tunable_node):
+    """At delta = 0 the mounted wheel's camber and road-wheel angle are its static ones."""
+    _, client = tunable_node
+    old_values = current_geometry_values(client)
+    mounting = {'static_camber': -0.02, 'static_toe': 0.005}
+    assert client.set_parameters_atomically(mounting).successful
+    frame_id = client.get_parameters(['frame_id'])['frame_id']
+    geometry = geometry_from_parameters(dict(old_values, **mounting))
+    for delta in (0.0, 0.35):
+        outputs = ask_angle(client, delta)
+        assert_outputs_match(outputs, geometry, delta, frame_id)
+    outputs = ask_angle(client, 0.0)
+    values = dict(zip((output.topic for output in OUTPUTS), outputs))
+    assert values['camber'].data == pytest.approx(-0.02, abs=1e-16)
+    assert values['road_wheel_angle'].data == pytest.approx(0.005, abs=1e-16)
+    assert values['jacking_height'].data == 0.0
+    assert client.set_parameters_atomically({'static_camber': 0.0,
+                                             'static_toe': 0.0}).successful
+
+
 @pytest.mark.parametrize('name, value', [
+    ('static_toe', 0.6),
     ('wheel_radius', -1.0),
     ('wheel_radius', 0.0),
     ('wheel_radius', math.nan),
