@@ -53,6 +53,7 @@ zero length or horizontal, a non-finite number, a wheel without a cylinder or no
 joint, unequal radii or both wheels on one side of an axle.
 """
 
+from dataclasses import replace
 import math
 import threading
 from typing import NamedTuple
@@ -62,8 +63,9 @@ import numpy as np
 from urdf_parser_py import urdf as urdf_model
 from urdf_parser_py.xml_reflection import core as xml_reflection
 
-from .kinematics import KingpinGeometry
-from .parameters import SPECS
+from .parameters import axle_from_parameters
+from .parameters import geometry_from_parameters
+from .parameters import ParameterError
 
 # The largest description taken, in bytes of UTF-8.
 MAX_DESCRIPTION_BYTES = 10 * 1024 * 1024
@@ -476,15 +478,6 @@ def _snapped(angle):
     return 0.0 if abs(angle) < ROUND_OFF else angle
 
 
-def _checked_geometry(parameters):
-    """Return the KingpinGeometry of WHEEL_PARAMETERS, each within its node parameter's range."""
-    for name, value in parameters.items():
-        reason = SPECS[name].reason_to_reject(value) if name in SPECS else None
-        if reason:
-            raise ValueError(reason)
-    return KingpinGeometry(**parameters)
-
-
 def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
     """Return the UrdfWheel of one steering joint, its positions in the base frame."""
     joint = _steering_joint(robot, steering_joint)
@@ -497,8 +490,8 @@ def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
     centre = cylinder[:3, 3]
     parameters = wheel_parameters(axis, axis_point, centre, spin, radius)
     try:
-        geometry = _checked_geometry(parameters)
-    except ValueError as error:
+        geometry = geometry_from_parameters(parameters)
+    except ParameterError as error:
         raise UrdfError(f'steering joint {steering_joint!r} with wheel link {link!r}: '
                         f'{error}') from None
     steering_limits = tuple(sorted(sign * limit for limit in limits))
@@ -550,3 +543,28 @@ def axle_from_urdf(description, left_joint, right_joint, left_wheel_link=None,
         parameters.update((f'{side}.{name}', wheel.parameters[name])
                           for name in AXLE_SIDE_PARAMETERS)
     return UrdfAxle(base[0], left, right, origin, track, parameters)
+
+
+def axle_geometry(axle, values=None):
+    """
+    Return the axle.AxleGeometry of a UrdfAxle, with the linkage of the axle node's parameters.
+
+    values: axle node parameter values for what a URDF does not give (linkage, wheelbase, rack
+    and tie rods, ...; parameters.AXLE_DEFAULTS for those missing); the geometry parameters
+    are the URDF's (UrdfAxle.parameters), and each AxleSide.origin is its wheel centre minus
+    A's origin, exactly, instead of (0, +-track/2, 0): positions of solve_axle are then in A,
+    and in B with UrdfAxle.origin added. Raises UrdfError naming the parameter that does not fit.
+    """
+    merged = dict(values or {})
+    merged.update(axle.parameters)
+    try:
+        unplaced = axle_from_parameters(merged)
+        left, right = (
+            replace(side, origin=tuple(c - a for c, a in zip(wheel.origin, axle.origin)))
+            for side, wheel in zip(unplaced.sides, (axle.left, axle.right)))
+        geometry = replace(unplaced, left=left, right=right)
+        geometry.reach, geometry.bicycle_angle_reach    # cached, as axle_from_parameters does
+    except ValueError as error:     # ParameterError is one
+        raise UrdfError(f'the axle of steering joints {axle.left.steering_joint!r} and '
+                        f'{axle.right.steering_joint!r}: {error}') from None
+    return geometry

@@ -19,9 +19,11 @@ import math
 
 import numpy as np
 import pytest
+from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.urdf import axle_from_urdf
+from steer_tyre_kinematics.urdf import axle_geometry
 from steer_tyre_kinematics.urdf import MAX_DESCRIPTION_BYTES
 from steer_tyre_kinematics.urdf import UrdfError
 from steer_tyre_kinematics.urdf import wheel_from_urdf
@@ -169,6 +171,35 @@ def test_axle_left_is_the_wheel_on_plus_y_whatever_the_names(case):
         for name in ('caster_angle', 'lean_angle', 'kingpin_offset_x', 'kingpin_offset_y',
                      'static_camber', 'static_toe'):
             assert axle.parameters[f'{side}.{name}'] == wheel.parameters[name]
+
+
+@pytest.mark.parametrize('linkage', ['ackermann', 'rack'])
+@pytest.mark.parametrize('case', CASES)
+def test_axle_geometry_places_each_wheel_as_the_urdf_does(case, linkage):
+    car = CASES[case]
+    text = car_urdf(car)
+    robot = parse(text)
+    axle = axle_from_urdf(text, steering_joint(car, 'left'), steering_joint(car, 'right'))
+    geometry = axle_geometry(axle, {'linkage': linkage, 'wheelbase': 2.7})
+    for side, wheel in zip(geometry.sides, (axle.left, axle.right)):
+        assert side.origin == tuple(c - a for c, a in zip(wheel.origin, axle.origin))
+    # The wheel in A plus A's origin is the wheel in B (its steering angle from the linkage).
+    placed = axle._replace(left=axle.left._replace(origin=axle.origin),
+                           right=axle.right._replace(origin=axle.origin))
+    for theta in (-4.0, -1.0, 0.0, 2.5):
+        state = solve_axle(geometry, theta)
+        for delta, wheel, wheel_in_a, name in zip(state.steering_angles, (axle.left, axle.right),
+                                                  state.wheels, ('left', 'right')):
+            pose = urdf_wheel_pose(robot, wheel.steering_joint, wheel.wheel_link,
+                                   axle.base_frame, wheel.joint_sign * delta)
+            assert_pose_matches(getattr(placed, name), pose, wheel_in_a, 1e-12)
+
+
+def test_axle_geometry_that_does_not_fit_names_the_parameter():
+    car = Car()
+    axle = axle_from_urdf(car_urdf(car), steering_joint(car, 'left'), steering_joint(car, 'right'))
+    with pytest.raises(UrdfError, match='wheelbase must be'):
+        axle_geometry(axle, {'wheelbase': -1.0})
 
 
 def test_axle_refusals():

@@ -92,9 +92,7 @@ def test_sweep_columns_are_the_urdf_kinematics(capsys, tmp_path, written, case, 
             assert columns[name][row] == pytest.approx(value, abs=tolerance), (name, q)
 
 
-@pytest.mark.parametrize('case', [name for name, car in CASES.items()
-                                  if (car.left.static_camber, car.left.static_toe) == (0, 0)
-                                  and car.left.written_cylinder_rpy is None])
+@pytest.mark.parametrize('case', CASES)
 def test_import_then_sweep_gives_the_same_frame_free_columns(capsys, tmp_path, written, case):
     car, path = CASES[case], written(case)
     joint = steering_joint(car, 'left')
