@@ -219,8 +219,7 @@ def values_from_arguments(arguments, wheel=None):
     values = (load_parameters_file(arguments.params_file) if arguments.params_file
               else dict(DEFAULTS))
     if wheel is not None:
-        values.update((name, value) for name, value in wheel.parameters.items()
-                      if name in SPECS)
+        values.update(wheel.parameters)
     for flag, (name, factor) in PARAMETER_FLAGS.items():
         value = getattr(arguments, flag)
         if value is not None:

@@ -189,8 +189,7 @@ def wheel_report(wheel, title):
 
 def _wheel_values(wheel):
     """Return the wheel node's parameter values of a UrdfWheel over its defaults."""
-    values = dict(DEFAULTS)
-    values.update((name, value) for name, value in wheel.parameters.items() if name in SPECS)
+    values = dict(DEFAULTS, **wheel.parameters)
     if SPECS['wheel_width'].reason_to_reject(wheel.wheel_width) is None:
         values['wheel_width'] = wheel.wheel_width
     return values
@@ -199,8 +198,7 @@ def _wheel_values(wheel):
 def _axle_values(axle):
     """Return the axle node's parameter values of a UrdfAxle over its defaults, checked."""
     values = dict(AXLE_DEFAULTS, linkage=AXLE_LINKAGE)
-    values.update((name, value) for name, value in axle.parameters.items()
-                  if name in AXLE_TABLE.specs)
+    values.update(axle.parameters)
     width = min(axle.left.wheel_width, axle.right.wheel_width)
     if AXLE_TABLE.specs['wheel_width'].reason_to_reject(width) is None:
         values['wheel_width'] = width

@@ -268,3 +268,17 @@ def test_the_urdf_page_shows_what_the_import_prints(capsys, tmp_path, monkeypatc
     status, out, _ = run(urdf_command.main, capsys, *command[1:])
     assert status == 0
     assert f'```text\n{out}```\n' in page
+
+
+def test_sweep_urdf_of_road_wheel_angles_includes_the_static_toe(capsys, tmp_path, written):
+    car, path = CASES['cambered_toed'], written('cambered_toed')
+    output = tmp_path / 'psi.csv'
+    assert run(sweep.main, capsys, '--urdf', path, '--steering-joint',
+               steering_joint(car, 'left'), '--input-angle', 'road_wheel', '--from', -10,
+               '--to', 10, '--step', 5, '--csv', output)[0] == 0
+    columns = read_csv(output)
+    np.testing.assert_allclose(columns['road_wheel_angle_rad'],
+                               np.radians([-10, -5, 0, 5, 10]), rtol=0, atol=1e-12)
+    # At psi = 0 the wheel toed 1 deg out is steered 1 deg back, about: delta < 0.
+    assert columns['delta_rad'][2] < 0.0
+    np.testing.assert_array_equal(columns['joint_position_rad'], columns['delta_rad'])
