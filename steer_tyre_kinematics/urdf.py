@@ -390,8 +390,13 @@ def _joint_limits(joint):
     return (float(lower), float(upper))
 
 
-def _wheel_candidates(robot, joint, base_pose, wheel_link):
-    """Return [(link, transform of its cylinder in B, radius, length)] of the wheel link(s)."""
+def _wheel_cylinder(robot, joint, base_pose, wheel_link):
+    """
+    Return ((link, 4x4 of its cylinder in B, radius, length), 4x4 of the joint frame in B).
+
+    The wheel link is wheel_link, checked, or (None) the module docstring's choice below the
+    steering joint; every joint at 0. Raises UrdfError.
+    """
     below = _descendants(robot, joint.child, WHEEL_CHAIN_JOINT_TYPES)
     if wheel_link is not None:
         if wheel_link not in robot.link_map:
@@ -482,7 +487,7 @@ def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
     """Return the UrdfWheel of one steering joint, its positions in the base frame."""
     joint = _steering_joint(robot, steering_joint)
     limits = _joint_limits(joint)
-    (link, cylinder, radius, length), joint_pose = _wheel_candidates(
+    (link, cylinder, radius, length), joint_pose = _wheel_cylinder(
         robot, joint, base_pose, wheel_link)
     axis, axis_point, sign = _kingpin(joint, joint_pose)
     spin = cylinder[:3, 2] / np.linalg.norm(cylinder[:3, 2])
