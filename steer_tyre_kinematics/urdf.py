@@ -17,7 +17,9 @@ A steered wheel's geometry from the vehicle's URDF, in the paper's terms, placed
 
 Pure: urdf_parser_py (ROS's own URDF parser, the registry's urdfdom-py) and numpy; no rclpy, no
 files. wheel_from_urdf and axle_from_urdf take the URDF text and joint names and give the wheel
-node's (or the axle node's) geometry parameters, exactly, and where frame C (or A) lies in B.
+node's (or the axle node's) geometry parameters, exactly, and where frame C (or A) lies in B;
+state_in_base moves a wheel state's positions from C to B, and axle_geometry places an axle's
+wheels in A where the URDF has them.
 
 Frames: B is a link of the URDF (REP-103: x forward, y left, z up), by default ``base_link``
 if the URDF has it, else its root. Every joint is at rest (position 0), the steering joint
