@@ -16,6 +16,7 @@
 
 from dataclasses import replace
 import math
+import random
 
 import numpy as np
 import pytest
@@ -312,4 +313,25 @@ def test_transmissions_and_gazebo_elements_are_neither_read_nor_printed(capfd):
                                  '</actuator></transmission></robot>')
     assert wheel_from_urdf(text, steering_joint(car, 'left')) == \
         wheel_from_urdf(car_urdf(car), steering_joint(car, 'left'))
+    assert capfd.readouterr() == ('', '')
+
+
+def test_mangled_descriptions_give_a_wheel_or_one_line(capfd):
+    """Random cuts and splices of the cars' URDFs: never an exception other than UrdfError."""
+    rng = random.Random(30)
+    texts = [car_urdf(car) for car in CASES.values()]
+    splices = ('nan', 'inf', '1e400', '', '"', '<', '>', '&x;', '0 0', '1 2 3 4', 'fixed',
+               'floating', 'planar', '-0', '1e-320')
+    refused = 0
+    for _ in range(400):
+        text = rng.choice(texts)
+        for _ in range(rng.randint(1, 3)):
+            at = rng.randrange(len(text))
+            text = text[:at] + rng.choice(splices) + text[at + rng.randint(0, 8):]
+        try:
+            axle_from_urdf(text, 'front_left_steering_joint', 'front_right_steering_joint')
+        except UrdfError as error:
+            refused += 1
+            assert '\n' not in str(error)
+    assert refused > 300
     assert capfd.readouterr() == ('', '')
