@@ -55,6 +55,8 @@ zero length or horizontal, a non-finite number, a wheel without a cylinder or no
 joint, unequal radii or both wheels on one side of an axle.
 """
 
+from collections import Counter
+from collections import deque
 from dataclasses import replace
 import math
 import threading
@@ -221,7 +223,7 @@ def _check_tree(robot):
         names = [item.name for item in items]
         if any(not isinstance(name, str) or not name for name in names):
             raise UrdfError(f'a {kind} of the URDF has no name')
-        repeated = sorted({name for name in names if names.count(name) > 1})
+        repeated = sorted(name for name, count in Counter(names).items() if count > 1)
         if repeated:
             raise UrdfError(f'two {kind}s are named {repeated[0]!r}')
     links = {link.name for link in robot.links}
@@ -250,22 +252,22 @@ def _check_tree(robot):
 
 def _descendants(robot, link, joint_types):
     """
-    Return {link: path of joints from link} of link and every link below it, breadth first.
+    Return {link: the joint above it} of link (None) and every link below it, breadth first.
 
-    joint_types: the joint types followed (None: every type).
+    joint_types: the joint types followed (None: every type). Parents come before their
+    children in the mapping's order.
     """
-    paths, queue = {link: ()}, [link]
+    above, queue = {link: None}, deque([link])
     children = {}
     for joint in robot.joints:
         children.setdefault(joint.parent, []).append(joint)
     while queue:
-        parent = queue.pop(0)
+        parent = queue.popleft()
         for joint in children.get(parent, ()):
-            if joint_types is None or joint.type in joint_types:
-                if joint.child not in paths:
-                    paths[joint.child] = paths[parent] + (joint,)
-                    queue.append(joint.child)
-    return paths
+            if (joint_types is None or joint.type in joint_types) and joint.child not in above:
+                above[joint.child] = joint
+                queue.append(joint.child)
+    return above
 
 
 def _finite_vector(values, what, length=3):
@@ -392,6 +394,23 @@ def _joint_limits(joint):
     return (float(lower), float(upper))
 
 
+def _pose_below(above, link, poses):
+    """
+    Return the 4x4 pose of link in the top link of _descendants' mapping above, at rest.
+
+    poses: {link: pose} of those worked out before, which this extends: each link's once.
+    """
+    chain = []
+    while link not in poses and above[link] is not None:
+        chain.append(above[link])
+        link = above[link].parent
+    pose = poses.get(link, np.eye(4))
+    for joint in reversed(chain):
+        pose = pose @ _origin_transform(joint.origin, f'joint {joint.name!r}')
+        poses[joint.child] = pose
+    return pose
+
+
 def _wheel_cylinder(robot, joint, base_pose, wheel_link):
     """
     Return ((link, 4x4 of its cylinder in B, radius, length), 4x4 of the joint frame in B).
@@ -412,7 +431,7 @@ def _wheel_cylinder(robot, joint, base_pose, wheel_link):
         links = list(below)
     joint_pose = np.linalg.solve(base_pose, _pose_in_root(robot, joint.parent)) @ \
         _origin_transform(joint.origin, f'joint {joint.name!r}')
-    candidates = []
+    candidates, poses = [], {}
     for link in links:
         cylinder = _cylinder(robot.link_map[link])
         if cylinder is None:
@@ -421,7 +440,7 @@ def _wheel_cylinder(robot, joint, base_pose, wheel_link):
                                 'give the wheel radius')
             continue
         origin, radius, length = cylinder
-        transform = joint_pose @ _chain_transform(below[link]) @ origin
+        transform = joint_pose @ _pose_below(below, link, poses) @ origin
         spin = transform[:3, 2]
         if abs(spin[1]) >= math.cos(SPIN_AXIS_CONE):
             candidates.append((link, transform, radius, length))
