@@ -17,7 +17,9 @@ A steered wheel's geometry from the vehicle's URDF, in the paper's terms, placed
 
 Pure: urdf_parser_py (ROS's own URDF parser, the registry's urdfdom-py) and numpy; no rclpy, no
 files. wheel_from_urdf and axle_from_urdf take the URDF text and joint names and give the wheel
-node's (or the axle node's) geometry parameters, exactly, and where frame C (or A) lies in B.
+node's (or the axle node's) geometry parameters, exactly, and where frame C (or A) lies in B;
+state_in_base moves a wheel state's positions from C to B, and axle_geometry places an axle's
+wheels in A where the URDF has them.
 
 Frames: B is a link of the URDF (REP-103: x forward, y left, z up), by default ``base_link``
 if the URDF has it, else its root. Every joint is at rest (position 0), the steering joint
@@ -53,6 +55,9 @@ zero length or horizontal, a non-finite number, a wheel without a cylinder or no
 joint, unequal radii or both wheels on one side of an axle.
 """
 
+from collections import Counter
+from collections import deque
+from dataclasses import replace
 import math
 import threading
 from typing import NamedTuple
@@ -62,8 +67,9 @@ import numpy as np
 from urdf_parser_py import urdf as urdf_model
 from urdf_parser_py.xml_reflection import core as xml_reflection
 
-from .kinematics import KingpinGeometry
-from .parameters import SPECS
+from .parameters import axle_from_parameters
+from .parameters import geometry_from_parameters
+from .parameters import ParameterError
 
 # The largest description taken, in bytes of UTF-8.
 MAX_DESCRIPTION_BYTES = 10 * 1024 * 1024
@@ -217,7 +223,7 @@ def _check_tree(robot):
         names = [item.name for item in items]
         if any(not isinstance(name, str) or not name for name in names):
             raise UrdfError(f'a {kind} of the URDF has no name')
-        repeated = sorted({name for name in names if names.count(name) > 1})
+        repeated = sorted(name for name, count in Counter(names).items() if count > 1)
         if repeated:
             raise UrdfError(f'two {kind}s are named {repeated[0]!r}')
     links = {link.name for link in robot.links}
@@ -246,22 +252,22 @@ def _check_tree(robot):
 
 def _descendants(robot, link, joint_types):
     """
-    Return {link: path of joints from link} of link and every link below it, breadth first.
+    Return {link: the joint above it} of link (None) and every link below it, breadth first.
 
-    joint_types: the joint types followed (None: every type).
+    joint_types: the joint types followed (None: every type). Parents come before their
+    children in the mapping's order.
     """
-    paths, queue = {link: ()}, [link]
+    above, queue = {link: None}, deque([link])
     children = {}
     for joint in robot.joints:
         children.setdefault(joint.parent, []).append(joint)
     while queue:
-        parent = queue.pop(0)
+        parent = queue.popleft()
         for joint in children.get(parent, ()):
-            if joint_types is None or joint.type in joint_types:
-                if joint.child not in paths:
-                    paths[joint.child] = paths[parent] + (joint,)
-                    queue.append(joint.child)
-    return paths
+            if (joint_types is None or joint.type in joint_types) and joint.child not in above:
+                above[joint.child] = joint
+                queue.append(joint.child)
+    return above
 
 
 def _finite_vector(values, what, length=3):
@@ -388,8 +394,30 @@ def _joint_limits(joint):
     return (float(lower), float(upper))
 
 
-def _wheel_candidates(robot, joint, base_pose, wheel_link):
-    """Return [(link, transform of its cylinder in B, radius, length)] of the wheel link(s)."""
+def _pose_below(above, link, poses):
+    """
+    Return the 4x4 pose of link in the top link of _descendants' mapping above, at rest.
+
+    poses: {link: pose} of those worked out before, which this extends: each link's once.
+    """
+    chain = []
+    while link not in poses and above[link] is not None:
+        chain.append(above[link])
+        link = above[link].parent
+    pose = poses.get(link, np.eye(4))
+    for joint in reversed(chain):
+        pose = pose @ _origin_transform(joint.origin, f'joint {joint.name!r}')
+        poses[joint.child] = pose
+    return pose
+
+
+def _wheel_cylinder(robot, joint, base_pose, wheel_link):
+    """
+    Return ((link, 4x4 of its cylinder in B, radius, length), 4x4 of the joint frame in B).
+
+    The wheel link is wheel_link, checked, or (None) the module docstring's choice below the
+    steering joint; every joint at 0. Raises UrdfError.
+    """
     below = _descendants(robot, joint.child, WHEEL_CHAIN_JOINT_TYPES)
     if wheel_link is not None:
         if wheel_link not in robot.link_map:
@@ -403,7 +431,7 @@ def _wheel_candidates(robot, joint, base_pose, wheel_link):
         links = list(below)
     joint_pose = np.linalg.solve(base_pose, _pose_in_root(robot, joint.parent)) @ \
         _origin_transform(joint.origin, f'joint {joint.name!r}')
-    candidates = []
+    candidates, poses = [], {}
     for link in links:
         cylinder = _cylinder(robot.link_map[link])
         if cylinder is None:
@@ -412,7 +440,7 @@ def _wheel_candidates(robot, joint, base_pose, wheel_link):
                                 'give the wheel radius')
             continue
         origin, radius, length = cylinder
-        transform = joint_pose @ _chain_transform(below[link]) @ origin
+        transform = joint_pose @ _pose_below(below, link, poses) @ origin
         spin = transform[:3, 2]
         if abs(spin[1]) >= math.cos(SPIN_AXIS_CONE):
             candidates.append((link, transform, radius, length))
@@ -476,20 +504,11 @@ def _snapped(angle):
     return 0.0 if abs(angle) < ROUND_OFF else angle
 
 
-def _checked_geometry(parameters):
-    """Return the KingpinGeometry of WHEEL_PARAMETERS, each within its node parameter's range."""
-    for name, value in parameters.items():
-        reason = SPECS[name].reason_to_reject(value) if name in SPECS else None
-        if reason:
-            raise ValueError(reason)
-    return KingpinGeometry(**parameters)
-
-
 def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
     """Return the UrdfWheel of one steering joint, its positions in the base frame."""
     joint = _steering_joint(robot, steering_joint)
     limits = _joint_limits(joint)
-    (link, cylinder, radius, length), joint_pose = _wheel_candidates(
+    (link, cylinder, radius, length), joint_pose = _wheel_cylinder(
         robot, joint, base_pose, wheel_link)
     axis, axis_point, sign = _kingpin(joint, joint_pose)
     spin = cylinder[:3, 2] / np.linalg.norm(cylinder[:3, 2])
@@ -497,8 +516,8 @@ def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
     centre = cylinder[:3, 3]
     parameters = wheel_parameters(axis, axis_point, centre, spin, radius)
     try:
-        geometry = _checked_geometry(parameters)
-    except ValueError as error:
+        geometry = geometry_from_parameters(parameters)
+    except ParameterError as error:
         raise UrdfError(f'steering joint {steering_joint!r} with wheel link {link!r}: '
                         f'{error}') from None
     steering_limits = tuple(sorted(sign * limit for limit in limits))
@@ -550,3 +569,28 @@ def axle_from_urdf(description, left_joint, right_joint, left_wheel_link=None,
         parameters.update((f'{side}.{name}', wheel.parameters[name])
                           for name in AXLE_SIDE_PARAMETERS)
     return UrdfAxle(base[0], left, right, origin, track, parameters)
+
+
+def axle_geometry(axle, values=None):
+    """
+    Return the axle.AxleGeometry of a UrdfAxle, with the linkage of the axle node's parameters.
+
+    values: axle node parameter values for what a URDF does not give (linkage, wheelbase, rack
+    and tie rods, ...; parameters.AXLE_DEFAULTS for those missing); the geometry parameters
+    are the URDF's (UrdfAxle.parameters), and each AxleSide.origin is its wheel centre minus
+    A's origin, exactly, instead of (0, +-track/2, 0): positions of solve_axle are then in A,
+    and in B with UrdfAxle.origin added. Raises UrdfError naming the parameter that does not fit.
+    """
+    merged = dict(values or {})
+    merged.update(axle.parameters)
+    try:
+        unplaced = axle_from_parameters(merged)
+        left, right = (
+            replace(side, origin=tuple(c - a for c, a in zip(wheel.origin, axle.origin)))
+            for side, wheel in zip(unplaced.sides, (axle.left, axle.right)))
+        geometry = replace(unplaced, left=left, right=right)
+        geometry.reach, geometry.bicycle_angle_reach    # cached, as axle_from_parameters does
+    except ValueError as error:     # ParameterError is one
+        raise UrdfError(f'the axle of steering joints {axle.left.steering_joint!r} and '
+                        f'{axle.right.steering_joint!r}: {error}') from None
+    return geometry

@@ -16,12 +16,15 @@
 
 from dataclasses import replace
 import math
+import random
 
 import numpy as np
 import pytest
+from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.urdf import axle_from_urdf
+from steer_tyre_kinematics.urdf import axle_geometry
 from steer_tyre_kinematics.urdf import MAX_DESCRIPTION_BYTES
 from steer_tyre_kinematics.urdf import UrdfError
 from steer_tyre_kinematics.urdf import wheel_from_urdf
@@ -171,6 +174,35 @@ def test_axle_left_is_the_wheel_on_plus_y_whatever_the_names(case):
             assert axle.parameters[f'{side}.{name}'] == wheel.parameters[name]
 
 
+@pytest.mark.parametrize('linkage', ['ackermann', 'rack'])
+@pytest.mark.parametrize('case', CASES)
+def test_axle_geometry_places_each_wheel_as_the_urdf_does(case, linkage):
+    car = CASES[case]
+    text = car_urdf(car)
+    robot = parse(text)
+    axle = axle_from_urdf(text, steering_joint(car, 'left'), steering_joint(car, 'right'))
+    geometry = axle_geometry(axle, {'linkage': linkage, 'wheelbase': 2.7})
+    for side, wheel in zip(geometry.sides, (axle.left, axle.right)):
+        assert side.origin == tuple(c - a for c, a in zip(wheel.origin, axle.origin))
+    # The wheel in A plus A's origin is the wheel in B (its steering angle from the linkage).
+    placed = axle._replace(left=axle.left._replace(origin=axle.origin),
+                           right=axle.right._replace(origin=axle.origin))
+    for theta in (-4.0, -1.0, 0.0, 2.5):
+        state = solve_axle(geometry, theta)
+        for delta, wheel, wheel_in_a, name in zip(state.steering_angles, (axle.left, axle.right),
+                                                  state.wheels, ('left', 'right')):
+            pose = urdf_wheel_pose(robot, wheel.steering_joint, wheel.wheel_link,
+                                   axle.base_frame, wheel.joint_sign * delta)
+            assert_pose_matches(getattr(placed, name), pose, wheel_in_a, 1e-12)
+
+
+def test_axle_geometry_that_does_not_fit_names_the_parameter():
+    car = Car()
+    axle = axle_from_urdf(car_urdf(car), steering_joint(car, 'left'), steering_joint(car, 'right'))
+    with pytest.raises(UrdfError, match='wheelbase must be'):
+        axle_geometry(axle, {'wheelbase': -1.0})
+
+
 def test_axle_refusals():
     car = Car()
     text = car_urdf(car)
@@ -281,4 +313,25 @@ def test_transmissions_and_gazebo_elements_are_neither_read_nor_printed(capfd):
                                  '</actuator></transmission></robot>')
     assert wheel_from_urdf(text, steering_joint(car, 'left')) == \
         wheel_from_urdf(car_urdf(car), steering_joint(car, 'left'))
+    assert capfd.readouterr() == ('', '')
+
+
+def test_mangled_descriptions_give_a_wheel_or_one_line(capfd):
+    """Random cuts and splices of the cars' URDFs: never an exception other than UrdfError."""
+    rng = random.Random(30)
+    texts = [car_urdf(car) for car in CASES.values()]
+    splices = ('nan', 'inf', '1e400', '', '"', '<', '>', '&x;', '0 0', '1 2 3 4', 'fixed',
+               'floating', 'planar', '-0', '1e-320')
+    refused = 0
+    for _ in range(400):
+        text = rng.choice(texts)
+        for _ in range(rng.randint(1, 3)):
+            at = rng.randrange(len(text))
+            text = text[:at] + rng.choice(splices) + text[at + rng.randint(0, 8):]
+        try:
+            axle_from_urdf(text, 'front_left_steering_joint', 'front_right_steering_joint')
+        except UrdfError as error:
+            refused += 1
+            assert '\n' not in str(error)
+    assert refused > 300
     assert capfd.readouterr() == ('', '')
