@@ -13,7 +13,7 @@
   per writer. What it costs: a reader's request to resend a lost sample within 10 ms of its
   sending is ignored, and the sample is sent again when the reader asks again, after a later
   heartbeat of the writer (at the latest its periodic one, every 3 s); the outputs' KEEP_LAST
-  history of 100 holds 100 ms of them at 1 kHz. Measured in doc/performance.md ("Steered axle
+  history of 1000 holds 1 s of them at 1 kHz. Measured in doc/performance.md ("Steered axle
   node").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

@@ -50,9 +50,6 @@ ACKERMANN_TYPE = 'ackermann_msgs/msg/AckermannDriveStamped'
 # not under the node's namespace.
 TF_TOPIC = '/tf'
 TF_TYPE = 'tf2_msgs/msg/TFMessage'
-# tf2_ros's TransformBroadcaster offers RELIABLE, VOLATILE, KEEP_LAST of this depth
-# (DynamicBroadcasterQoS), which ros2 bag record keeps as the /tf topic's offered QoS.
-TF_QOS_DEPTH = 100
 
 FLOAT64 = 'std_msgs/msg/Float64'
 POINT_STAMPED = 'geometry_msgs/msg/PointStamped'
@@ -61,15 +58,25 @@ POSE_STAMPED = 'geometry_msgs/msg/PoseStamped'
 # What fills the outputs: the fields of kinematics.WheelState, then those computed beside it.
 QUANTITIES = WheelState._fields + ('kingpin_moment',)
 
-# Outputs are RELIABLE and VOLATILE with a KEEP_LAST history of this depth. 100 messages hold
-# 100 ms at 1 kHz: with 10, stalls of the shared machine lost inputs at 500 Hz (bench/run.py).
-OUTPUT_QOS_DEPTH = 100
 # The inputs' KEEP_LAST history (reliability: parameter input_qos), 1 s at 1 kHz: the inputs
 # of a burst that the node takes slower than they come (a sender catching up after a stall, a
 # bag played fast) wait instead of being dropped. A sender's 333 ms pause at 1 kHz lost 215 to
 # 231 of the axle node's inputs with 100, none with 1000 (doc/performance.md). Under a
 # sustained overload the outputs then lag by up to this many inputs.
 INPUT_QOS_DEPTH = 1000
+# Outputs are RELIABLE and VOLATILE with a KEEP_LAST history as deep as the inputs': the node
+# answers the inputs waiting in its input history faster than a reader acknowledges them, and a
+# writer's KEEP_LAST history overwrites samples that a reliable reader has not yet received
+# (with 100, a burst of 400 inputs lost 9 to 61 of them on a machine 2.5 times faster than this
+# one). Fast DDS drops a sample from a VOLATILE writer's history once every reader has
+# acknowledged it, so the history holds only the samples in flight (doc/performance.md: the
+# memory and CPU this costs).
+OUTPUT_QOS_DEPTH = INPUT_QOS_DEPTH
+# /tf, per input as the outputs, with their depth and the reliability and durability of tf2_ros's
+# TransformBroadcaster (DynamicBroadcasterQoS: RELIABLE, VOLATILE, KEEP_LAST 100). Depth is no
+# part of QoS matching, so every TF listener matches it as a broadcaster's; ros2 bag record
+# keeps it as the /tf topic's offered QoS.
+TF_QOS_DEPTH = OUTPUT_QOS_DEPTH
 
 # Not per input: RViz markers of the latest state, at most marker_rate Hz while subscribed, and
 # the status of the steering input every diagnostics_period s on diagnostic_updater's absolute

@@ -16,8 +16,9 @@
 """
 A dynamic TF broadcaster without tf2_ros: tf2_msgs/msg/TFMessage bytes on /tf.
 
-It offers what tf2_ros's TransformBroadcaster offers (RELIABLE, VOLATILE, KEEP_LAST
-interface.TF_QOS_DEPTH), so TF listeners and ros2 bag record treat it as one. Each publish()
+It offers what tf2_ros's TransformBroadcaster offers (RELIABLE, VOLATILE, KEEP_LAST), so TF
+listeners and ros2 bag record treat it as one, with the outputs' depth (interface.TF_QOS_DEPTH)
+instead of the broadcaster's 100. Each publish()
 sends one message of every transform of its frames, as messages.tf_message_encoder encodes it.
 """
 

@@ -29,6 +29,7 @@ from rosbags.interfaces import QosHistory
 from rosbags.interfaces import QosReliability
 from steer_tyre_kinematics.bag import cdr
 from steer_tyre_kinematics.bag import conversion
+from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.kinematics import KingpinGeometry
 from steer_tyre_kinematics.kinematics import solve
@@ -53,8 +54,10 @@ from test_tf_frames import compose
 TF = '/tf'
 TF_MESSAGE = 'tf2_msgs/msg/TFMessage'
 JOINT_STATE = 'sensor_msgs/msg/JointState'
-# tf2_ros's TransformBroadcaster: rclcpp::QoS(100), i.e. KEEP_LAST 100, RELIABLE, VOLATILE.
-BROADCASTER_QOS = (QosHistory.KEEP_LAST, 100, QosReliability.RELIABLE, QosDurability.VOLATILE)
+# The node's /tf: tf2_ros's TransformBroadcaster's KEEP_LAST, RELIABLE, VOLATILE, with the
+# outputs' depth.
+BROADCASTER_QOS = (QosHistory.KEEP_LAST, OUTPUT_QOS_DEPTH, QosReliability.RELIABLE,
+                   QosDurability.VOLATILE)
 
 
 def tf_message_cdr(sec, nanosec, frames, transforms):

@@ -57,8 +57,14 @@ from std_msgs.msg import Float64
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.interface import AXLE_QUANTITIES
 from steer_tyre_kinematics.interface import axle_quantity_values
-from steer_tyre_kinematics.kinematics import solve_float
+from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
+from steer_tyre_kinematics.interface import output_numbers
+from steer_tyre_kinematics.interface import QUANTITIES
+from steer_tyre_kinematics.interface import quantity_values
+from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import steering_angle_from_road_wheel_angle
+from steer_tyre_kinematics.messages import message_class
+from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import ParameterError
@@ -89,8 +95,14 @@ FLOOD_S = 10.0
 AXLE_PARAMS_FILE_CASES = 10
 AXLE_FLOOD_S = 5.0
 # Inputs published back to back by the burst test: four times the input history of 100 that lost
-# most of them.
+# most of them; and by the recorded burst test, as many as the input history holds.
 BURST_INPUTS = 400
+RECORDED_BURST_INPUTS = INPUT_QOS_DEPTH
+# s: a bound on the wait for a burst's answers, generous for 2 shared cores (1,000 inputs to the
+# axle node with all outputs read took 3.6 s here).
+BURST_TIMEOUT_S = 120.0
+# Probes, one every 0.25 s, until the node's writers have matched the burst's readers.
+BURST_PROBES = 80
 # The TF child frames: the wheel node's, the axle node's two.
 CHILD_FRAME_PARAMETERS = ('tf_child_frame', 'left.tf_child_frame', 'right.tf_child_frame')
 # MB: how far the node's resident memory may stay above its level before the floods, after each.
@@ -556,16 +568,68 @@ def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executo
         assert 'Traceback' not in process.stderr()
 
 
-def burst_answers(subject, angles):
-    """Return what the burst test reads of subject's answer to each input angle (rad)."""
+def burst_expected(subject, angles):
+    """Return {output topic: (its Output, the numbers of the answers to angles, (n, columns))}."""
     values = subject.table.defaults
     if subject is AXLE:
-        axle, wrenches = AXLE.table.build(values), static_wrenches(values)
-        torque = AXLE_QUANTITIES.index('steering_wheel_torque')
-        return [axle_quantity_values(axle, solve_axle(axle, angle), wrenches)[torque]
-                for angle in angles]
-    geometry = geometry_from_parameters(values)
-    return [solve_float(geometry, angle).camber for angle in angles]
+        axle = AXLE.table.build(values)
+        solved = axle_quantity_values(axle, solve_axle(axle, np.array(angles)),
+                                      static_wrenches(values))
+        quantities = AXLE_QUANTITIES
+    else:
+        geometry = geometry_from_parameters(values)
+        solved = quantity_values(geometry, solve(geometry, np.array(angles)),
+                                 (0.0, 0.0, values['vertical_load']))
+        quantities = QUANTITIES
+    return {output.topic: (output, output_numbers(output, solved, (len(angles),), quantities))
+            for output in subject.outputs(values)}
+
+
+def burst(subject, inputs, topics, reader_depth):
+    """
+    Publish inputs steering angles back to back to a fresh node; check every answer on topics.
+
+    One reliable reader per output topic, of history reader_depth, as a recorder reads them;
+    the sender's history holds the whole burst. The node's writers have matched the readers
+    once a probe (angle -0.1 rad, repeated) is answered on every topic; the answers to the burst
+    are then the last inputs messages of each topic, as the core answers them, in order, and
+    they all come (BURST_TIMEOUT_S bounds the wait, it measures nothing).
+    """
+    namespace = f'/burst_{subject.program}_{inputs}'
+    angles = [0.2 * index / inputs for index in range(inputs)]
+    expected = burst_expected(subject, angles)
+    with NodeProcess(namespace=namespace, subject=subject) as process, \
+            RosClient(namespace, subject=subject) as client:
+        client.wait_for_node(process)
+        received = {topic: [] for topic in topics}
+        qos = QoSProfile(depth=reader_depth, reliability=ReliabilityPolicy.RELIABLE)
+        for topic in topics:
+            client.node.create_subscription(message_class(expected[topic][0]), topic,
+                                            received[topic].append, qos)
+        publisher = client.node.create_publisher(
+            Float64, subject.angle_topics[0],
+            QoSProfile(depth=inputs, reliability=ReliabilityPolicy.RELIABLE))
+        assert client.spin_until(lambda: publisher.get_subscription_count() > 0, 10.0)
+        for _ in range(BURST_PROBES):
+            publisher.publish(Float64(data=-0.1))
+            if client.spin_until(lambda: all(received.values()), 0.25):
+                break
+        else:
+            raise AssertionError(f'no probe answered on every topic: {received.keys()}')
+        for messages in received.values():
+            messages.clear()
+        for angle in angles:
+            publisher.publish(Float64(data=angle))
+        # Probe answers still on their way come before the burst's, in order.
+        client.spin_until(lambda: min(map(len, received.values())) >= inputs, BURST_TIMEOUT_S)
+        assert {topic: len(messages) >= inputs for topic, messages in received.items()} == \
+            dict.fromkeys(topics, True), {topic: len(m) for topic, m in received.items()}
+        for topic, messages in received.items():
+            output, numbers = expected[topic]
+            read = MESSAGE_TYPES[output.msgtype].read
+            np.testing.assert_allclose([read(message) for message in messages[-inputs:]],
+                                       numbers, rtol=1e-13, atol=1e-12, err_msg=topic)
+        assert process.stop() == 0
 
 
 @pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)
@@ -574,27 +638,23 @@ def test_a_burst_of_inputs_is_answered_whole(subject):
     A sender catching up after a stall: its inputs back to back, more than 100, all answered.
 
     The node takes them slower than they come, so they wait in its input history (of
-    INPUT_QOS_DEPTH): a history of 100 lost most of them.
+    INPUT_QOS_DEPTH): a history of 100 lost most of them. It answers them faster than the
+    reader acknowledges: an output history of 100 lost 9 to 61 of them on a fast machine.
     """
-    namespace = f'/burst_{subject.program}'
     topic = 'steering_wheel_torque' if subject is AXLE else 'camber'
-    qos = QoSProfile(depth=BURST_INPUTS, reliability=ReliabilityPolicy.RELIABLE)
-    angles = [0.2 * index / BURST_INPUTS for index in range(BURST_INPUTS)]
-    with NodeProcess(namespace=namespace, subject=subject) as process, \
-            RosClient(namespace, subject=subject) as client:
-        client.wait_for_node(process)
-        received = []
-        client.node.create_subscription(Float64, topic, received.append, qos)
-        publisher = client.node.create_publisher(Float64, subject.angle_topics[0], qos)
-        assert client.spin_until(lambda: publisher.get_subscription_count() > 0, 10.0)
-        client.spin_for(1.0)  # until the node's writer has matched the new reader too
-        received.clear()
-        for angle in angles:
-            publisher.publish(Float64(data=angle))
-        client.spin_until(lambda: len(received) >= BURST_INPUTS, REPLY_TIMEOUT_S)
-        assert len(received) == BURST_INPUTS
-        assert [message.data for message in received] == burst_answers(subject, angles)
-        assert process.stop() == 0
+    burst(subject, BURST_INPUTS, (topic,), BURST_INPUTS)
+
+
+@pytest.mark.parametrize('subject', SUBJECTS, ids=subject_id)
+def test_a_burst_of_1000_inputs_is_recorded_whole(subject):
+    """
+    Every output of 1,000 inputs back to back reaches one reader of each, as ros2 bag record.
+
+    The input history holds the burst (INPUT_QOS_DEPTH) and each output's history as much
+    (OUTPUT_QOS_DEPTH), so a reliable reader with room for them (history 2,000) gets them all.
+    """
+    topics = tuple(output.topic for output in subject.outputs(subject.table.defaults))
+    burst(subject, RECORDED_BURST_INPUTS, topics, 2 * RECORDED_BURST_INPUTS)
 
 
 @pytest.mark.parametrize('signal_number', [signal.SIGINT, signal.SIGTERM])

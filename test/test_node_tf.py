@@ -28,7 +28,9 @@ from rclpy.qos import ReliabilityPolicy
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 from ros_harness import WHEEL
+from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import NODE_NAME
+from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import TF_QOS_DEPTH
 from steer_tyre_kinematics.interface import TF_TOPIC
 from steer_tyre_kinematics.interface import TF_TYPE
@@ -125,8 +127,9 @@ def test_tf_topic_type_and_broadcaster_qos(tf_node):
                                                  DurabilityPolicy.VOLATILE)
     # The graph does not carry history and depth: the profile the publisher is made with.
     assert (TF_QOS.history, TF_QOS.depth, TF_QOS.reliability, TF_QOS.durability) == (
-        HistoryPolicy.KEEP_LAST, 100, ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE)
-    assert TF_QOS_DEPTH == 100
+        HistoryPolicy.KEEP_LAST, OUTPUT_QOS_DEPTH, ReliabilityPolicy.RELIABLE,
+        DurabilityPolicy.VOLATILE)
+    assert TF_QOS_DEPTH == OUTPUT_QOS_DEPTH >= INPUT_QOS_DEPTH
     assert (f'/tf ({FRAME_ID} -> {CHILD}, {CHILD} -> {CHILD}_contact) per input'
             in process.stderr())
 

@@ -77,7 +77,8 @@ INFINITE_DURATION = QosTime(9223372036, 854775807)
 OUTPUT_QOS = Qos(QosHistory.KEEP_LAST, OUTPUT_QOS_DEPTH, QosReliability.RELIABLE,
                  QosDurability.VOLATILE, INFINITE_DURATION, INFINITE_DURATION,
                  QosLiveliness.AUTOMATIC, INFINITE_DURATION, False)
-# As tf2_ros's TransformBroadcaster offers it, so as ros2 bag record records /tf.
+# As the node offers /tf (tf2_ros's TransformBroadcaster's reliability and durability), so as
+# ros2 bag record records it.
 TF_QOS = Qos(QosHistory.KEEP_LAST, TF_QOS_DEPTH, QosReliability.RELIABLE,
              QosDurability.VOLATILE, INFINITE_DURATION, INFINITE_DURATION,
              QosLiveliness.AUTOMATIC, INFINITE_DURATION, False)
