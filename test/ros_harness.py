@@ -207,19 +207,20 @@ class RosClient:
     It publishes the subject's inputs (steering_angle, or steering_wheel_angle,
     bicycle_angle_cmd and ackermann_cmd; joint_states; the tyre wrenches), buffers the outputs
     that the node publishes with parameters (over the table's defaults; subscribe_outputs()
-    changes them) in arrival order and calls the node's parameter services. Every wait spins a
+    changes them) in arrival order, each read with a history of output_depth, and calls the node's parameter services. Every wait spins a
     SingleThreadedExecutor. ``node`` is the rclpy Node, for anything else (graph queries, more
     publishers).
     """
 
     def __init__(self, namespace='/', node_name='steer_tyre_test_client', subject=WHEEL,
-                 parameters=None):
+                 parameters=None, output_depth=100):
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node(node_name, namespace=namespace, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.subject = subject
+        self._output_depth = output_depth
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         self.angle_publishers = {topic: self.node.create_publisher(Float64, topic, qos)
                                  for topic in subject.angle_topics}
@@ -262,7 +263,7 @@ class RosClient:
             return False
         for subscription in self._subscriptions:
             self.node.destroy_subscription(subscription)
-        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        qos = QoSProfile(depth=self._output_depth, reliability=ReliabilityPolicy.RELIABLE)
         self.outputs = outputs
         self._received = {output.topic: [] for output in self.outputs}
         self._subscriptions = [

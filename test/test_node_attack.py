@@ -59,6 +59,7 @@ from steer_tyre_kinematics.interface import AXLE_QUANTITIES
 from steer_tyre_kinematics.interface import axle_quantity_values
 from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import output_numbers
+from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import QUANTITIES
 from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.kinematics import solve
@@ -94,6 +95,8 @@ FLOOD_S = 10.0
 # executor only.
 AXLE_PARAMS_FILE_CASES = 10
 AXLE_FLOOD_S = 5.0
+# s: a bound on the wait for the answer after a flood (flood_once), generous for 2 shared cores.
+FLOOD_ANSWER_TIMEOUT_S = 120.0
 # Inputs published back to back by the burst test: four times the input history of 100 that lost
 # most of them; and by the recorded burst test, as many as the input history holds.
 BURST_INPUTS = 400
@@ -525,7 +528,13 @@ def flooder(namespace, seconds, subject):
 
 
 def flood_once(process, client, namespace, seconds):
-    """Flood the node for seconds; return (inputs published, peak RSS MB, next answer s)."""
+    """
+    Flood the node for seconds; return (inputs published, peak RSS MB, next answer s).
+
+    The client's readers lag behind a flood; the node's writers hold up to OUTPUT_QOS_DEPTH of
+    each output that a reader has not acknowledged and resend them, in order, before the
+    answer: FLOOD_ANSWER_TIMEOUT_S bounds that wait, it measures nothing.
+    """
     flood = flooder(namespace, seconds, client.subject)
     assert flood.stdout.readline().strip() == 'flooding'
     peak = 0.0
@@ -535,7 +544,7 @@ def flood_once(process, client, namespace, seconds):
     published = int(flood.stdout.read().split()[-1])
     drain(client)
     start = time.monotonic()
-    assert_answers(process, client, client.subject.table.defaults)
+    assert_answers(process, client, client.subject.table.defaults, FLOOD_ANSWER_TIMEOUT_S)
     return published, peak, time.monotonic() - start
 
 
@@ -545,9 +554,12 @@ def flood_once(process, client, namespace, seconds):
 def test_flood_then_answers_at_once_with_memory_bounded(capsys, subject, executor, floods,
                                                         seconds):
     namespace = f'/flood_{executor}' + ('' if subject is WHEEL else '_axle')
+    # Readers with room for every output the node's writers hold for them (OUTPUT_QOS_DEPTH): a
+    # reader with less that lags behind the flood catches up slowly through what they resend
+    # (doc/performance.md).
     with NodeProcess(namespace=namespace, parameters={'executor': executor},
                      subject=subject) as process, \
-            RosClient(namespace, subject=subject) as client:
+            RosClient(namespace, subject=subject, output_depth=OUTPUT_QOS_DEPTH) as client:
         client.wait_for_node(process)
         for _ in range(200):  # warm up: caches, allocator pools
             client.publish_angle(0.1, subject.angle_topics[0])
