@@ -108,6 +108,9 @@ BURST_TIMEOUT_S = 120.0
 BURST_PROBES = 80
 # The TF child frames: the wheel node's, the axle node's two.
 CHILD_FRAME_PARAMETERS = ('tf_child_frame', 'left.tf_child_frame', 'right.tf_child_frame')
+# The URDF steering joints: the wheel node's, the axle node's two (geometry_source.py).
+URDF_JOINT_PARAMETERS = ('urdf_steering_joint', 'left.urdf_steering_joint',
+                         'right.urdf_steering_joint')
 # MB: how far the node's resident memory may stay above its level before the floods, after each.
 # On the EventsExecutor it rises by the high-water mark of its queue of events, which outgrows
 # the DDS input history (interface.INPUT_QOS_DEPTH) while the node lags (about 30 to 50 MB
@@ -372,7 +375,10 @@ def accepted(table, model, request):
 
     The parameter table's rule: every name is the table's and not read-only, every value of the
     type of its default and allowed by its spec, and the geometry of them all builds; and tf2's
-    for frame_id and each non-empty child frame (tf_child_frame, left. and right.).
+    for frame_id and each non-empty child frame (tf_child_frame, left. and right.). With the
+    URDF's steering joints named (the axle: both or neither), the geometry is the URDF's: a
+    generated robot_description is never one, and an empty one waits for the topic (nothing
+    published there here), the geometry then unbuilt.
     """
     for name, value in request.items():
         spec = table.specs.get(name)
@@ -380,11 +386,15 @@ def accepted(table, model, request):
             return False
         if isinstance(value, list) != bool(spec.length) or spec.reason_to_reject(value):
             return False
+    values = dict(model, **request)
+    joints = [values[name] for name in URDF_JOINT_PARAMETERS if name in values]
+    if any(joints):
+        return all(joints) and not values['robot_description'] and frames_accepted(values)
     try:
-        table.build(dict(model, **request))
+        table.build(values)
     except ParameterError:
         return False
-    return frames_accepted(dict(model, **request))
+    return frames_accepted(values)
 
 
 def frames_accepted(values):
@@ -432,7 +442,9 @@ def test_generated_parameter_requests_never_crash_and_reject_whole(attacked_node
                     if result.successful:
                         model[name] = value
             assert client.get_parameters(list(table.defaults)) == model
-            if index % 10 == 9:
+            waiting = all(model.get(name, '') for name in URDF_JOINT_PARAMETERS
+                          if name in table.specs)
+            if index % 10 == 9 and not waiting:     # no geometry until a robot_description
                 client.subscribe_outputs(model)
                 client.wait_for_node(process)
                 assert_answers(process, client, model)

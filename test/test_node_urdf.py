@@ -39,8 +39,12 @@ from ros_harness import run_node
 from std_msgs.msg import String
 from steer_tyre_kinematics import diagnostics
 from steer_tyre_kinematics.interface import DIAGNOSTICS_TOPIC
+from steer_tyre_kinematics.interface import MARKERS_TOPIC
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import ROBOT_DESCRIPTION_TOPIC
+from steer_tyre_kinematics.interface import TF_TOPIC
+from steer_tyre_kinematics.markers import KINGPIN_ID
+from steer_tyre_kinematics.markers import WHEEL_ID
 from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import DEFAULTS
@@ -50,6 +54,9 @@ from steer_tyre_kinematics.urdf import wheel_from_urdf
 from test_node_diagnostics import Reports
 from test_node_diagnostics import values_of
 from test_node_markers import Listener
+from test_node_tf import transform_of
+from test_tf_frames import compose
+from tf2_msgs.msg import TFMessage
 from urdf_cases import base_link
 from urdf_cases import car_urdf
 from urdf_cases import CASES
@@ -58,6 +65,7 @@ from urdf_cases import quaternion
 from urdf_cases import steering_joint
 from urdf_cases import urdf_wheel_pose
 from urdf_cases import wheel_link
+from visualization_msgs.msg import MarkerArray
 import yaml
 
 # The Done-when tolerances of issue 30.
@@ -447,3 +455,48 @@ def test_axle_inputs_beyond_the_joint_limits_are_beyond_the_reach(tmp_path):
                                 == before + 2)
         reports.close()
         assert 'within the URDF joint limits' in process.stderr()
+
+
+def test_tf_and_markers_are_in_b(tmp_path):
+    wheel = Wheel('steep_cambered')
+    child = 'urdf_front_left_wheel'
+    arguments = params_file(tmp_path, {
+        'robot_description': wheel.text, 'urdf_steering_joint': wheel.joint,
+        'tf_child_frame': child, 'diagnostics_period': 0.0})
+    with NodeProcess(namespace='/urdf_tf', ros_args=arguments) as process, \
+            RosClient('/urdf_tf') as client:
+        transforms = Listener(client, TFMessage, TF_TOPIC,
+                              keep=lambda message: message.transforms[0].child_frame_id == child)
+        markers = Listener(client, MarkerArray, MARKERS_TOPIC)
+        client.wait_for_node(process)
+        for delta in (-0.4, 0.3):
+            start = len(transforms.received)
+            client.publish_angle(delta)
+            client.collect(1)
+            assert client.spin_until(lambda: len(transforms.received) > start, 5.0)
+            pose_transform, contact_transform = transforms.received[start][1].transforms
+            pose = urdf_wheel_pose(wheel.robot, wheel.joint, wheel.link, wheel.base,
+                                   wheel.urdf.joint_sign * delta)
+            assert pose_transform.header.frame_id == wheel.base
+            pair = [transform_of(pose_transform), transform_of(contact_transform)]
+            np.testing.assert_allclose(pair[0][0], pose.centre, rtol=0, atol=POSITION_TOLERANCE)
+            np.testing.assert_allclose(pair[0][1], quaternion(pose.rotation), rtol=0,
+                                       atol=ANGLE_TOLERANCE)
+            translation, rotation = compose(*pair)
+            np.testing.assert_allclose(translation, pose.contact_point, rtol=0,
+                                       atol=POSITION_TOLERANCE)
+            np.testing.assert_allclose(rotation[:, 2], (0.0, 0.0, 1.0), rtol=0,
+                                       atol=ANGLE_TOLERANCE)
+
+            def drawn(array):
+                by_id = {marker.id: marker for marker in array.markers}
+                position = by_id[WHEEL_ID].pose.position
+                return np.allclose((position.x, position.y, position.z), pose.centre, rtol=0,
+                                   atol=POSITION_TOLERANCE)
+            array = markers.wait_for(drawn)
+            assert array is not None and array.markers[0].header.frame_id == wheel.base
+            start_point = {marker.id: marker for marker in array.markers}[KINGPIN_ID].points[0]
+            np.testing.assert_allclose((start_point.x, start_point.y, start_point.z),
+                                       pose.ground_point, rtol=0, atol=POSITION_TOLERANCE)
+        transforms.close()
+        markers.close()
