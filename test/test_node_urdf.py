@@ -323,7 +323,11 @@ def test_wheel_node_takes_the_latched_topic_and_a_new_description(topic_wheel):
 def test_bad_descriptions_on_the_topic_are_ignored_with_one_reason(topic_wheel):
     wheel, process, client, publisher = topic_wheel
     reports = NodeReports(client, '/urdf_topic/steer_tyre_kinematics')
-    count = int(values_of(reports.next_status())[IGNORED_KEY])
+    first = values_of(reports.next_status())
+    assert first['geometry source'] == (
+        f"robot_description topic /urdf_topic/robot_description (joint '{wheel.joint}' with "
+        f"wheel link '{wheel.link}', frame B '{wheel.base}')")
+    count = int(first[IGNORED_KEY])
     for name, data, reason in bad_descriptions(wheel):
         publisher.publish(data)
         count += 1
