@@ -2,9 +2,10 @@
 # and no ROS:
 #   make demo   builds .venv, starts the node and sends it a lock-to-lock steering sweep
 #   make test   builds .venv and runs the whole test suite (on TEST_WORKERS=2 processes)
-#   make bench  builds .venv, runs the benchmark (about 45 min), writes docs/benchmark.json
-#   make soak   builds .venv, runs the node at 1 kHz for 10 minutes, writes docs/soak.json
-#   make stops  builds .venv, stops the node 40 times per executor under load (docs/stops.json)
+#   make bench  builds .venv, runs the benchmark (about 45 min), writes bench/records/benchmark.json
+#   make soak   builds .venv, runs the node at 1 kHz for 10 min, writes bench/records/soak.json
+#   make stops  builds .venv, stops the node 40 times per executor under load, writes
+#               bench/records/stops.json
 #   make docs   builds .venv, builds the documentation site (doc/) into build/docs with Sphinx
 # DDS stays on this machine, on a domain of its own (override ROS_DOMAIN_ID if it is taken).
 
@@ -46,10 +47,10 @@ test: venv
 	$(VENV)/bin/python -m pytest -n $(TEST_WORKERS) --dist loadfile test
 
 bench: venv
-	$(VENV)/bin/python bench/run.py --output docs/benchmark.json
+	$(VENV)/bin/python bench/run.py --output bench/records/benchmark.json
 
 soak: venv
-	$(VENV)/bin/python bench/soak.py --rate 1000 --duration 600 --output docs/soak.json
+	$(VENV)/bin/python bench/soak.py --rate 1000 --duration 600 --output bench/records/soak.json
 
 stops: venv
-	$(VENV)/bin/python bench/stops.py --stops 40 --output docs/stops.json
+	$(VENV)/bin/python bench/stops.py --stops 40 --output bench/records/stops.json

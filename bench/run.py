@@ -40,7 +40,7 @@ repetitions; the floors are measured in the same run, interleaved with what they
 
 Usage: python bench/run.py [--output REPORT.json] [--quick] [--only SECTION]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures;
---only axle: that section alone, e.g. into docs/axle_benchmark.json.)
+--only axle: that section alone, e.g. into bench/records/axle_benchmark.json.)
 """
 
 import argparse

@@ -38,7 +38,8 @@ copyright = f'2026, {author}'  # noqa: A001 (Sphinx's name for it)
 
 extensions = ['myst_parser', 'sphinx.ext.autodoc', 'sphinx.ext.napoleon']
 source_suffix = {'.md': 'markdown'}
-exclude_patterns = ['_build']
+# figures/ holds the figures and VALIDATION.md, which validation.md includes.
+exclude_patterns = ['_build', 'figures']
 myst_heading_anchors = 4
 myst_enable_extensions = ['dollarmath']
 napoleon_google_docstring = False

@@ -13,10 +13,10 @@
 # limitations under the License.
 
 """
-Draw the node's RViz markers as the documentation shows them (doc/topics.md): docs/markers.png.
+Draw the node's RViz markers as doc/topics.md shows them: doc/figures/markers.png.
 
-    python scripts/marker_picture.py             # writes docs/markers.png
-    python scripts/marker_picture.py --check     # fails when docs/markers.png is out of date
+    python scripts/marker_picture.py           # writes doc/figures/markers.png
+    python scripts/marker_picture.py --check   # fails when doc/figures/markers.png is out of date
 
 The MarkerArray is filled by the node's own code (marker_messages.fill_marker_array of
 markers.marker_geometry) for the default geometry at one steering angle, and draw() reads only
@@ -44,8 +44,8 @@ from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from visualization_msgs.msg import Marker
 
-PICTURE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, 'docs',
-                       'markers.png')
+PICTURE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, 'doc',
+                       'figures', 'markers.png')
 # Steered well to the right: the contact point has drifted about 10 deg along the rim.
 DELTA_DEG = -45.0
 LABELS = {markers.WHEEL_ID: 'wheel (CYLINDER)', markers.KINGPIN_ID: 'kingpin axis (ARROW)',
@@ -208,7 +208,7 @@ def render(array, title=''):
 
 
 def main(argv=None):
-    """Write docs/markers.png, or with --check compare it with a fresh drawing."""
+    """Write doc/figures/markers.png, or with --check compare it with a fresh drawing."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[1])
     parser.add_argument('--check', action='store_true')
     parser.add_argument('--output', default=PICTURE)

@@ -13,12 +13,13 @@
 # limitations under the License.
 
 """
-Validate the kinematics core against MuJoCo; write docs/VALIDATION.md and its figures.
+Validate the kinematics core against MuJoCo; write doc/figures/VALIDATION.md and the figures.
 
-    python scripts/validate.py            # writes docs/VALIDATION.md and docs/*.png
+    python scripts/validate.py            # writes doc/figures/VALIDATION.md and doc/figures/*.png
     python scripts/validate.py --check    # recomputes every number, compares with the doc
 
-Every number in docs/VALIDATION.md comes from render_document(); nothing in it is typed by hand.
+Every number in doc/figures/VALIDATION.md comes from render_document(); nothing in it is typed
+by hand.
 Needs the validation extra: pip install steer_tyre_kinematics[validation].
 """
 
@@ -52,7 +53,8 @@ from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import mirrored
 from steer_tyre_kinematics.sweep import steering_angles
 
-DOCS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, 'docs')
+DOCS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, 'doc',
+                        'figures')
 DOC_NAME = 'VALIDATION.md'
 
 # The geometry grid of the left wheel; the right wheel is its mirror image (theta, s_b negated).
@@ -630,7 +632,7 @@ def axle_fields():
 
 
 def render_document():
-    """Compute every number and return the text of docs/VALIDATION.md."""
+    """Compute every number and return the text of doc/figures/VALIDATION.md."""
     deltas = grid_steering_angles()
     practical = np.abs(deltas) <= math.radians(PRACTICAL_LOCK_DEG) + 1e-12
     ((totals, counts), (practical_totals, practical_counts)), (
@@ -727,12 +729,13 @@ def check(directory):
 
 
 def main(argv=None):
-    """Write (or with --check, compare) docs/VALIDATION.md; return the exit status."""
+    """Write (or with --check, compare) doc/figures/VALIDATION.md; return the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--check', action='store_true',
                         help='recompute the numbers and compare with the committed document')
     parser.add_argument('--docs-dir', default=os.path.normpath(DOCS_DIR),
-                        help='directory of VALIDATION.md and the figures (default: docs/)')
+                        help='directory of VALIDATION.md and the figures '
+                        '(default: doc/figures/)')
     arguments = parser.parse_args(argv)
     if arguments.check:
         try:

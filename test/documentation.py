@@ -22,8 +22,8 @@ README = (ROOT / 'README.md').read_text(encoding='utf-8')
 PAGES = {path.stem: path.read_text(encoding='utf-8')
          for path in sorted((ROOT / 'doc').glob('*.md'))}
 # Everything a reader can find: the README, the pages and the validation document.
-DOCUMENTATION = '\n'.join([README, *PAGES.values(),
-                           (ROOT / 'docs' / 'VALIDATION.md').read_text(encoding='utf-8')])
+VALIDATION = (ROOT / 'doc' / 'figures' / 'VALIDATION.md').read_text(encoding='utf-8')
+DOCUMENTATION = '\n'.join([README, *PAGES.values(), VALIDATION])
 HEADING = re.compile(r'^(#+) (.*)$', re.MULTILINE)
 
 

@@ -61,5 +61,5 @@ def test_every_page_is_in_the_table_of_contents_and_the_readmes():
         if page != 'index':
             assert f'\n{page}\n' in index, page
             # The README links the document that the validation page includes.
-            assert ('(docs/VALIDATION.md)' if page == 'validation' else f'(doc/{page}.md)') \
-                in README, page
+            linked = 'figures/VALIDATION.md' if page == 'validation' else f'{page}.md'
+            assert f'(doc/{linked})' in README, page

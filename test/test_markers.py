@@ -222,6 +222,6 @@ def test_readme_picture_is_up_to_date(picture, tmp_path):
     stale.write_bytes(b'\x89PNG\r\n\x1a\n')
     assert picture.main(['--check', '--output', str(stale)]) == 1
     assert picture.main(['--output', str(stale)]) == 0
-    assert stale.read_bytes() == (ROOT / 'docs' / 'markers.png').read_bytes()
+    assert stale.read_bytes() == (ROOT / 'doc' / 'figures' / 'markers.png').read_bytes()
     topics = (ROOT / 'doc' / 'topics.md').read_text('utf-8')
-    assert '![RViz markers](../docs/markers.png)' in topics
+    assert '![RViz markers](figures/markers.png)' in topics

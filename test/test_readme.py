@@ -170,7 +170,7 @@ def test_measured_table_is_the_committed_report(script, report):
     root = Path(__file__).resolve().parents[1]
     completed = subprocess.run(
         [sys.executable, str(root / 'bench' / script), '--markdown-from',
-         str(root / 'docs' / report)], capture_output=True, text=True, check=True)
+         str(root / 'bench' / 'records' / report)], capture_output=True, text=True, check=True)
     assert completed.stdout.strip() in DOCUMENTATION
 
 

@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""docs/VALIDATION.md is what a fresh run of scripts/validate.py computes, figures included."""
+"""doc/figures/VALIDATION.md is what a fresh run of scripts/validate.py computes, with figures."""
 
 import importlib.util
 import math
@@ -27,7 +27,7 @@ pytest.importorskip('mujoco')
 pytest.importorskip('matplotlib')
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCS = ROOT / 'docs'
+DOCS = ROOT / 'doc' / 'figures'
 
 
 def _load_validate():
@@ -48,7 +48,7 @@ def fresh_document():
 def test_committed_document_matches_a_fresh_run(fresh_document):
     committed = (DOCS / validate.DOC_NAME).read_text(encoding='utf-8')
     assert committed == fresh_document, (
-        'docs/VALIDATION.md is out of date; run python scripts/validate.py')
+        'doc/figures/VALIDATION.md is out of date; run python scripts/validate.py')
 
 
 def test_check_mode_detects_a_stale_document(fresh_document, tmp_path, monkeypatch, capsys):
