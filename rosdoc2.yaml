@@ -1,0 +1,20 @@
+## rosdoc2's configuration (package.xml exports it): how docs.ros.org builds this package's
+## documentation, with `rosdoc2 build --package-path .` (`make rosdoc2` runs it).
+type: 'rosdoc2 config'
+version: 1
+
+---
+
+settings:
+    ## The Python package, from which rosdoc2 runs sphinx-apidoc; its .rst pages are not read,
+    ## doc/api.md is the API page (doc/conf.py says why).
+    python_source: 'steer_tyre_kinematics'
+    ## A Python package: no C/C++ API to run doxygen on.
+    always_run_doxygen: false
+builders:
+    ## The site of doc/ (doc/conf.py, doc/index.md), as `make docs` builds it.
+    - sphinx: {
+        name: 'steer_tyre_kinematics',
+        sphinx_sourcedir: 'doc',
+        output_dir: ''
+    }
