@@ -70,6 +70,8 @@ autodoc_member_order = 'bysource'
 autodoc_default_options = {'members': True, 'show-inheritance': False}
 html_theme = 'furo'
 html_title = project
+html_static_path = ['_static']
+html_css_files = ['site.css']
 
 
 def escape_bars(app, what, name, obj, options, lines):
