@@ -26,7 +26,8 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob('config/*.yaml') + glob('config/*.xml')),
+        ('share/' + package_name + '/config', glob('config/*.yaml') + glob('config/*.xml')
+         + glob('config/*.urdf') + glob('config/*.xacro')),
     ],
     install_requires=['setuptools', 'numpy', 'PyYAML',
                       'urdfdom-py>=1.2.1,<2'],  # urdf.py: ROS's URDF parser, urdf_parser_py
@@ -37,7 +38,8 @@ setup(
     license='Apache-2.0',
     extras_require={
         'test': ['pytest', 'hypothesis',
-                 'mcap>=1.6,<2'],  # an independent reader that checks the bags' CRCs
+                 'mcap>=1.6,<2',  # an independent reader that checks the bags' CRCs
+                 'xacro>=2.2,<3'],  # expands the exported xacro macro as a user's robot does
         'bag': ['rosbags>=0.11.9,<0.12',  # bag.py extends rosbags 0.11's storage writers
                 'tqdm>=4.70,<5',  # steer_tyre_bag's progress bars
                 'zstandard>=0.26,<1', 'lz4>=4.4,<5'],  # --compression of mcap chunks

@@ -19,7 +19,8 @@ The node declares its ROS parameters from PARAMETERS; the command-line tools rea
 params YAML files through load_parameters_file(); the files in config/ are written by
 render_parameters_yaml(). No rclpy import: the tools work without a ROS graph.
 
-Run ``python -m steer_tyre_kinematics.parameters CONFIG_DIR`` to rewrite config/.
+Run ``python -m steer_tyre_kinematics.parameters CONFIG_DIR`` to rewrite config/: the params
+files, and the URDF and xacro files of the default car that urdf.py makes of them.
 """
 
 from collections.abc import Sequence
@@ -37,6 +38,7 @@ from .axle import AxleGeometry
 from .axle import AxleSide
 from .axle import LINKAGES
 from .axle import SIDES
+from .files import write_atomically
 from .interface import AXLE_NODE_NAME
 from .interface import NODE_NAME
 from .kinematics import KingpinGeometry
@@ -487,8 +489,11 @@ def load_parameters_file(path, namespace='/', table=WHEEL_TABLE):
     return values
 
 
-def render_parameters_yaml(values, comment, table=WHEEL_TABLE,
-                           written_by='python -m steer_tyre_kinematics.parameters config'):
+# The command that writes config/.
+CONFIG_COMMAND = 'python -m steer_tyre_kinematics.parameters config'
+
+
+def render_parameters_yaml(values, comment, table=WHEEL_TABLE, written_by=CONFIG_COMMAND):
     """
     Return a params YAML document for every node (``/**``) holding the given values.
 
@@ -525,14 +530,17 @@ CONFIG_FILES = {
 
 
 def main(argv=None):
-    """Write the config/ YAML files into the directory given on the command line."""
+    """Write config/'s params files, URDFs and xacro into the directory on the command line."""
+    # Imported here: urdf.py imports this module.
+    from .urdf import config_descriptions
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 1:
         print('usage: python -m steer_tyre_kinematics.parameters CONFIG_DIR', file=sys.stderr)
         return 2
-    for file_name, (comment, values, table) in CONFIG_FILES.items():
-        with open(os.path.join(argv[0], file_name), 'w', encoding='utf-8') as stream:
-            stream.write(render_parameters_yaml(values, comment, table))
+    files = [(file_name, render_parameters_yaml(values, comment, table))
+             for file_name, (comment, values, table) in CONFIG_FILES.items()]
+    for file_name, text in files + list(config_descriptions()):
+        write_atomically(os.path.join(argv[0], file_name), text)
     return 0
 
 

@@ -59,15 +59,21 @@ from collections import Counter
 from collections import deque
 from dataclasses import replace
 import math
+import re
 import threading
 from typing import NamedTuple
+from xml.sax.saxutils import escape as xml_escape
 
 from lxml import etree
 import numpy as np
 from urdf_parser_py import urdf as urdf_model
 from urdf_parser_py.xml_reflection import core as xml_reflection
 
+from .axle import solve_axle
 from .parameters import axle_from_parameters
+from .parameters import AXLE_TABLE
+from .parameters import CONFIG_COMMAND
+from .parameters import CONFIG_FILES
 from .parameters import geometry_from_parameters
 from .parameters import ParameterError
 
@@ -594,3 +600,274 @@ def axle_geometry(axle, values=None):
         raise UrdfError(f'the axle of steering joints {axle.left.steering_joint!r} and '
                         f'{axle.right.steering_joint!r}: {error}') from None
     return geometry
+
+
+# The export: a wheel's or an axle's geometry as a URDF (or a xacro macro) to view or simulate.
+
+# A lone wheel's steering limits, delta in rad: a quarter turn each way about the kingpin,
+# beyond any real lock (the wheel node itself has no limits). Narrow them in your robot.
+WHEEL_STEERING_LIMITS = (-math.pi / 2.0, math.pi / 2.0)
+# The steering joint's <limit> effort (N m) and velocity (rad/s), which URDF requires: not from
+# the params, caps generous enough that a simulator does not clip a car's steering.
+STEERING_EFFORT = 10000.0
+STEERING_VELOCITY = 10.0
+# The inertials, for simulators that drop links without one (Gazebo): the wheel a solid cylinder
+# of this density, kg/m^3 (20 kg for a passenger car's wheel and tyre, R_w 0.3 m, width 0.2 m);
+# the knuckle half the wheel's mass, a solid sphere of radius R_w / 3 at the wheel centre.
+WHEEL_DENSITY = 350.0
+KNUCKLE_MASS_RATIO = 0.5
+# The radii, m, of the rack's and the tie rods' cylinders (drawn only).
+RACK_RADIUS = 0.02
+TIE_ROD_RADIUS = 0.01
+# The names of one corner's links and joints, after the prefix (and left_ or right_).
+CORNER_NAMES = ('steering_joint', 'knuckle', 'wheel_joint', 'wheel')
+# The xacro macros' names.
+WHEEL_MACRO = 'steer_tyre_wheel'
+AXLE_MACRO = 'steer_tyre_axle'
+# A prefix is this: what ROS names and xacro's params attribute take as they are.
+PREFIX_PATTERN = re.compile(r'[A-Za-z0-9_]*')
+
+
+class _Names(NamedTuple):
+    """How the export writes a name and the root: as text (URDF) or as xacro expressions."""
+
+    prefix: str
+    """'' and the xacro's ${prefix} are both written before every name."""
+    root: str
+    """The root link (URDF) or ${parent} (xacro)."""
+
+    def __call__(self, name):
+        """Return a link or joint name with the prefix, escaped for an attribute."""
+        return _attribute(self.prefix + name)
+
+
+def _attribute(text):
+    """Return text escaped for a double-quoted XML attribute."""
+    return xml_escape(text, {'"': '&quot;'})
+
+
+def _numbers(values):
+    """Return floats as the URDF's space-separated list, each exact (repr)."""
+    return ' '.join(repr(float(value)) for value in values)
+
+
+def _origin(xyz, rpy=(0.0, 0.0, 0.0)):
+    """Return an <origin> element."""
+    return f'<origin xyz="{_numbers(xyz)}" rpy="{_numbers(rpy)}"/>'
+
+
+def rpy_from_rotation(rotation):
+    """Return the URDF rpy (rad) of a rotation matrix: the inverse of rotation_from_rpy."""
+    return (math.atan2(rotation[2][1], rotation[2][2]),
+            math.atan2(-rotation[2][0], math.hypot(rotation[0][0], rotation[1][0])),
+            math.atan2(rotation[1][0], rotation[0][0]))
+
+
+def _cylinder_inertia(mass, radius, length):
+    """Return (ixx, iyy, izz), kg m^2, of a solid cylinder along z."""
+    across = mass * (3.0 * radius ** 2 + length ** 2) / 12.0
+    return (across, across, 0.5 * mass * radius ** 2)
+
+
+def _inertial(mass, xyz, rpy, diagonal):
+    """Return an <inertial> element of a mass (kg) and a diagonal inertia (kg m^2) at an origin."""
+    ixx, iyy, izz = (repr(float(value)) for value in diagonal)
+    return (f'<inertial>{_origin(xyz, rpy)}<mass value="{float(mass)!r}"/>'
+            f'<inertia ixx="{ixx}" ixy="0.0" ixz="0.0" iyy="{iyy}" iyz="0.0" izz="{izz}"/>'
+            '</inertial>')
+
+
+def _corner(names, side, kingpin, origin, limits, wheel_width):
+    """
+    Return the lines of one wheel: its steering joint, knuckle, spin joint and wheel link.
+
+    side: '' or 'left_'/'right_' before each name; kingpin: its KingpinGeometry in C; origin:
+    C's origin in the root (x, y, z), m; limits: (low, high) of delta, rad. The steering joint's
+    origin is P (eq. 3), the knuckle's frame has C's axes and its axis is u (eq. 2), pointing up:
+    q = +delta. The wheel joint places frame W at zero steer: at the wheel centre, rotated by the
+    mounting R0 = Rz(tau0) Rx(gamma0) (rpy gamma0, 0, tau0); the wheel spins about y_w, and its
+    cylinder's axis (z) is y_w.
+    """
+    ground_point = [o + p for o, p in zip(origin, kingpin.ground_point)]
+    centre = [-p for p in kingpin.ground_point]     # the wheel centre in the knuckle
+    radius = kingpin.wheel_radius
+    mounting = (kingpin.static_camber, 0.0, kingpin.static_toe)
+    wheel_mass = WHEEL_DENSITY * math.pi * radius ** 2 * wheel_width
+    knuckle_mass = KNUCKLE_MASS_RATIO * wheel_mass
+    sphere = 0.4 * knuckle_mass * (radius / 3.0) ** 2
+    wheel_inertia = _cylinder_inertia(wheel_mass, radius, wheel_width)
+    spin_axis_along_z = (-math.pi / 2.0, 0.0, 0.0)     # the cylinder's z is y_w
+    cylinder = (f'{_origin((0.0, 0.0, 0.0), spin_axis_along_z)}<geometry>'
+                f'<cylinder radius="{radius!r}" length="{float(wheel_width)!r}"/></geometry>')
+    steering, knuckle, spin, wheel = (names(side + name) for name in CORNER_NAMES)
+    return [
+        f'<joint name="{steering}" type="revolute">',
+        f'  <parent link="{names.root}"/>',
+        f'  <child link="{knuckle}"/>',
+        f'  {_origin(ground_point)}',
+        f'  <axis xyz="{_numbers(kingpin.kingpin_axis)}"/>',
+        f'  <limit lower="{float(limits[0])!r}" upper="{float(limits[1])!r}" '
+        f'effort="{STEERING_EFFORT!r}" velocity="{STEERING_VELOCITY!r}"/>',
+        '</joint>',
+        f'<link name="{knuckle}">',
+        f'  {_inertial(knuckle_mass, centre, (0.0, 0.0, 0.0), (sphere,) * 3)}',
+        '</link>',
+        f'<joint name="{spin}" type="continuous">',
+        f'  <parent link="{knuckle}"/>',
+        f'  <child link="{wheel}"/>',
+        f'  {_origin(centre, mounting)}',
+        '  <axis xyz="0.0 1.0 0.0"/>',
+        '</joint>',
+        f'<link name="{wheel}">',
+        f'  <visual>{cylinder}</visual>',
+        f'  <collision>{cylinder}</collision>',
+        f'  {_inertial(wheel_mass, (0.0, 0.0, 0.0), spin_axis_along_z, wheel_inertia)}',
+        '</link>',
+    ]
+
+
+def _rod(names, link, joint, start, end, radius):
+    """Return the lines of a visual-only cylinder from start to end (m, in the root), fixed."""
+    start, end = np.array(start, dtype=float), np.array(end, dtype=float)
+    along = end - start
+    length = float(np.linalg.norm(along))
+    z = along / length
+    x = np.cross((0.0, 0.0, 1.0), z) if abs(z[2]) < 0.9 else np.array((1.0, 0.0, 0.0))
+    x = x - (x @ z) * z
+    x /= np.linalg.norm(x)
+    rotation = np.column_stack([x, np.cross(z, x), z])
+    return [
+        f'<joint name="{names(joint)}" type="fixed">',
+        f'  <parent link="{names.root}"/>',
+        f'  <child link="{names(link)}"/>',
+        f'  {_origin(0.5 * (start + end), rpy_from_rotation(rotation))}',
+        '</joint>',
+        f'<link name="{names(link)}">',
+        f'  <visual><geometry><cylinder radius="{radius!r}" length="{length!r}"/></geometry>'
+        '</visual>',
+        '</link>',
+    ]
+
+
+def steering_limits(axle):
+    """
+    Return ((low, high) of delta_L, (low, high) of delta_R), rad: the linkage's reach.
+
+    The kingpin angles at the ends of axle.reach, the steering-wheel angles the linkage reaches:
+    each delta_i is monotonic in theta on the branch through centre.
+    """
+    ends = [solve_axle(axle, float(theta)).steering_angles for theta in axle.reach]
+    return tuple(tuple(sorted(float(end[index]) for end in ends)) for index in (0, 1))
+
+
+def _document(body, comment, names, macro=None, default_prefix=''):
+    """
+    Return the URDF document of body's lines, or (macro: its name) the xacro macro of them.
+
+    comment: lines written first as XML comments, each '--' (which a comment cannot hold) as
+    '- -'; default_prefix: the macro's default prefix.
+    """
+    lines = ['<?xml version="1.0" encoding="utf-8"?>']
+    lines.extend(f'<!-- {line.replace("--", "- -")} -->' for line in comment.splitlines())
+    if macro is None:
+        lines.append(f'<robot name="{names.root}">')
+        lines.append(f'  <link name="{names.root}"/>')
+        lines.extend('  ' + line for line in body)
+    else:
+        lines.append('<robot xmlns:xacro="http://www.ros.org/wiki/xacro">')
+        lines.append(f'  <xacro:macro name="{macro}" '
+                     f'params="parent prefix:=\'{default_prefix}\'">')
+        lines.extend('    ' + line for line in body)
+        lines.append('  </xacro:macro>')
+    lines.append('</robot>')
+    return '\n'.join(lines) + '\n'
+
+
+def _export_names(prefix, frame_id, xacro):
+    """Return the _Names of an export, the prefix and frame_id checked; raises UrdfError."""
+    if not isinstance(prefix, str) or not PREFIX_PATTERN.fullmatch(prefix):
+        raise UrdfError(f'the prefix must be letters, digits and underscores, got {prefix!r}')
+    if xacro:
+        return _Names('${prefix}', '${parent}')
+    if not frame_id:
+        raise UrdfError('frame_id is empty: the root link needs a name')
+    return _Names(prefix, _attribute(frame_id))
+
+
+def wheel_description(geometry, wheel_width, frame_id, prefix='', xacro=False, comment=''):
+    """
+    Return the URDF text (xacro: the xacro macro WHEEL_MACRO) of one steered wheel.
+
+    geometry: its KingpinGeometry; wheel_width: the cylinder's length, m; frame_id: the root
+    link, frame C (a xacro's joints hang from its parent argument instead, at C). Names are
+    CORNER_NAMES after prefix (xacro: after its prefix argument, prefix its default). The
+    steering limits are WHEEL_STEERING_LIMITS. Raises UrdfError for a prefix that is not
+    letters, digits and underscores, or an empty frame_id.
+    """
+    names = _export_names(prefix, frame_id, xacro)
+    body = _corner(names, '', geometry, (0.0, 0.0, 0.0), WHEEL_STEERING_LIMITS, wheel_width)
+    return _document(body, comment, names, WHEEL_MACRO if xacro else None, prefix)
+
+
+def axle_description(axle, wheel_width, frame_id, prefix='', xacro=False, comment=''):
+    """
+    Return the URDF text (xacro: the xacro macro AXLE_MACRO) of a steered axle.
+
+    axle: its axle.AxleGeometry; frame_id: the root link, frame A. Each wheel is
+    wheel_description's, named with left_ or right_ after the prefix, its frame C at
+    AxleSide.origin, its steering limits the kingpin angles over the linkage's reach
+    (steering_limits). The rack linkage adds the rack and the tie rods, centred, as visual-only
+    links on fixed joints (rack on rack_joint, left_tie_rod on left_tie_rod_joint, and the
+    right's, after the prefix): robot_state_publisher does not move them.
+    """
+    names = _export_names(prefix, frame_id, xacro)
+    body = []
+    for side, limits in zip(axle.sides, steering_limits(axle)):
+        body += _corner(names, f'{side.name}_', side.kingpin, side.origin, limits, wheel_width)
+    if axle.linkage == 'rack':
+        body += _rod(names, 'rack', 'rack_joint', axle.left.tie_rod_inner,
+                     axle.right.tie_rod_inner, RACK_RADIUS)
+        for side in axle.sides:
+            body += _rod(names, f'{side.name}_tie_rod', f'{side.name}_tie_rod_joint',
+                         side.tie_rod_inner, side.tie_rod_outer, TIE_ROD_RADIUS)
+    return _document(body, comment, names, AXLE_MACRO if xacro else None, prefix)
+
+
+def description_from_parameters(values, axle=False, prefix='', xacro=False, comment=''):
+    """
+    Return the URDF text (or xacro macro) of the wheel node's parameter values (axle: the axle's).
+
+    values: as parameters.load_parameters_file gives them (every parameter of the node); the
+    root is values['frame_id'], the cylinder's length values['wheel_width']. Raises UrdfError
+    (a parameter that does not fit names it).
+    """
+    try:
+        geometry = (axle_from_parameters if axle else geometry_from_parameters)(values)
+    except ParameterError as error:
+        raise UrdfError(str(error)) from None
+    describe = axle_description if axle else wheel_description
+    return describe(geometry, values['wheel_width'], values['frame_id'], prefix, xacro, comment)
+
+
+# config/'s URDF and xacro files: {name: (what they are, the config/ params file of which)}.
+CONFIG_DESCRIPTIONS = {
+    'axle.urdf': ("The default car's steered front axle", 'axle.yaml'),
+    'axle.urdf.xacro': ("The default car's steered front axle as a xacro macro", 'axle.yaml'),
+    'front_left.urdf': ('The default front-left wheel', 'front_left.yaml'),
+}
+
+
+def config_descriptions():
+    """
+    Yield (file name, text) of config/'s URDF and xacro files (CONFIG_DESCRIPTIONS).
+
+    Each is description_from_parameters of its config/ params file's values (parameters.
+    CONFIG_FILES), as steer_tyre_urdf export of that file makes it (--xacro for a .xacro).
+    """
+    for file_name, (what, params_file) in CONFIG_DESCRIPTIONS.items():
+        _, values, table = CONFIG_FILES[params_file]
+        xacro = file_name.endswith('.xacro')
+        command = f'steer_tyre_urdf export config/{params_file}{" (xacro)" if xacro else ""}'
+        yield file_name, description_from_parameters(
+            values, table is AXLE_TABLE, xacro=xacro,
+            comment=f'{what}: {command}\nWritten by: {CONFIG_COMMAND}')

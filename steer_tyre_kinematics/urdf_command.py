@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-steer_tyre_urdf import: a wheel's or an axle's params file and geometry report from a URDF.
+steer_tyre_urdf: a wheel's or an axle's params file from a URDF, and a URDF from a params file.
 
 ``steer_tyre_urdf import ROBOT.urdf --steering-joint J [--wheel-link L] [--base-frame B]
 [-o PARAMS.yaml]`` derives one wheel (urdf.wheel_from_urdf) and writes the wheel node's params
@@ -21,12 +21,21 @@ file; ``--left-joint JL --right-joint JR`` an axle (urdf.axle_from_urdf) and the
 nested left:/right: as config/axle.yaml. Either way it prints the report a vehicle engineer
 reads, in their signs: caster, kingpin inclination, scrub radius, mechanical trail, the kingpin
 offset at the wheel centre, static camber and toe, the wheel radius, the joint limits, and the
-track. Errors are one line and exit 1; the params file is replaced whole or not at all.
+track.
+
+``steer_tyre_urdf export PARAMS.yaml [--prefix P] [--xacro] [-o FILE]`` is the other way: the
+URDF (urdf.description_from_parameters), or with --xacro a xacro macro, of a wheel node's or
+an axle node's params file; the file is an axle's when its parameters have left.* or right.*
+(nested left:/right:, as config/axle.yaml) or track, else a wheel's.
+
+Errors are one line and exit 1; the output file is replaced whole or not at all.
 """
 
 import math
 import shlex
 import sys
+
+import yaml
 
 from .cli import ArgumentParser
 from .files import read_limited
@@ -35,14 +44,19 @@ from .parameters import AXLE_DEFAULTS
 from .parameters import axle_from_parameters
 from .parameters import AXLE_TABLE
 from .parameters import DEFAULTS
+from .parameters import flattened
+from .parameters import load_parameters_file
 from .parameters import ParameterError
 from .parameters import render_parameters_yaml
 from .parameters import SPECS
 from .parameters import WHEEL_TABLE
 from .urdf import axle_from_urdf
+from .urdf import AXLE_MACRO
+from .urdf import description_from_parameters
 from .urdf import MAX_DESCRIPTION_BYTES
 from .urdf import UrdfError
 from .urdf import wheel_from_urdf
+from .urdf import WHEEL_MACRO
 
 PROG = 'steer_tyre_urdf'
 # The linkage the axle's params file names: a URDF has no tie rods, and the rack's default
@@ -63,6 +77,13 @@ def build_parser():
                                "vehicle's URDF: the nodes' params file and a report.")
     commands = parser.add_subparsers(dest='command', required=True, metavar='COMMAND',
                                      parser_class=ArgumentParser)
+    _add_import_parser(commands)
+    _add_export_parser(commands)
+    return parser
+
+
+def _add_import_parser(commands):
+    """Add the import command's parser."""
     command = commands.add_parser(
         'import', help="write the wheel or axle node's params file from a URDF and report its "
                        'steering geometry',
@@ -79,7 +100,31 @@ def build_parser():
                          help='the wheel link of --right-joint')
     command.add_argument('-o', '--output', metavar='PARAMS.yaml',
                          help='write the params file here (replaced whole or not at all)')
-    return parser
+
+
+def _add_export_parser(commands):
+    """Add the export command's parser."""
+    command = commands.add_parser(
+        'export', help="write the URDF (or a xacro macro) of a wheel's or an axle's params file",
+        description="Write the URDF of the wheel node's or the axle node's params file: root "
+                    'link frame_id (frame C, or A for an axle), per wheel a knuckle on a '
+                    'revolute steering joint about the kingpin (q = +delta, limits the reach '
+                    'of delta) and a wheel on a continuous spin joint, mounted with its static '
+                    "camber and toe. The file is an axle's when its parameters have left.* or "
+                    'right.* (nested left: and right:, as config/axle.yaml) or track, else a '
+                    "wheel's.")
+    command.add_argument('params', metavar='PARAMS.yaml',
+                         help="the wheel node's or the axle node's ROS 2 params file")
+    command.add_argument('--prefix', metavar='P', default='',
+                         help='written before every link and joint name but the root '
+                              '(letters, digits, underscores; with --xacro the default of '
+                              "the macro's prefix argument)")
+    command.add_argument('--xacro', action='store_true',
+                         help=f'write a xacro macro ({WHEEL_MACRO} or {AXLE_MACRO}, arguments '
+                              'parent and prefix) for a robot xacro to include, instead of a '
+                              'URDF')
+    command.add_argument('-o', '--output', metavar='FILE',
+                         help='write it here (replaced whole or not at all); default: stdout')
 
 
 def add_wheel_arguments(parser, context):
@@ -264,13 +309,63 @@ def run_import(arguments, command):
     return lines
 
 
+def is_axle_file(path):
+    """
+    Return whether a params file is an axle node's: its parameters have left.*, right.* or track.
+
+    Whichever node its keys name; False for a file that does not read as YAML (the loader then
+    says why).
+    """
+    try:
+        with open(path, encoding='utf-8') as stream:
+            document = yaml.safe_load(stream)
+    except (OSError, ValueError, yaml.YAMLError, RecursionError):
+        return False
+    entries = document.values() if isinstance(document, dict) else ()
+    for entry in entries:
+        parameters = entry.get('ros__parameters') if isinstance(entry, dict) else None
+        if isinstance(parameters, dict):
+            try:
+                names = [name for name, _ in flattened(parameters)]
+            except ParameterError:
+                return False
+            if any(name == 'track' or name.startswith(('left.', 'right.')) for name in names):
+                return True
+    return False
+
+
+def run_export(arguments, command):
+    """
+    Run steer_tyre_urdf export; return the lines to print (the text itself without -o).
+
+    command: the command line, for the output's header. Raises UrdfCommandError or UrdfError.
+    """
+    axle = is_axle_file(arguments.params)
+    try:
+        values = load_parameters_file(arguments.params, table=AXLE_TABLE if axle else WHEEL_TABLE)
+    except ParameterError as error:
+        raise UrdfCommandError(str(error)) from None
+    text = description_from_parameters(
+        values, axle, arguments.prefix, arguments.xacro,
+        f"{'Axle' if axle else 'Wheel'} of {arguments.params}.\nWritten by: {command}")
+    if not arguments.output:
+        return [text.rstrip('\n')]
+    try:
+        write_atomically(arguments.output, text)
+    except OSError as error:
+        raise UrdfCommandError(f'cannot write {arguments.output}: '
+                               f'{error.strerror or error}') from None
+    return [f'wrote {arguments.output}']
+
+
 def main(argv=None):
     """Entry point of steer_tyre_urdf; returns the process exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser()
     arguments = parser.parse_args(argv)
+    run = run_export if arguments.command == 'export' else run_import
     try:
-        lines = run_import(arguments, shlex.join([PROG, *argv]))
+        lines = run(arguments, shlex.join([PROG, *argv]))
     except (UrdfCommandError, UrdfError) as error:
         print(f'{PROG}: error: {error}', file=sys.stderr)
         return 1

@@ -12,7 +12,12 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""config/*.yaml come from the parameter table; the params-file loader reads them as ros2 does."""
+"""
+config/ comes from the parameter table; the params-file loader reads its files as ros2 does.
+
+config/*.yaml are the tables' defaults; config/*.urdf and *.xacro what steer_tyre_urdf export
+makes of them; python -m steer_tyre_kinematics.parameters config writes them all.
+"""
 
 import array
 import math
@@ -21,8 +26,12 @@ from pathlib import Path
 import pytest
 
 from steer_tyre_kinematics import parameters
+from steer_tyre_kinematics import urdf_command
 from steer_tyre_kinematics.parameters import (
     DEFAULTS, load_parameters_file, mirrored, ParameterError)
+from steer_tyre_kinematics.urdf import CONFIG_DESCRIPTIONS
+from steer_tyre_kinematics.urdf import config_descriptions
+from test_sweep import run_tool
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 
@@ -61,6 +70,37 @@ def test_config_files_are_as_written_by_the_parameter_table(file_name):
     comment, values, table = parameters.CONFIG_FILES[file_name]
     assert (CONFIG / file_name).read_text(encoding='utf-8') == \
         parameters.render_parameters_yaml(values, comment, table)
+
+
+@pytest.mark.parametrize('file_name', sorted(CONFIG_DESCRIPTIONS))
+def test_config_urdf_and_xacro_are_as_the_export_writes_them(file_name):
+    assert (CONFIG / file_name).read_text(encoding='utf-8') == \
+        dict(config_descriptions())[file_name]
+
+
+def _without_comments(text):
+    return [line for line in text.splitlines() if not line.startswith('<!--')]
+
+
+@pytest.mark.parametrize('file_name', sorted(CONFIG_DESCRIPTIONS))
+def test_config_urdf_and_xacro_are_what_the_tool_makes_of_configs_yaml(capsys, tmp_path,
+                                                                       file_name):
+    output = tmp_path / file_name
+    params_file = CONFIG / CONFIG_DESCRIPTIONS[file_name][1]
+    flags = ['--xacro'] if file_name.endswith('.xacro') else []
+    status, _, err = run_tool(urdf_command.main, capsys, 'export', params_file, *flags,
+                              '-o', output)
+    assert (status, err) == (0, '')
+    assert _without_comments(output.read_text(encoding='utf-8')) == \
+        _without_comments((CONFIG / file_name).read_text(encoding='utf-8'))
+
+
+def test_one_command_writes_all_of_config(tmp_path):
+    assert parameters.main([str(tmp_path)]) == 0
+    written = sorted(path.name for path in tmp_path.iterdir())
+    assert written == sorted(set(parameters.CONFIG_FILES) | set(CONFIG_DESCRIPTIONS))
+    for name in written:
+        assert (tmp_path / name).read_bytes() == (CONFIG / name).read_bytes(), name
 
 
 def test_a_plain_name_after_a_nested_group_reads_back(tmp_path):
