@@ -19,7 +19,9 @@ Pure: urdf_parser_py (ROS's own URDF parser, the registry's urdfdom-py) and nump
 files. wheel_from_urdf and axle_from_urdf take the URDF text and joint names and give the wheel
 node's (or the axle node's) geometry parameters, exactly, and where frame C (or A) lies in B;
 state_in_base moves a wheel state's positions from C to B, and axle_geometry places an axle's
-wheels in A where the URDF has them.
+wheels in A where the URDF has them. The other way, description_from_parameters (and
+wheel_description, axle_description) writes the URDF text, or a xacro macro, of a wheel's or an
+axle's geometry, which wheel_from_urdf and axle_from_urdf read back (the export, at the end).
 
 Frames: B is a link of the URDF (REP-103: x forward, y left, z up), by default ``base_link``
 if the URDF has it, else its root. Every joint is at rest (position 0), the steering joint
@@ -814,7 +816,7 @@ def axle_description(axle, wheel_width, frame_id, prefix='', xacro=False, commen
     Return the URDF text (xacro: the xacro macro AXLE_MACRO) of a steered axle.
 
     axle: its axle.AxleGeometry; frame_id: the root link, frame A. Each wheel is
-    wheel_description's, named with left_ or right_ after the prefix, its frame C at
+    wheel_description's, named with ``left_`` or ``right_`` after the prefix, its frame C at
     AxleSide.origin, its steering limits the kingpin angles over the linkage's reach
     (steering_limits). The rack linkage adds the rack and the tie rods, centred, as visual-only
     links on fixed joints (rack on rack_joint, left_tie_rod on left_tie_rod_joint, and the

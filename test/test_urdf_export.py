@@ -20,6 +20,7 @@ import random
 import subprocess
 from types import SimpleNamespace
 
+from documentation import PAGES
 import numpy as np
 import pytest
 from steer_tyre_kinematics import urdf_command
@@ -129,6 +130,15 @@ def test_steering_limits_are_the_kingpin_angles_over_the_linkages_reach(linkage)
     for deltas, (low, high) in zip(states.steering_angles, steering_limits(axle)):
         assert low < 0.0 < high
         assert (deltas.min(), deltas.max()) == pytest.approx((low, high), rel=0, abs=1e-12)
+
+
+def test_the_urdf_page_gives_the_default_cars_limits():
+    (left_low, left_high), (right_low, right_high) = (
+        [math.degrees(limit) for limit in limits]
+        for limits in steering_limits(axle_from_parameters(AXLE_DEFAULTS)))
+    assert (f'−{-left_low:.2f}° to +{left_high:.2f}° on the left and −{-right_low:.2f}° to '
+            f'+{right_high:.2f}° on the right') in ' '.join(PAGES['urdf'].split())
+    assert f'are ±{math.degrees(WHEEL_STEERING_LIMITS[1]):g}°' in PAGES['urdf']
 
 
 def assert_axle_poses(robot, axle, thetas, prefix, parent):
