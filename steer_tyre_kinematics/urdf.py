@@ -782,7 +782,11 @@ def _document(body, comment, names, macro=None, default_prefix=''):
         lines.extend('    ' + line for line in body)
         lines.append('  </xacro:macro>')
     lines.append('</robot>')
-    return '\n'.join(lines) + '\n'
+    text = '\n'.join(lines) + '\n'
+    if macro is None and text.count(f'<link name="{names.root}"') > 1:
+        raise UrdfError(f'frame_id {names.root!r} is also the name of a link of the export: '
+                        'choose another frame_id or a prefix')
+    return text
 
 
 def _export_names(prefix, frame_id, xacro):
@@ -804,7 +808,7 @@ def wheel_description(geometry, wheel_width, frame_id, prefix='', xacro=False, c
     link, frame C (a xacro's joints hang from its parent argument instead, at C). Names are
     CORNER_NAMES after prefix (xacro: after its prefix argument, prefix its default). The
     steering limits are WHEEL_STEERING_LIMITS. Raises UrdfError for a prefix that is not
-    letters, digits and underscores, or an empty frame_id.
+    letters, digits and underscores, or a frame_id that is empty or one of the export's links.
     """
     names = _export_names(prefix, frame_id, xacro)
     body = _corner(names, '', geometry, (0.0, 0.0, 0.0), WHEEL_STEERING_LIMITS, wheel_width)

@@ -26,10 +26,12 @@ import pytest
 from steer_tyre_kinematics import urdf_command
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.files import find_executable
+from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import axle_from_parameters
 from steer_tyre_kinematics.parameters import AXLE_TABLE
 from steer_tyre_kinematics.parameters import DEFAULTS
+from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.parameters import load_parameters_file
 from steer_tyre_kinematics.parameters import render_parameters_yaml
 from steer_tyre_kinematics.parameters import WHEEL_TABLE
@@ -164,6 +166,24 @@ def test_the_default_axles_urdf_gives_the_cores_poses():
         assert robot.joint_map[f'{name}_joint'].type == 'fixed'
 
 
+def assert_wheel_poses(text, values):
+    """Assert that a wheel's URDF at q over its limits gives the core's poses at delta = q."""
+    robot, geometry = parse(text), geometry_from_parameters(values)
+    for q in np.linspace(*WHEEL_STEERING_LIMITS, 37).tolist():
+        pose = urdf_wheel_pose(robot, 'steering_joint', 'wheel', values['frame_id'], q)
+        assert_pose_matches(AT_ROOT, pose, solve_float(geometry, q), POSE_TOLERANCE)
+
+
+def test_the_default_wheels_urdf_gives_the_cores_poses():
+    assert_wheel_poses((CONFIG / 'front_left.urdf').read_text(encoding='utf-8'), DEFAULTS)
+
+
+@pytest.mark.parametrize('rng, mounted', seeded(4, 6))
+def test_a_wheels_export_gives_the_cores_poses(rng, mounted):
+    values = random_wheel(rng, mounted)
+    assert_wheel_poses(description_from_parameters(values), values)
+
+
 @pytest.mark.parametrize('rng, mounted', seeded(4, 3))
 def test_an_ackermann_axles_export_gives_the_cores_poses(rng, mounted):
     values = random_axle(rng, 'ackermann', mounted)
@@ -280,17 +300,20 @@ def _bad_exports(tmp_path):
                         '[-0.14, 0.38, -0.05]\n', encoding='utf-8')
     no_frame = tmp_path / 'no_frame.yaml'
     no_frame.write_text("/**:\n  ros__parameters:\n    frame_id: ''\n", encoding='utf-8')
+    named_wheel = tmp_path / 'named_wheel.yaml'
+    named_wheel.write_text("/**:\n  ros__parameters:\n    frame_id: 'wheel'\n", encoding='utf-8')
     yield 'missing file', [tmp_path / 'none.yaml'], 'cannot read params file'
     yield 'not YAML', [broken], 'not valid YAML'
     yield 'out of range', [too_large], 'wheel_radius must be a double in [0.01, 5.0] m'
     yield 'axle that does not fit', [toggling], 'left.tie_rod'
     yield 'empty frame_id', [no_frame], 'frame_id is empty'
+    yield 'frame_id a link', [named_wheel], "frame_id 'wheel' is also the name of a link"
     yield 'bad prefix', [good, '--prefix', 'a"b'], 'the prefix must be letters'
     yield 'output directory missing', [good, '-o', tmp_path / 'no' / 'x.urdf'], 'cannot write'
 
 
 BAD_EXPORTS = ('missing file', 'not YAML', 'out of range', 'axle that does not fit',
-               'empty frame_id', 'bad prefix', 'output directory missing')
+               'empty frame_id', 'frame_id a link', 'bad prefix', 'output directory missing')
 
 
 @pytest.mark.parametrize('name', BAD_EXPORTS)
