@@ -74,7 +74,8 @@ def build_parser():
     """Return the command-line parser of steer_tyre_urdf."""
     parser = ArgumentParser(
         prog=PROG, description='Derive the steering geometry of a wheel or an axle from the '
-                               "vehicle's URDF: the nodes' params file and a report.")
+                               "vehicle's URDF: the nodes' params file and a report (import); "
+                               'or write the URDF of a params file (export).')
     commands = parser.add_subparsers(dest='command', required=True, metavar='COMMAND',
                                      parser_class=ArgumentParser)
     _add_import_parser(commands)
