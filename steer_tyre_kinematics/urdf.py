@@ -626,7 +626,8 @@ CORNER_NAMES = ('steering_joint', 'knuckle', 'wheel_joint', 'wheel')
 # The xacro macros' names.
 WHEEL_MACRO = 'steer_tyre_wheel'
 AXLE_MACRO = 'steer_tyre_axle'
-# A prefix is this: what ROS names and xacro's params attribute take as they are.
+# What a prefix may hold: characters that ROS names, XML attributes and xacro's params take as
+# they are.
 PREFIX_PATTERN = re.compile(r'[A-Za-z0-9_]*')
 
 
@@ -634,7 +635,7 @@ class _Names(NamedTuple):
     """How the export writes a name and the root: as text (URDF) or as xacro expressions."""
 
     prefix: str
-    """'' and the xacro's ${prefix} are both written before every name."""
+    """Written before every name: the prefix (URDF) or ${prefix} (xacro)."""
     root: str
     """The root link (URDF) or ${parent} (xacro)."""
 
@@ -696,7 +697,7 @@ def _corner(names, side, kingpin, origin, limits, wheel_width):
     mounting = (kingpin.static_camber, 0.0, kingpin.static_toe)
     wheel_mass = WHEEL_DENSITY * math.pi * radius ** 2 * wheel_width
     knuckle_mass = KNUCKLE_MASS_RATIO * wheel_mass
-    sphere = 0.4 * knuckle_mass * (radius / 3.0) ** 2
+    knuckle_inertia = (0.4 * knuckle_mass * (radius / 3.0) ** 2,) * 3     # a solid sphere
     wheel_inertia = _cylinder_inertia(wheel_mass, radius, wheel_width)
     spin_axis_along_z = (-math.pi / 2.0, 0.0, 0.0)     # the cylinder's z is y_w
     cylinder = (f'{_origin((0.0, 0.0, 0.0), spin_axis_along_z)}<geometry>'
@@ -712,7 +713,7 @@ def _corner(names, side, kingpin, origin, limits, wheel_width):
         f'effort="{STEERING_EFFORT!r}" velocity="{STEERING_VELOCITY!r}"/>',
         '</joint>',
         f'<link name="{knuckle}">',
-        f'  {_inertial(knuckle_mass, centre, (0.0, 0.0, 0.0), (sphere,) * 3)}',
+        f'  {_inertial(knuckle_mass, centre, (0.0, 0.0, 0.0), knuckle_inertia)}',
         '</link>',
         f'<joint name="{spin}" type="continuous">',
         f'  <parent link="{knuckle}"/>',
