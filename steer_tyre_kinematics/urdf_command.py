@@ -366,11 +366,13 @@ def main(argv=None):
     arguments = parser.parse_args(argv)
     run = run_export if arguments.command == 'export' else run_import
     try:
-        lines = run(arguments, shlex.join([PROG, *argv]))
+        print('\n'.join(run(arguments, shlex.join([PROG, *argv]))))
     except (UrdfCommandError, UrdfError) as error:
         print(f'{PROG}: error: {error}', file=sys.stderr)
         return 1
-    print('\n'.join(lines))
+    except OSError as error:    # stdout closed early: steer_tyre_urdf import ... | head
+        print(f'{PROG}: error: {error.strerror or error}', file=sys.stderr)
+        return 1
     return 0
 
 

@@ -15,6 +15,7 @@
 """steer_tyre_urdf import and steer_tyre_sweep --urdf against the URDF's own kinematics."""
 
 import math
+import os
 import subprocess
 import sys
 
@@ -256,6 +257,23 @@ def test_steer_tyre_urdf_is_a_console_script(tmp_path):
         capture_output=True, text=True, timeout=60)
     assert result.returncode == 1
     assert result.stderr.count('\n') == 1 and 'Traceback' not in result.stderr
+
+
+def test_a_reader_that_closes_early_is_one_line_not_a_traceback(tmp_path):
+    path, car = tmp_path / 'car.urdf', Car(Corner())
+    path.write_text(car_urdf(car), encoding='utf-8')
+    read_end, write_end = os.pipe()
+    os.close(read_end)    # as `steer_tyre_urdf import ... | head` once head has exited
+    try:
+        result = subprocess.run(
+            [sys.executable, '-c', 'import sys; from steer_tyre_kinematics.urdf_command import '
+             'main; sys.exit(main())', 'import', str(path), '--steering-joint',
+             steering_joint(car, 'left')], stdout=write_end, stderr=subprocess.PIPE, text=True,
+            timeout=60)
+    finally:
+        os.close(write_end)
+    assert result.returncode == 1
+    assert result.stderr.count('\n') == 1 and 'Broken pipe' in result.stderr, result.stderr
 
 
 def test_the_urdf_page_shows_what_the_import_prints(capsys, tmp_path, monkeypatch):
