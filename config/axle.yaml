@@ -36,6 +36,10 @@
     input_qos: 'reliable'
     # Executor the node spins on: events (rclpy.experimental.EventsExecutor) or single_threaded (rclpy's SingleThreadedExecutor); read-only
     executor: 'events'
+    # Publish per input one sensor_msgs/msg/JointState on joint_states of both wheels, left.steering_joint_name then right.steering_joint_name: each position q is that wheel's delta, or -delta where its URDF axis points down, for robot_state_publisher
+    publish_joint_states: false
+    # With a URDF geometry: publish on /tf per input both wheels' tyre contact frames (origin T, z up, x along the heading psi), each a child of its steering joint's child link (the knuckle), named left.contact_frame and right.contact_frame
+    publish_contact_frames: false
     # The vehicle's URDF (XML text, as robot_state_publisher takes it), read while left.urdf_steering_joint and right.urdf_steering_joint are set; empty: the latest on the robot_description topic (std_msgs/msg/String, transient local) instead
     robot_description: ''
     # URDF link of frame B, the frame of the outputs with a URDF geometry; empty: base_link if the URDF has it, else its root link
@@ -47,6 +51,10 @@
       urdf_steering_joint: ''
       # Left wheel: URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin axis; empty: the wheel link below this wheel's urdf_steering_joint
       urdf_wheel_link: ''
+      # Left wheel: this wheel's joint in the joint_states of publish_joint_states: its URDF steering joint, set by the node, while the URDF is the source; else the name given here
+      steering_joint_name: ''
+      # Left wheel: TF frame of this wheel's tyre contact frame of publish_contact_frames, never a link of the URDF; empty: this wheel link's name with the suffix _contact
+      contact_frame: ''
       # Left wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647
       # Left wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta
@@ -72,6 +80,10 @@
       urdf_steering_joint: ''
       # Right wheel: URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin axis; empty: the wheel link below this wheel's urdf_steering_joint
       urdf_wheel_link: ''
+      # Right wheel: this wheel's joint in the joint_states of publish_joint_states: its URDF steering joint, set by the node, while the URDF is the source; else the name given here
+      steering_joint_name: ''
+      # Right wheel: TF frame of this wheel's tyre contact frame of publish_contact_frames, never a link of the URDF; empty: this wheel link's name with the suffix _contact
+      contact_frame: ''
       # Right wheel: caster angle of the kingpin, about y_c; negative tilts its top rearwards (the paper's example: -5 deg) [rad], paper symbol phi
       caster_angle: -0.08726646259971647
       # Right wheel: lean (inclination) angle of the kingpin, about x_c; positive tilts its top towards -y, inwards for a left wheel (the paper's example: 13 deg) [rad], paper symbol theta

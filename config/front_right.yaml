@@ -30,8 +30,16 @@
     input_timeout: 1.0
     # Header frame_id of the outputs: frame C, fixed to the car at the unsteered wheel centre
     frame_id: 'wheel_body'
-    # TF frame of the wheel: when set, the node publishes on /tf (tf2_msgs/msg/TFMessage) per input the transforms from frame_id to it (the wheel pose) and from it to <tf_child_frame>_contact (the tyre contact frame); empty: no TF
+    # TF frame of the wheel: when set, the node publishes on /tf (tf2_msgs/msg/TFMessage) per input the transforms from frame_id to it (the wheel pose) and from it to <tf_child_frame>_contact (the tyre contact frame); empty: no TF. With a URDF geometry it must not be a link of the URDF (robot_state_publisher publishes those): use publish_joint_states and publish_contact_frames instead
     tf_child_frame: ''
+    # Publish per input one sensor_msgs/msg/JointState on joint_states: the position q of the steering joint steering_joint_name (delta, or -delta where its URDF axis points down), for robot_state_publisher
+    publish_joint_states: false
+    # Joint that publish_joint_states names: the URDF steering joint, set by the node, while urdf_steering_joint is set; else the name given here
+    steering_joint_name: ''
+    # With a URDF geometry: publish on /tf per input the tyre contact frame (origin T, z up, x along the heading psi) as a child of the steering joint's child link (the knuckle), named contact_frame
+    publish_contact_frames: false
+    # TF frame of the tyre contact frame of publish_contact_frames, never a link of the URDF; empty: the wheel link's name with the suffix _contact
+    contact_frame: ''
     # JointState joint whose position is the steering angle delta [rad]; empty: subscribe to steering_angle (std_msgs/msg/Float64) instead
     steering_joint: ''
     # The vehicle's URDF (XML text, as robot_state_publisher takes it), read while urdf_steering_joint is set; empty: the latest on the robot_description topic (std_msgs/msg/String, transient local) instead

@@ -90,6 +90,8 @@ from .publishing import FLOAT64_INPUT
 from .publishing import main as run
 from .publishing import OutputPublishers
 from .publishing import SteeringNode
+from .tf_frames import knuckle_contact_transform
+from .tf_frames import knuckle_mount
 from .tf_frames import wheel_frames
 from .tf_frames import wheel_transforms
 from .tf_frames import wheels_frames_problem
@@ -123,6 +125,7 @@ class SteerAxleNode(SteeringNode):
     TABLE = AXLE_TABLE
     URDF_DOOR = AXLE_DOOR
     IGNORED = AXLE_IGNORE_CAUSES
+    CONTACT_FRAMES = tuple(f'{side}.contact_frame' for side in SIDES)
 
     def _configure(self, old_values):
         values = self._values
@@ -132,7 +135,13 @@ class SteerAxleNode(SteeringNode):
         # The wheels (indices into SIDES) whose transforms go on /tf.
         self._tf_wheels = tuple(index for index, side in enumerate(SIDES)
                                 if values[f'{side}.tf_child_frame'])
-        axle = self._geometry
+        axle, urdf = self._geometry, self._source.urdf
+        # Per wheel (left, right), knuckle -> contact frame's constant part, with a URDF and
+        # publish_contact_frames; () without.
+        self._knuckle_mounts = tuple(
+            (index, knuckle_mount(wheel.knuckle_pose, side)) for index, (wheel, side) in
+            enumerate(zip(AXLE_DOOR.wheels(urdf), axle.sides))) \
+            if urdf is not None and values['publish_contact_frames'] else ()
         if axle is not None:
             # The linkage's reach of theta and of psi_b, within the URDF joints' limits if any.
             self._reach = reach_within_limits(axle, self._source.steering_limits())
@@ -189,12 +198,15 @@ class SteerAxleNode(SteeringNode):
             return
         wrenches = tuple(self._wrench_in_force(topic, force)
                          for topic, force in zip(AXLE_TYRE_WRENCH_TOPICS, self._static_forces))
-        if self._tf_wheels or not self._outputs.read <= AXLE_STEERING_QUANTITIES:
+        if self._tf_publisher is not None or self._joint_states is not None or \
+                not self._outputs.read <= AXLE_STEERING_QUANTITIES:
             state = solve_axle(axle, theta)
-            self._accept(axle, state, sec, nanosec, axle_quantity_values(axle, state, wrenches))
+            self._accept(axle, state, sec, nanosec, axle_quantity_values(axle, state, wrenches),
+                         state.steering_angles)
         else:
             # Only the steering system is read: the markers solve the rest if they are shown.
-            self._accept(axle, theta, sec, nanosec, axle_steering_values(axle, theta, wrenches))
+            self._accept(axle, theta, sec, nanosec, axle_steering_values(axle, theta, wrenches),
+                         None)
 
     def _new_marker_array(self):
         self._wheel_marker_arrays = tuple(new_marker_array(f'{AXLE_NODE_NAME}/{side}')
@@ -214,13 +226,24 @@ class SteerAxleNode(SteeringNode):
         fill_linkage_marker(self._linkage_marker, stamp, frame_id,
                             linkage_lines(axle, state), axle.wheel_radius)
 
+    def _tf_children(self, values):
+        return tf_children(values)
+
     def _tf_frames(self, values):
-        return tuple(frame for _, child in tf_children(values)
-                     for frame in wheel_frames(values['frame_id'], child))
+        frames = tuple(frame for _, child in tf_children(values)
+                       for frame in wheel_frames(values['frame_id'], child))
+        urdf = self._source.urdf
+        if values['publish_contact_frames'] and urdf is not None:
+            frames += tuple((knuckle, frame)
+                            for knuckle, frame, _ in self._contact_frames(values, urdf))
+        return frames
 
     def _tf_transforms(self, state):
+        wheels = state.wheels
         return tuple(transform for index in self._tf_wheels
-                     for transform in wheel_transforms(state.wheels[index]))
+                     for transform in wheel_transforms(wheels[index])) + tuple(
+            knuckle_contact_transform(mount, wheels[index])
+            for index, mount in self._knuckle_mounts)
 
     def _tf_problem(self, values):
         return wheels_frames_problem(values['frame_id'], tf_children(values))

@@ -85,6 +85,8 @@ class UrdfDoor(NamedTuple):
     """(that, values) -> the geometry, positions in B; raises ValueError or ParameterError."""
     wheels: object
     """That -> its UrdfWheels, as a tuple."""
+    joint_names: tuple
+    """The parameters naming each of those wheels' joint in joint_states, in their order."""
 
 
 def _wheel_read(description, values):
@@ -119,17 +121,24 @@ def _placed_axle(urdf, values):
 WHEEL_DOOR = UrdfDoor(('urdf_steering_joint',),
                       ('urdf_steering_joint', 'urdf_wheel_link', 'urdf_base_frame'), _wheel_read,
                       lambda wheel, values: PlacedKingpin(wheel.geometry, wheel.origin),
-                      lambda wheel: (wheel,))
+                      lambda wheel: (wheel,), ('steering_joint_name',))
 AXLE_DOOR = UrdfDoor(tuple(f'{side}.urdf_steering_joint' for side in SIDES),
                      tuple(f'{side}.{name}' for side in SIDES
                            for name in ('urdf_steering_joint', 'urdf_wheel_link'))
                      + ('urdf_base_frame',), _axle_read, _placed_axle,
-                     lambda axle: (axle.left, axle.right))
+                     lambda axle: (axle.left, axle.right),
+                     tuple(f'{side}.steering_joint_name' for side in SIDES))
 
 
-def derived_values(urdf):
-    """Return the parameter values a urdf.UrdfWheel or UrdfAxle sets: its geometry, frame_id B."""
-    return dict(urdf.parameters, frame_id=urdf.base_frame)
+def derived_values(urdf, door):
+    """
+    Return the parameter values a urdf.UrdfWheel or UrdfAxle sets (door: its UrdfDoor).
+
+    Its geometry, frame_id B and the name of each wheel's steering joint in joint_states.
+    """
+    return dict(urdf.parameters, frame_id=urdf.base_frame,
+                **{name: wheel.steering_joint
+                   for name, wheel in zip(door.joint_names, door.wheels(urdf))})
 
 
 class GeometrySource:
@@ -202,7 +211,7 @@ class GeometrySource:
         description = self._description(values)
         if description is None:
             return {}
-        derived = derived_values(self._read(description, values))
+        derived = derived_values(self._read(description, values), self._door)
         for name in named:
             if name in derived and values[name] != derived[name]:
                 raise ParameterError(
@@ -248,10 +257,18 @@ class GeometrySource:
         except (ValueError, ParameterError) as error:
             raise ParameterError(f'{self.kind(values)}: {error}') from None
 
+    def urdf_of(self, values):
+        """
+        Return the urdf.py result (UrdfWheel, UrdfAxle) of values; None: parameters, or none yet.
+
+        During a change, that of the description being tried; after build() accepted values.
+        """
+        description = self.selected(values) and self._description(values)
+        return self._read(description, values) if description else None
+
     def commit(self, values):
         """Make the URDF of values the one in force; (un)subscribe the topic as they need."""
-        description = self.selected(values) and self._description(values)
-        self.urdf = self._read(description, values) if description else None
+        self.urdf = self.urdf_of(values)
         if self._candidate_text is not None:
             self._topic_text, self._candidate_text = self._candidate_text, None
         wanted = self.kind(values) == TOPIC_SOURCE

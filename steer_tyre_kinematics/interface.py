@@ -84,6 +84,18 @@ OUTPUT_QOS_DEPTH = INPUT_QOS_DEPTH
 # part of QoS matching, so every TF listener matches it as a broadcaster's; ros2 bag record
 # keeps it as the /tf topic's offered QoS.
 TF_QOS_DEPTH = OUTPUT_QOS_DEPTH
+# The steering joints' positions for robot_state_publisher, with parameter publish_joint_states:
+# one JointState per valid input on JOINT_STATES_TOPIC (the input's name, relative), reliable,
+# volatile, the outputs' depth (joint_state_publisher.py). Its meaning, as the topic tables show
+# it, for the wheel node and for the axle node.
+JOINT_STATES_MEANING = (
+    'position q of the steering joint `steering_joint_name` (with a URDF its '
+    '`urdf_steering_joint`): δ, or −δ where its URDF axis points down; velocity and effort '
+    'empty; stamped as the outputs')
+AXLE_JOINT_STATES_MEANING = (
+    'positions q of both steering joints, `left.steering_joint_name` then '
+    "`right.steering_joint_name`, in one message: each wheel's δ, or −δ where its URDF axis "
+    'points down; velocity and effort empty; stamped as the outputs')
 
 # Not per input: RViz markers of the latest state, at most marker_rate Hz while subscribed, and
 # the status of the steering input every diagnostics_period s on diagnostic_updater's absolute

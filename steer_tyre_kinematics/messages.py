@@ -24,7 +24,8 @@ Without a message, the node publishes the serialised bytes of each output direct
 encoder(frame_id) returns encode(sec, nanosec, values, indices), the CDR (little-endian plain
 CDR, as rmw_fastrtps serialises on this machine) of the message that fill() gives, byte-equal to
 rclpy's serialize_message of it (test_messages.py). The frame_id's part of the bytes is built
-once per frame_id. tf_message_encoder does the same for the node's /tf.
+once per frame_id. tf_message_encoder does the same for the node's /tf, joint_state_encoder
+for its joint_states.
 """
 
 import struct
@@ -123,6 +124,36 @@ def tf_message_encoder(frames):
         for tail, (translation, rotation) in zip(tails, transforms, strict=True):
             fields += (sec, nanosec, tail, *translation, *rotation)
         return pack(CDR_LE_HEADER, count, *fields)
+    return encode
+
+
+def joint_state_encoder(names):
+    """
+    Return encode(sec, nanosec, positions) -> bytes of a sensor_msgs/msg/JointState.
+
+    names: the joint names, in order; positions: one float per name (rad), stamped (sec,
+    nanosec); header frame_id empty, velocity and effort empty. The CDR is rclpy's
+    serialize_message of the message: encapsulation header, Header (int32 sec, uint32 nanosec,
+    string frame_id), string[] name (uint32 count, each string at 4-byte alignment), float64[]
+    position (uint32 count, padding to 8, the floats), then the empty velocity and effort
+    (uint32 count 0 each); everything but the stamp and the positions is packed once, here.
+    """
+    def aligned(data, size):
+        return data + bytes(-(8 + len(data)) % size)    # offset counted after sec, nanosec
+    middle = struct.pack('<I', 1) + b'\x00'             # frame_id ''
+    middle = aligned(middle, 4) + struct.pack('<I', len(names))
+    for name in names:
+        encoded = name.encode() + b'\x00'
+        middle = aligned(middle, 4) + struct.pack('<I', len(encoded)) + encoded
+    middle = aligned(aligned(middle, 4) + struct.pack('<I', len(names)), 8)
+    tail = struct.pack('<II', 0, 0)                     # velocity, effort: empty
+    pack = struct.Struct(f'<4siI{len(middle)}s{len(names)}d{len(tail)}s').pack
+    count = len(names)
+
+    def encode(sec, nanosec, positions):
+        if len(positions) != count:
+            raise ValueError(f'{len(positions)} positions for {count} joints')
+        return pack(CDR_LE_HEADER, sec, nanosec, middle, *positions, tail)
     return encode
 
 

@@ -81,6 +81,8 @@ from .publishing import main as run
 from .publishing import OutputPublishers
 from .publishing import SteeringNode
 from .tf_frames import frames_problem
+from .tf_frames import knuckle_contact_transform
+from .tf_frames import knuckle_mount
 from .tf_frames import wheel_frames
 from .tf_frames import wheel_transforms
 
@@ -92,6 +94,7 @@ class SteerTyreNode(SteeringNode):
 
     TABLE = WHEEL_TABLE
     URDF_DOOR = WHEEL_DOOR
+    CONTACT_FRAMES = ('contact_frame',)
 
     def _configure(self, old_values):
         values, urdf = self._values, self._source.urdf
@@ -101,6 +104,10 @@ class SteerTyreNode(SteeringNode):
         self._input_sign = urdf.joint_sign if urdf is not None and not self._road_wheel_input \
             and values['steering_joint'] == urdf.steering_joint else 1.0
         (self._steering_limits,) = self._source.steering_limits()
+        self._tf_wheel = bool(values['tf_child_frame'])
+        # knuckle -> contact frame's constant part, with a URDF and publish_contact_frames.
+        self._knuckle_mount = knuckle_mount(urdf.knuckle_pose, self._geometry) \
+            if urdf is not None and values['publish_contact_frames'] else None
 
     def _create_interfaces(self):
         self._outputs = OutputPublishers(self, OUTPUTS, QUANTITIES)
@@ -138,7 +145,7 @@ class SteerTyreNode(SteeringNode):
         state = solve_float(geometry, delta)
         values = quantity_values(geometry, state,
                                  *self._wrench_in_force(TYRE_WRENCH_TOPIC, self._static_force))
-        self._accept(geometry, state, sec, nanosec, values)
+        self._accept(geometry, state, sec, nanosec, values, (delta,))
 
     def _new_marker_array(self):
         return new_marker_array()
@@ -148,12 +155,23 @@ class SteerTyreNode(SteeringNode):
         fill_marker_array(self._marker_array, *self._marker_stamp(latest),
                           marker_geometry(geometry, state, self._values['wheel_width']))
 
-    def _tf_frames(self, values):
+    def _tf_children(self, values):
         child = values['tf_child_frame']
-        return wheel_frames(values['frame_id'], child) if child else ()
+        return (('tf_child_frame', child),) if child else ()
+
+    def _tf_frames(self, values):
+        child, urdf = values['tf_child_frame'], self._source.urdf
+        frames = wheel_frames(values['frame_id'], child) if child else ()
+        if values['publish_contact_frames'] and urdf is not None:
+            frames += tuple((knuckle, frame)
+                            for knuckle, frame, _ in self._contact_frames(values, urdf))
+        return frames
 
     def _tf_transforms(self, state):
-        return wheel_transforms(state)
+        transforms = wheel_transforms(state) if self._tf_wheel else ()
+        if self._knuckle_mount is not None:
+            transforms += (knuckle_contact_transform(self._knuckle_mount, state),)
+        return transforms
 
     def _tf_problem(self, values):
         child = values['tf_child_frame']

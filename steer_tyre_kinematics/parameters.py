@@ -83,6 +83,8 @@ class ParameterSpec:
             return f'a double in [{self.minimum}, {self.maximum}] {self.unit}'
         if self.choices:
             return 'one of ' + ', '.join(repr(choice) for choice in self.choices)
+        if isinstance(self.default, bool):
+            return 'a bool'
         return 'a string'
 
     def reason_to_reject(self, value):
@@ -97,7 +99,7 @@ class ParameterSpec:
                 return f'{self.name} must be {self.allowed()}, got {elements!r}'
         else:
             elements = [value]
-            expected = float if self.minimum is not None else str
+            expected = float if self.minimum is not None else type(self.default)
             if not isinstance(value, expected):
                 return (f'{self.name} must be {self.allowed()}, got {type(value).__name__} '
                         f'{value!r}')
@@ -187,7 +189,27 @@ PARAMETERS = (
         'tf_child_frame', '',
         'TF frame of the wheel: when set, the node publishes on /tf (tf2_msgs/msg/TFMessage) '
         'per input the transforms from frame_id to it (the wheel pose) and from it to '
-        '<tf_child_frame>_contact (the tyre contact frame); empty: no TF'),
+        '<tf_child_frame>_contact (the tyre contact frame); empty: no TF. With a URDF geometry '
+        'it must not be a link of the URDF (robot_state_publisher publishes those): use '
+        'publish_joint_states and publish_contact_frames instead'),
+    ParameterSpec(
+        'publish_joint_states', False,
+        'Publish per input one sensor_msgs/msg/JointState on joint_states: the position q of '
+        'the steering joint steering_joint_name (delta, or -delta where its URDF axis points '
+        'down), for robot_state_publisher'),
+    ParameterSpec(
+        'steering_joint_name', '',
+        'Joint that publish_joint_states names: the URDF steering joint, set by the node, '
+        'while urdf_steering_joint is set; else the name given here'),
+    ParameterSpec(
+        'publish_contact_frames', False,
+        'With a URDF geometry: publish on /tf per input the tyre contact frame (origin T, z up, '
+        "x along the heading psi) as a child of the steering joint's child link (the knuckle), "
+        'named contact_frame'),
+    ParameterSpec(
+        'contact_frame', '',
+        'TF frame of the tyre contact frame of publish_contact_frames, never a link of the '
+        "URDF; empty: the wheel link's name with the suffix _contact"),
     ParameterSpec(
         'steering_joint', '',
         'JointState joint whose position is the steering angle delta [rad]; empty: subscribe '
@@ -313,6 +335,12 @@ SIDE_NODE_PARAMETERS = (
     replace(SPECS['urdf_wheel_link'], meaning=(
         "URDF link of the wheel, whose cylinder gives the wheel's centre, radius and spin "
         "axis; empty: the wheel link below this wheel's urdf_steering_joint")),
+    replace(SPECS['steering_joint_name'], meaning=(
+        "This wheel's joint in the joint_states of publish_joint_states: its URDF steering "
+        'joint, set by the node, while the URDF is the source; else the name given here')),
+    replace(SPECS['contact_frame'], meaning=(
+        "TF frame of this wheel's tyre contact frame of publish_contact_frames, never a link "
+        "of the URDF; empty: this wheel link's name with the suffix _contact")),
 )
 # The axle node's own parameters: its input, then the wheel node's where they mean the same,
 # then each wheel's TF frame and URDF joint and link.
@@ -333,6 +361,14 @@ AXLE_NODE_PARAMETERS = (
 ) + tuple(SPECS[name] for name in (
     'tyre_wrench_timeout', 'marker_rate', 'wheel_width', 'diagnostics_period', 'input_timeout',
     'input_qos', 'executor')) + (
+    replace(SPECS['publish_joint_states'], meaning=(
+        'Publish per input one sensor_msgs/msg/JointState on joint_states of both wheels, '
+        'left.steering_joint_name then right.steering_joint_name: each position q is that '
+        "wheel's delta, or -delta where its URDF axis points down, for robot_state_publisher")),
+    replace(SPECS['publish_contact_frames'], meaning=(
+        "With a URDF geometry: publish on /tf per input both wheels' tyre contact frames "
+        "(origin T, z up, x along the heading psi), each a child of its steering joint's child "
+        'link (the knuckle), named left.contact_frame and right.contact_frame')),
     replace(SPECS['robot_description'], meaning=(
         "The vehicle's URDF (XML text, as robot_state_publisher takes it), read while "
         'left.urdf_steering_joint and right.urdf_steering_joint are set; empty: the latest on '
@@ -547,8 +583,11 @@ def render_parameters_yaml(values, comment, table=WHEEL_TABLE, written_by=CONFIG
         for spec in specs:
             name, value = spec.name.rpartition('.')[2], values[spec.name]
             lines.append(f'{indent}# {spec.description}')
-            lines.append(f"{indent}{name}: '{value}'" if isinstance(value, str)
-                         else f'{indent}{name}: {list(value) if spec.length else value!r}')
+            if isinstance(value, bool):
+                lines.append(f'{indent}{name}: {str(value).lower()}')
+            else:
+                lines.append(f"{indent}{name}: '{value}'" if isinstance(value, str)
+                             else f'{indent}{name}: {list(value) if spec.length else value!r}')
     return '\n'.join(lines) + '\n'
 
 

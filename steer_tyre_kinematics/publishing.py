@@ -102,9 +102,13 @@ from .interface import OUTPUT_QOS_DEPTH
 from .interface import quantity_indices
 from .interface import STEERING_ANGLE_TYPE
 from .interface import TF_TOPIC
+from .joint_state_publisher import JointStatePublisher
 from .messages import message_class
 from .messages import MESSAGE_TYPES
 from .parameters import ParameterError
+from .tf_frames import contact_frame_id
+from .tf_frames import default_contact_frame_id
+from .tf_frames import urdf_frames_problem
 from .tf_publisher import TfPublisher
 from .wire import decode_ackermann_drive_stamped
 from .wire import decode_float64_angle
@@ -303,10 +307,14 @@ class SteeringNode(Node):
     _angle_description, _model_description and _status_values; and, to broadcast on /tf,
     _tf_frames, _tf_transforms and _tf_problem. Inputs come to _publish only while there is a
     geometry (from the robot_description topic, none before its first message).
+    CONTACT_FRAMES names the parameters of each wheel's contact frame (publish_contact_frames,
+    in the order of URDF_DOOR.wheels); TABLE also has publish_joint_states and
+    publish_contact_frames, and the joint names of URDF_DOOR.joint_names.
     """
 
     TABLE = URDF_DOOR = None
     IGNORED = IGNORE_CAUSES
+    CONTACT_FRAMES = ()
 
     def __init__(self):
         super().__init__(self.TABLE.node_name)
@@ -345,6 +353,9 @@ class SteeringNode(Node):
         self._marker_timer = self._diagnostics_timer = None
         # The /tf publisher while the subclass has transforms to broadcast, else None.
         self._tf_publisher = None
+        # The joint_states publisher while publish_joint_states is in force, else None; and
+        # the names it publishes as decode_joint_state gives them (the node's own messages).
+        self._joint_states = self._own_joint_names = None
         self._source = GeometrySource(self, self.TABLE, self.URDF_DOOR, WARNING_THROTTLE_S)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in self.TABLE.parameters:
@@ -353,6 +364,7 @@ class SteeringNode(Node):
         self._source.commit(self._values)
         self._configure(None)
         self._update_tf_publisher()
+        self._update_joint_states()
 
         self._create_interfaces()
         self._subscribe_input()
@@ -421,6 +433,105 @@ class SteeringNode(Node):
         """Return why tf2 would refuse the TF frames of values (naming the parameter), or None."""
         return None
 
+    def _tf_children(self, values):
+        """Return (parameter name, child frame) of each wheel's set tf_child_frame."""
+        return ()
+
+    def _contact_frames(self, values, urdf):
+        """
+        Return (knuckle link, contact frame id, what names it) of each wheel of a URDF reading.
+
+        The frame id is the wheel's contact frame parameter, or (empty) its wheel link's name
+        with the suffix _contact (tf_frames.default_contact_frame_id).
+        """
+        frames = []
+        for name, wheel in zip(self.CONTACT_FRAMES, self.URDF_DOOR.wheels(urdf)):
+            frame = values[name]
+            frames.append((wheel.knuckle_link, frame, f'{name}') if frame else (
+                wheel.knuckle_link, default_contact_frame_id(wheel.wheel_link),
+                f'the contact frame of wheel link {wheel.wheel_link!r} ({name} empty)'))
+        return tuple(frames)
+
+    def _frames_problem(self, values):
+        """Return why values' joint_states or TF frames cannot be published, or None."""
+        return (self._joint_states_problem(values) or self._tf_problem(values)
+                or self._urdf_frames_problem(values))
+
+    def _joint_states_problem(self, values):
+        """
+        Return why publish_joint_states cannot publish with values, or None.
+
+        Every joint needs a name (from the URDF, else its parameter), each its own; and the
+        input joint steering_joint must be none of them: the node would take its own message
+        on joint_states for input.
+        """
+        if not values['publish_joint_states']:
+            return None
+        names = self.URDF_DOOR.joint_names
+        unnamed = [name for name in names if not values[name]]
+        if unnamed and not self._source.selected(values):
+            return (f'publish_joint_states needs {" and ".join(unnamed)}: the joint to name in '
+                    'joint_states (or a URDF geometry, whose steering joints name them)')
+        given = [(name, values[name]) for name in names if values[name]]
+        if len(given) == 2 and given[0][1] == given[1][1]:
+            return (f'{given[0][0]} and {given[1][0]} are both {given[0][1]!r}: joint_states '
+                    'names each joint once')
+        joint = values['steering_joint']
+        for name, value in given:
+            if value == joint:
+                return (f'steering_joint {joint!r} is {name}, a joint that publish_joint_states '
+                        'publishes on joint_states: the node would take its own message for '
+                        'input')
+        return None
+
+    def _urdf_frames_problem(self, values):
+        """
+        Return why values' /tf frames would fight the URDF's or each other, or None.
+
+        publish_contact_frames needs a URDF geometry (the knuckle links to hang the contact
+        frames on); no child frame the node publishes (a contact frame, a tf_child_frame, its
+        contact frame) may be a link of the URDF, which robot_state_publisher publishes, or
+        another of them.
+        """
+        contact = values['publish_contact_frames']
+        if contact and not self._source.selected(values):
+            return (f'publish_contact_frames needs a URDF geometry ({self.URDF_DOOR.joints[0]} '
+                    'set): its contact frames hang on the knuckle links; without one use '
+                    'tf_child_frame')
+        if contact:
+            for name in self.CONTACT_FRAMES:
+                if values[name].startswith('/'):
+                    return f"{name} {values[name]!r}: tf2 frame ids cannot start with '/'"
+        urdf = self._source.urdf_of(values)
+        if urdf is None:
+            return None
+        frames = []
+        for name, child in self._tf_children(values):
+            frames += [(name, child),
+                       (f'the contact frame of {name} {child!r}', contact_frame_id(child))]
+        if contact:
+            frames += [(what, frame) for _, frame, what in self._contact_frames(values, urdf)]
+        return urdf_frames_problem(self.URDF_DOOR.wheels(urdf)[0].links, frames)
+
+    def _update_joint_states(self):
+        """Create, re-name or destroy the joint_states publisher for the values in force."""
+        values = self._values
+        names = tuple(values[name] for name in self.URDF_DOOR.joint_names)
+        if not (values['publish_joint_states'] and all(names)):
+            if self._joint_states is not None:
+                self._joint_states.destroy()
+            self._joint_states = self._own_joint_names = None
+            return
+        urdf = self._source.urdf
+        # q = joint_sign delta in the URDF; without one the joint is taken to point up.
+        signs = tuple(wheel.joint_sign for wheel in self.URDF_DOOR.wheels(urdf)) \
+            if urdf is not None else (1.0,) * len(names)
+        if self._joint_states is None:
+            self._joint_states = JointStatePublisher(self, names, signs, OUTPUT_QOS)
+        else:
+            self._joint_states.set_joints(names, signs)
+        self._own_joint_names = [name.encode() for name in names]
+
     def _declare(self, spec):
         """Declare one parameter; raise ParameterError naming it if its value is refused."""
         try:
@@ -446,7 +557,7 @@ class SteeringNode(Node):
             geometry = self._source.build(self._values)
         except ParameterError as error:
             raise ParameterError(f'invalid parameters: {error}') from None
-        reason = self._tf_problem(self._values)
+        reason = self._frames_problem(self._values)
         if reason:
             raise ParameterError(f'invalid parameters: {reason}')
         return geometry
@@ -487,7 +598,7 @@ class SteeringNode(Node):
             geometry = self._source.build(values, [parameter.name for parameter in parameters])
         except ParameterError as error:
             return SetParametersResult(successful=False, reason=str(error))
-        reason = self._tf_problem(values)
+        reason = self._frames_problem(values)
         if reason:
             return SetParametersResult(successful=False, reason=reason)
         old_values = self._values
@@ -495,6 +606,7 @@ class SteeringNode(Node):
         self._source.commit(values)
         self._configure(old_values)
         self._update_tf_publisher()
+        self._update_joint_states()
         if self._input_subscription is not None and (
                 self._input_source(values) != self._input_source(old_values)):
             old_input = self._input_subscription.topic_name
@@ -568,6 +680,9 @@ class SteeringNode(Node):
                    f'subscribed)' if marker_rate > 0.0 else 'no markers (marker_rate 0)')
         diagnostics = (f'{DIAGNOSTICS_TOPIC} (every {period!r} s)' if period > 0.0
                        else 'no diagnostics (diagnostics_period 0)')
+        if self._joint_states is not None:
+            outputs += (f', {self._joint_states.topic_name} (' + ', '.join(
+                map(repr, self._joint_states.names)) + ')')
         if self._tf_publisher is not None:
             outputs += f', {TF_TOPIC} (' + ', '.join(
                 f'{parent} -> {child}' for parent, child in self._tf_publisher.frames) + ')'
@@ -669,6 +784,8 @@ class SteeringNode(Node):
             return
         encoded = joint.encode()
         if encoded not in names:
+            if names == self._own_joint_names:
+                return      # the node's own joint_states (publish_joint_states), not an input
             self.get_logger().warning(
                 f'ignoring a {JOINT_STATES_TOPIC} message without joint {joint!r}',
                 throttle_duration_sec=WARNING_THROTTLE_S)
@@ -760,13 +877,16 @@ class SteeringNode(Node):
                                    for topic in dropped)
             + 'input ages restart from here')
 
-    def _accept(self, geometry, state, sec, nanosec, values):
+    def _accept(self, geometry, state, sec, nanosec, values, deltas):
         """
         Publish the outputs of values (a solved input); keep it for the timers and count it.
 
-        state: what the subclass's _fill_markers and _tf_transforms take (its solved state).
+        state: what the subclass's _fill_markers and _tf_transforms take (its solved state);
+        deltas: each wheel's steering angle delta, rad, for joint_states.
         """
         self._outputs.publish(sec, nanosec, values)
+        if self._joint_states is not None:
+            self._joint_states.publish(sec, nanosec, deltas)
         if self._tf_publisher is not None:
             # With or without subscribers, as a TransformBroadcaster: TF listeners join late.
             self._tf_publisher.publish(sec, nanosec, self._tf_transforms(state))

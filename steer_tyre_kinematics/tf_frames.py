@@ -23,9 +23,19 @@ Per wheel two transforms: from frame C (``frame_id``) to W (the wheel pose, chil
 (bag.cdr.cdr_tf_message); a node of several wheels (the axle node) concatenates their frames
 and transforms into one message, under one frame_id, and checks them with
 wheels_frames_problem.
+
+With a URDF (robot_state_publisher publishing its links), a wheel's frame under the URDF is its
+tyre contact frame alone, as a child of the knuckle link (the steering joint's child, which
+turns with the steering and not with the spin): knuckle_mount and knuckle_contact_transform
+give knuckle -> contact frame, urdf_frames_problem refuses a frame that is a link of the URDF.
 """
 
+from typing import NamedTuple
+
+import numpy as np
+
 from .kinematics import contact_frame
+from .kinematics import quaternion_product
 from .parameters import is_utf8
 
 CONTACT_FRAME_SUFFIX = '_contact'
@@ -98,4 +108,100 @@ def wheels_frames_problem(frame_id, children):
                         f'{other_frame_id!r}: both give frame {frame!r} a parent, and a TF '
                         'frame has one')
             owners[frame] = (child_name, child_frame_id)
+    return None
+
+
+class KnuckleMount(NamedTuple):
+    """Frame W at zero steer in the knuckle link's frame: a constant of the wheel in the URDF."""
+
+    translation: tuple
+    """W's origin (the wheel centre) in the knuckle frame, m."""
+    rotation: tuple
+    """W's axes in the knuckle frame, as three rows."""
+    quaternion: tuple
+    """The same rotation as (x, y, z, w)."""
+
+
+def quaternion_from_rotation(rotation):
+    """Return (x, y, z, w), w >= 0, of a rotation matrix (Shepperd's method: any rotation)."""
+    m = np.asarray(rotation, dtype=float)
+    trace = np.trace(m)
+    candidates = (trace, m[0, 0], m[1, 1], m[2, 2])
+    largest = int(np.argmax(candidates))
+    if largest == 0:
+        w = 0.5 * np.sqrt(1.0 + trace)
+        q = ((m[2, 1] - m[1, 2]) / (4 * w), (m[0, 2] - m[2, 0]) / (4 * w),
+             (m[1, 0] - m[0, 1]) / (4 * w), w)
+    else:
+        i = largest - 1
+        j, k = (i + 1) % 3, (i + 2) % 3
+        v = [0.0, 0.0, 0.0]
+        v[i] = 0.5 * np.sqrt(1.0 + m[i, i] - m[j, j] - m[k, k])
+        v[j] = (m[j, i] + m[i, j]) / (4 * v[i])
+        v[k] = (m[k, i] + m[i, k]) / (4 * v[i])
+        q = (*v, (m[k, j] - m[j, k]) / (4 * v[i]))
+    sign = -1.0 if q[3] < 0.0 else 1.0
+    return tuple(sign * float(c) for c in q)
+
+
+def knuckle_mount(knuckle_pose, wheel):
+    """
+    Return the KnuckleMount of a wheel: T_K_W0 = T_B_K(0)^-1 T_B_W(0).
+
+    knuckle_pose: (translation, rotation rows) of the knuckle link in B at q = 0
+    (urdf.UrdfWheel.knuckle_pose); wheel: its kinematics.PlacedKingpin or axle.AxleSide in B,
+    whose origin is W's at delta = 0 (the wheel centre) and whose kingpin's mounting R0 (the
+    static camber and toe; the identity for none) W's rotation then.
+    """
+    translation, rotation = (np.asarray(part, dtype=float) for part in knuckle_pose)
+    mounting = wheel.kingpin.mounting
+    mount = rotation.T @ (np.eye(3) if mounting is None else np.asarray(mounting.rotation))
+    return KnuckleMount(
+        tuple(float(c) for c in rotation.T @ (np.asarray(wheel.origin, dtype=float)
+                                              - translation)),
+        tuple(tuple(float(c) for c in row) for row in mount), quaternion_from_rotation(mount))
+
+
+def knuckle_contact_transform(mount, state):
+    """
+    Return (translation, quaternion) of the tyre contact frame in the knuckle frame.
+
+    state: the wheel's solve_float WheelState, positions in B. The knuckle turns with the wheel
+    frame W about the kingpin line, T_B_K(q) = Rot(u, delta) T_B_K(0) as T_B_W(delta) =
+    Rot(u, delta) T_B_W(0) (eqs. 4-5), so the exact transform T_B_K(q)^-1 (T, q_z(psi)) is
+    T_K_W0 T_B_W(delta)^-1 (T, q_z(psi)): the constant mount composed with contact_frame(state).
+    Floats, without numpy.
+    """
+    (t1, t2, t3), quaternion = contact_frame(state)
+    (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = mount.rotation
+    m1, m2, m3 = mount.translation
+    x, y, z, w = quaternion_product(mount.quaternion, quaternion)
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    return ((m1 + r11 * t1 + r12 * t2 + r13 * t3, m2 + r21 * t1 + r22 * t2 + r23 * t3,
+             m3 + r31 * t1 + r32 * t2 + r33 * t3), (x, y, z, w))
+
+
+def default_contact_frame_id(wheel_link):
+    """Return the TF frame id of a URDF wheel's contact frame without a configured name."""
+    return wheel_link + CONTACT_FRAME_SUFFIX
+
+
+def urdf_frames_problem(links, frames):
+    """
+    Return why the node must not publish these child frames beside a URDF's links, or None.
+
+    links: the URDF's link names (robot_state_publisher publishes each); frames: (setting,
+    frame id) of each child frame the node would publish ('contact_frame', 'tf_child_frame's
+    contact frame', ...). A frame that is a link, or one given twice, would have two parents.
+    """
+    owners = {}
+    for setting, frame in frames:
+        if frame in links:
+            return (f'{setting} {frame!r} collides with link {frame!r} of the URDF, which '
+                    'robot_state_publisher publishes: a TF frame has one parent')
+        if frame in owners:
+            return (f'{setting} {frame!r} collides with {owners[frame]} {frame!r}: a TF frame '
+                    'has one parent')
+        owners[frame] = setting
     return None

@@ -129,6 +129,13 @@ class UrdfWheel(NamedTuple):
     """The wheel node's geometry parameters (WHEEL_PARAMETERS), floats in SI units."""
     geometry: object
     """The kinematics.KingpinGeometry of these parameters."""
+    knuckle_link: str
+    """The steering joint's child link: it turns with the steering, not with the spin."""
+    knuckle_pose: tuple
+    """(translation (x, y, z), m, rotation as three rows): the knuckle link's frame in B at
+    q = 0, the steering joint's frame; its origin lies on the kingpin."""
+    links: frozenset
+    """The names of every link of the URDF: frames robot_state_publisher publishes."""
 
 
 class UrdfAxle(NamedTuple):
@@ -529,8 +536,11 @@ def _wheel(robot, steering_joint, wheel_link, base_frame, base_pose):
         raise UrdfError(f'steering joint {steering_joint!r} with wheel link {link!r}: '
                         f'{error}') from None
     steering_limits = tuple(sorted(sign * limit for limit in limits))
+    knuckle_pose = (tuple(float(c) for c in joint_pose[:3, 3]),
+                    tuple(tuple(float(c) for c in row) for row in joint_pose[:3, :3]))
     return UrdfWheel(base_frame, steering_joint, link, sign, limits, steering_limits,
-                     tuple(float(c) for c in centre), float(length), parameters, geometry)
+                     tuple(float(c) for c in centre), float(length), parameters, geometry,
+                     joint.child, knuckle_pose, frozenset(item.name for item in robot.links))
 
 
 def wheel_from_urdf(description, steering_joint, wheel_link=None, base_frame=None):

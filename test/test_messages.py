@@ -27,6 +27,7 @@ from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import quantity_indices
 from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.kinematics import solve_float
+from steer_tyre_kinematics.messages import joint_state_encoder
 from steer_tyre_kinematics.messages import message_class
 from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import DEFAULTS
@@ -61,6 +62,24 @@ def test_encoders_give_the_bytes_of_the_filled_message(frame_id, delta):
         assert deserialize_message(encoded, type(message)) == message
         assert encoded == bytes(TYPESTORE.serialize_cdr(
             TYPESTORE.deserialize_cdr(encoded, output.msgtype), output.msgtype))
+
+
+@pytest.mark.parametrize('names', [['steer'], ['front_left_steering_joint', 'r'],
+                                   ['', 'abc', 'abcd'], ['ä', 'abcdefg'], ['ab'] * 4])
+def test_joint_state_encoder_gives_the_bytes_of_the_message(names):
+    positions = [0.25 * index - 0.6 for index in range(len(names))]
+    encoded = joint_state_encoder(names)(1_700_000_000, 123_456_789, positions)
+    message = JointState(name=names, position=positions)
+    message.header.stamp = Time(sec=1_700_000_000, nanosec=123_456_789)
+    assert deserialize_message(encoded, JointState) == message
+    # rosbags writes the padding as zeros, as the encoder does; rclpy leaves it junk.
+    assert encoded == bytes(TYPESTORE.serialize_cdr(
+        TYPESTORE.deserialize_cdr(encoded, 'sensor_msgs/msg/JointState'),
+        'sensor_msgs/msg/JointState'))
+    assert decode_joint_state(encoded) == (1_700_000_000, 123_456_789,
+                                           [name.encode() for name in names], tuple(positions))
+    with pytest.raises(ValueError):
+        joint_state_encoder(names)(0, 0, positions + [0.0])
 
 
 def padding_offsets(msgtype, frame_id):

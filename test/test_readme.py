@@ -27,10 +27,14 @@ from documentation import table_row
 import pytest
 from steer_tyre_kinematics import kinematics
 from steer_tyre_kinematics.axle import solve_axle
+from steer_tyre_kinematics.interface import AXLE_JOINT_STATES_MEANING
 from steer_tyre_kinematics.interface import AXLE_OUTPUTS
 from steer_tyre_kinematics.interface import AXLE_QUANTITIES
 from steer_tyre_kinematics.interface import axle_quantity_values
 from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
+from steer_tyre_kinematics.interface import JOINT_STATES_MEANING
+from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC
+from steer_tyre_kinematics.interface import JOINT_STATES_TYPE
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
 from steer_tyre_kinematics.interface import ROBOT_DESCRIPTION_QOS_DEPTH
@@ -86,6 +90,8 @@ def test_parameter_table(spec):
         assert cells[2] == spec.unit
         assert cells[3].split()[0] == repr(spec.default)
         assert cells[4] == f'[{spec.minimum}, {spec.maximum}]'
+    elif isinstance(spec.default, bool):
+        assert cells[3] == f'`{str(spec.default).lower()}`'
     elif spec.default:
         assert f'`{spec.default}`' in cells[3]
     else:
@@ -115,6 +121,15 @@ def test_topic_table_gives_the_inputs_depth():
         f'reliable, transient local, depth {ROBOT_DESCRIPTION_QOS_DEPTH}')
 
 
+def test_topic_tables_give_joint_states_out():
+    for text, meaning in ((WHEEL_TOPICS, JOINT_STATES_MEANING),
+                          (AXLE_NODE, AXLE_JOINT_STATES_MEANING)):
+        assert table_row(f'`{JOINT_STATES_TOPIC}` (out)', text) == [
+            f'`{JOINT_STATES_TOPIC}` (out)', JOINT_STATES_TYPE,
+            'out, when `publish_joint_states` is true', 'rad', meaning,
+            f'reliable, volatile, keep last {OUTPUT_QOS_DEPTH}']
+
+
 def test_topic_table_lists_the_outputs_in_table_order():
     for text, outputs in ((WHEEL_TOPICS, OUTPUTS),
                           (AXLE_NODE, [row for row in AXLE_OUTPUTS if row.published])):
@@ -133,6 +148,9 @@ def axle_topic_row(output):
 
 def axle_parameter_row(spec):
     """Return the axle node section's parameter table row of a spec, as cells."""
+    if isinstance(spec.default, bool):
+        default, allowed = f'`{str(spec.default).lower()}`', '`true`, `false`'
+        return [f'`{spec.name}`', spec.unit or '—', default, allowed, spec.meaning]
     default = (f'`{spec.default}`' if spec.default else 'empty') if isinstance(
         spec.default, str) else repr(spec.default)
     allowed = f'[{spec.minimum}, {spec.maximum}]' if spec.minimum is not None else (
