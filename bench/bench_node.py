@@ -536,46 +536,62 @@ def urdf_cell_parameters():
             'urdf': {'robot_description': BENCH_URDF, 'urdf_steering_joint': JOINT}}
 
 
-def measure_urdf(rate=1000, duration=30.0, repeats=2, executor='events',
-                 ack_timeout=SENDER_ACK_TIMEOUT_S):
+def measure_pair(cell_parameters, label, rate, duration, repeats, executor, ack_timeout):
     """
-    Return the wheel node's CPU per input with its geometry from a URDF and from parameters.
+    Return (trials, ratios, callbacks) of the wheel node in two cells of parameters, interleaved.
 
-    Both at rate, Hz, every output subscribed, one node process per cell (URDF_CELLS), the two
-    trials of a repetition in an order that turns from one repetition to the next; the ratio
-    of the URDF cell's CPU per input to the parameters' is the median over repetitions of the
-    two in the same repetition. The URDF is parsed at start-up only: the per-input path is the
-    same code, placed in B. In process (callback_us), each repetition also times both cells'
-    input callbacks without DDS: the median of each and of their ratios.
+    cell_parameters: {cell: the node's parameters}, two cells, the second measured against the
+    first; both at rate, Hz, every output subscribed, one node process per cell (namespace
+    /bench_<label>_<cell>), the two trials of a repetition in an order that turns from one
+    repetition to the next. ratios: per repetition, the second cell's CPU per input over the
+    first's; callbacks: per cell, each repetition's in-process time of the input callback,
+    without DDS (callback_us).
     """
-    trials = {cell: [] for cell in URDF_CELLS}
+    cells = tuple(cell_parameters)
+    trials = {cell: [] for cell in cells}
     ratios = []
-    callbacks = {cell: [] for cell in URDF_CELLS}
-    with tempfile.TemporaryDirectory(prefix='bench_urdf_') as directory:
+    callbacks = {cell: [] for cell in cells}
+    with tempfile.TemporaryDirectory(prefix=f'bench_{label}_') as directory:
         arguments = {}
-        for cell, values in urdf_cell_parameters().items():
+        for cell, values in cell_parameters.items():
             path = Path(directory) / f'{cell}.yaml'
             path.write_text(yaml.safe_dump({'/**': {'ros__parameters': values}}),
                             encoding='utf-8')
             arguments[cell] = ('--params-file', str(path))
         for repetition in range(repeats):
-            processes = {cell: SubjectProcess('node', executor, f'/bench_urdf_{cell}',
-                                              ros_args=arguments[cell]) for cell in URDF_CELLS}
+            processes = {cell: SubjectProcess('node', executor, f'/bench_{label}_{cell}',
+                                              ros_args=arguments[cell]) for cell in cells}
             try:
-                order = URDF_CELLS if repetition % 2 == 0 else URDF_CELLS[::-1]
+                order = cells if repetition % 2 == 0 else cells[::-1]
                 for cell in order:
                     trial = run_trial(processes[cell], rate, duration, ack_timeout=ack_timeout)
                     trials[cell].append(trial)
-                    print(f'  urdf {executor} {cell:10s} {rate:.0f} Hz: lost {trial["lost"]}, '
+                    print(f'  {label} {executor} {cell:10s} {rate:.0f} Hz: lost {trial["lost"]}, '
                           f'cpu {trial["cpu_us_per_input"]:.1f} us/input (main thread '
                           f'{trial["cpu_main_thread_us_per_input"]:.1f})', file=sys.stderr)
             finally:
                 for process in processes.values():
                     process.stop()
-            ratios.append(trials['urdf'][-1]['cpu_us_per_input']
-                          / trials['parameters'][-1]['cpu_us_per_input'])
+            ratios.append(trials[cells[1]][-1]['cpu_us_per_input']
+                          / trials[cells[0]][-1]['cpu_us_per_input'])
             for cell in order:
                 callbacks[cell].append(callback_us(SteerTyreNode, ros_args=arguments[cell]))
+    return trials, ratios, callbacks
+
+
+def measure_urdf(rate=1000, duration=30.0, repeats=2, executor='events',
+                 ack_timeout=SENDER_ACK_TIMEOUT_S):
+    """
+    Return the wheel node's CPU per input with its geometry from a URDF and from parameters.
+
+    measure_pair of URDF_CELLS: the ratio of the URDF cell's CPU per input to the parameters' is
+    the median over repetitions of the two in the same repetition. The URDF is parsed at
+    start-up only: the per-input path is the same code, placed in B. In process
+    (callback_us), each repetition also times both cells' input callbacks without DDS: the
+    median of each and of their ratios.
+    """
+    trials, ratios, callbacks = measure_pair(urdf_cell_parameters(), 'urdf', rate, duration,
+                                             repeats, executor, ack_timeout)
     callback_ratios = [urdf / parameters for urdf, parameters
                        in zip(callbacks['urdf'], callbacks['parameters'])]
     return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
@@ -583,6 +599,40 @@ def measure_urdf(rate=1000, duration=30.0, repeats=2, executor='events',
             'callback_us': {cell: statistics.median(callbacks[cell]) for cell in URDF_CELLS},
             'callback_ratio_urdf_to_parameters': statistics.median(callback_ratios),
             'cpu_ratio_urdf_to_parameters': statistics.median(ratios),
+            'cpu_ratios_per_repetition': ratios}
+
+
+# measure_joints(): BENCH_URDF with its steering joint renamed, so that the input joint JOINT
+# (the sender's, on joint_states) is not the joint the node publishes there; the cells without
+# and with publish_joint_states (and so with the node's own message back on its input topic).
+JOINTS_URDF_JOINT = f'{JOINT}_knuckle'
+JOINTS_URDF = BENCH_URDF.replace(f'<joint name="{JOINT}" ', f'<joint name="{JOINTS_URDF_JOINT}" ')
+JOINTS_CELLS = ('without', 'with')
+
+
+def joints_cell_parameters():
+    """Return {cell: the wheel node's parameters} of JOINTS_CELLS: the URDF geometry in both."""
+    urdf = {'robot_description': JOINTS_URDF, 'urdf_steering_joint': JOINTS_URDF_JOINT}
+    return {'without': urdf, 'with': dict(urdf, publish_joint_states=True)}
+
+
+def measure_joints(rate=1000, duration=30.0, repeats=2, executor='events',
+                   ack_timeout=SENDER_ACK_TIMEOUT_S):
+    """
+    Return the wheel node's CPU per input without and with publish_joint_states.
+
+    measure_pair of JOINTS_CELLS, the input on joint_states as in every node cell: with
+    publish_joint_states the node also encodes and publishes one JointState per input, and
+    takes it back on its input subscription, where its names tell it apart (skipped). The
+    ratio is with over without, the median over repetitions of the two in one repetition; the
+    callbacks in process (callback_us, without DDS) as measure_urdf's.
+    """
+    trials, ratios, callbacks = measure_pair(joints_cell_parameters(), 'joints', rate,
+                                             duration, repeats, executor, ack_timeout)
+    return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
+            'cells': {cell: summarise(trials[cell]) for cell in JOINTS_CELLS},
+            'callback_us': {cell: statistics.median(callbacks[cell]) for cell in JOINTS_CELLS},
+            'cpu_ratio_with_to_without': statistics.median(ratios),
             'cpu_ratios_per_repetition': ratios}
 
 

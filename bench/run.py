@@ -33,6 +33,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
 * urdf: at 1 kHz, steer_tyre_node with its geometry from a URDF (the robot_description
   parameter) against the same geometry from its parameters, interleaved
   (bench_node.measure_urdf);
+* joints: at 1 kHz, steer_tyre_node with a URDF geometry with publish_joint_states against
+  without, interleaved (bench_node.measure_joints);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics, for mcap each --compression of the chunks
   against none, in time and in output size, and steer_tyre_bag --axle on as many
@@ -43,7 +45,7 @@ repetitions; the floors are measured in the same run, interleaved with what they
 
 Usage: python bench/run.py [--output REPORT.json] [--quick] [--only SECTION]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures;
---only axle, --only urdf: that section alone, e.g. into bench/records/axle_benchmark.json.)
+--only axle, --only urdf, --only joints: that section alone, e.g. into bench/records/axle_benchmark.json.)
 """
 
 import argparse
@@ -68,6 +70,7 @@ FULL = {
     'outputs': {'rate': 1000, 'duration': 10.0, 'repeats': 3},
     'axle': {'rate': 1000, 'duration': 60.0, 'repeats': 3},
     'urdf': {'rate': 1000, 'duration': 30.0, 'repeats': 2},
+    'joints': {'rate': 1000, 'duration': 30.0, 'repeats': 2},
     'bag': {'messages': 1_000_000, 'repeats': 3},
     'fleet': {'bags': 16, 'messages': 100_000, 'repeats': 3},
 }
@@ -81,6 +84,7 @@ QUICK = {
     'outputs': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
     'axle': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
     'urdf': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
+    'joints': {'rate': 1000, 'duration': 0.5, 'repeats': 1, 'ack_timeout': 0.2},
     'bag': {'messages': 10_000, 'repeats': 1},
     'fleet': {'bags': 4, 'messages': 2_000, 'repeats': 1},
     # The full soak is make soak (bench/soak.py, 10 minutes); --quick shows that it runs.
@@ -88,7 +92,8 @@ QUICK = {
 }
 TARGETS = {'core_array_ratio': 4.0, 'core_scalar_us': 10.0, 'core_axle_ratio': 2.5,
            'core_axle_scalar_us': 30.0, 'node_p50_ratio': 1.05,
-           'node_cpu_ratio': 1.05, 'urdf_cpu_ratio': 1.05, 'axle_p99_us': 5000.0,
+           'node_cpu_ratio': 1.05, 'urdf_cpu_ratio': 1.05, 'joints_cpu_ratio': 1.10,
+           'axle_p99_us': 5000.0,
            'axle_cpu_ratio_all': 1.8,
            'axle_cpu_ratio_torque': 0.8, 'bag_msgs_per_s': 100_000, 'bag_ratio': 1.5,
            'bag_zstd_size_ratio': 3.0, 'bag_axle_msgs_per_s': 100_000,
@@ -289,9 +294,24 @@ def urdf_rows(urdf):
             f"ratio {urdf['callback_ratio_urdf_to_parameters']:.3f}"]
 
 
+def joints_rows(joints):
+    """Return the printed rows of the joints section: publish_joint_states on and off."""
+    cells = joints['cells']
+    return [f"node, joints   {joints['rate_hz']:.0f} Hz, {joints['duration_s']:g} s x "
+            f"{cells['with']['repetitions']}: cpu {cells['with']['cpu_us_per_input']:.1f} us "
+            'per input with publish_joint_states, '
+            f"{cells['without']['cpu_us_per_input']:.1f} us without: paired ratio "
+            f"{joints['cpu_ratio_with_to_without']:.3f} (target <= "
+            f"{TARGETS['joints_cpu_ratio']}); lost {cells['with']['lost']} and "
+            f"{cells['without']['lost']}",
+            f"node, joints   callback in process: {joints['callback_us']['with']:.2f} us with "
+            f"publish_joint_states, {joints['callback_us']['without']:.2f} us without"]
+
+
 # --only SECTION: what measures it, and its printed rows.
 SECTIONS = {'axle': (bench_node.measure_axle, axle_rows),
-            'urdf': (bench_node.measure_urdf, urdf_rows)}
+            'urdf': (bench_node.measure_urdf, urdf_rows),
+            'joints': (bench_node.measure_joints, joints_rows)}
 
 
 def table(report):
@@ -322,6 +342,8 @@ def table(report):
         rows += axle_rows(report['axle'])
     if 'urdf' in report:
         rows += urdf_rows(report['urdf'])
+    if 'joints' in report:
+        rows += joints_rows(report['joints'])
     for storage, figures in report['bag'].items():
         rows.append(f"bag, {storage:8s}  {figures['tool_msgs_per_s']:9,.0f} msg/s / floor "
                     f"{figures['floor_msgs_per_s']:9,.0f} msg/s: time ratio "
@@ -499,6 +521,7 @@ def main():
               'outputs': bench_node.measure_outputs(**settings['outputs']),
               'axle': bench_node.measure_axle(**settings['axle']),
               'urdf': bench_node.measure_urdf(**settings['urdf']),
+              'joints': bench_node.measure_joints(**settings['joints']),
               'bag': bench_bag.measure(**settings['bag']),
               'fleet': bench_fleet.measure(**settings['fleet'])}
     if 'soak' in settings:

@@ -58,7 +58,7 @@ def quick_run(tmp_path_factory):
 def test_report_has_every_section_and_the_machine(quick_run):
     report, _, directory = quick_run
     assert set(report) >= {'machine', 'settings', 'targets', 'core', 'node', 'outputs', 'axle',
-                           'urdf', 'bag', 'fleet'}
+                           'urdf', 'joints', 'bag', 'fleet'}
     assert report['machine']['cores'] >= 1 and report['machine']['ros-jazzy-rclpy']
     assert [path.name for path in directory.iterdir()] == ['report.json']
 
@@ -164,6 +164,24 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
     assert sum(run.PROFILE_WORDS in row for row in rows) == 3 + 2
     assert sum('p99 ≤ 5 ms, none lost' in row for row in rows) == 2
     assert sum('(the sender paused ' in row for row in rows) == len(axle['cells'])
+
+
+def test_joints_cells_differ_by_publish_joint_states_alone(quick_run):
+    report, printed, _ = quick_run
+    joints, settings = report['joints'], run.QUICK['joints']
+    assert list(joints['cells']) == list(bench_node.JOINTS_CELLS)
+    for name, cell in joints['cells'].items():
+        assert cell['repetitions'] == settings['repeats']
+        assert cell['lost'] == 0 and cell['cpu_us_per_input'] > 0.0
+        assert joints['callback_us'][name] > 0.0
+    ratio = joints['cells']['with']['cpu_us_per_input'] / joints['cells']['without'][
+        'cpu_us_per_input']
+    assert joints['cpu_ratio_with_to_without'] == ratio
+    assert all(row in printed for row in run.joints_rows(joints))
+    parameters = bench_node.joints_cell_parameters()
+    assert parameters['with'] == dict(parameters['without'], publish_joint_states=True)
+    # The input joint (the sender's) is not the one the node publishes.
+    assert parameters['with']['urdf_steering_joint'] != bench_node.JOINT
 
 
 def test_urdf_cells_are_the_same_geometry_from_a_urdf_and_from_parameters(quick_run):

@@ -142,7 +142,10 @@ def test_parameter_descriptors_come_from_the_specs(default_node):
         assert descriptor.description == spec.description
         assert descriptor.read_only == spec.read_only
         assert descriptor.additional_constraints == spec.allowed()
-        if spec.minimum is None:
+        if isinstance(spec.default, bool):
+            assert descriptor.type == ParameterType.PARAMETER_BOOL
+            assert not descriptor.floating_point_range
+        elif spec.minimum is None:
             assert descriptor.type == ParameterType.PARAMETER_STRING
             assert not descriptor.floating_point_range
         else:

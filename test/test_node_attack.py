@@ -108,6 +108,9 @@ BURST_TIMEOUT_S = 120.0
 BURST_PROBES = 80
 # The TF child frames: the wheel node's, the axle node's two.
 CHILD_FRAME_PARAMETERS = ('tf_child_frame', 'left.tf_child_frame', 'right.tf_child_frame')
+# The joints that publish_joint_states names: the wheel node's, the axle node's two.
+JOINT_NAME_PARAMETERS = ('steering_joint_name', 'left.steering_joint_name',
+                         'right.steering_joint_name')
 # The URDF steering joints: the wheel node's, the axle node's two (geometry_source.py).
 URDF_JOINT_PARAMETERS = ('urdf_steering_joint', 'left.urdf_steering_joint',
                          'right.urdf_steering_joint')
@@ -324,6 +327,8 @@ def random_value(rng, spec):
         return random_array(rng, spec)
     choice = rng.randrange(10)
     if choice < 3 and spec is not None:
+        if isinstance(spec.default, bool):
+            return rng.choice([True, False])
         if spec.minimum is not None:
             return rng.uniform(spec.minimum, spec.maximum)
         return rng.choice(spec.choices) if spec.choices else rng.choice(['', 'a_frame', JOINT])
@@ -382,19 +387,37 @@ def accepted(table, model, request):
     """
     for name, value in request.items():
         spec = table.specs.get(name)
-        if spec is None or spec.read_only or value is None or isinstance(value, (bool, bytes)):
+        if spec is None or spec.read_only or value is None or isinstance(value, bytes) or (
+                isinstance(value, bool) != isinstance(spec.default, bool)):
             return False
         if isinstance(value, list) != bool(spec.length) or spec.reason_to_reject(value):
             return False
     values = dict(model, **request)
     joints = [values[name] for name in URDF_JOINT_PARAMETERS if name in values]
     if any(joints):
-        return all(joints) and not values['robot_description'] and frames_accepted(values)
+        return all(joints) and not values['robot_description'] and frames_accepted(values) \
+            and joint_states_accepted(values, True)
     try:
         table.build(values)
     except ParameterError:
         return False
-    return frames_accepted(values)
+    return frames_accepted(values) and joint_states_accepted(values, False) \
+        and not values['publish_contact_frames']
+
+
+def joint_states_accepted(values, urdf):
+    """
+    Return whether publish_joint_states can publish with these values (urdf: from a URDF).
+
+    Each joint named (by its parameter, or by the URDF once it comes), each its own, and none
+    the input joint steering_joint: the node would take its own message for input.
+    """
+    if not values['publish_joint_states']:
+        return True
+    names = [values[name] for name in JOINT_NAME_PARAMETERS if name in values]
+    given = [name for name in names if name]
+    return (urdf or len(given) == len(names)) and len(set(given)) == len(given) \
+        and values['steering_joint'] not in given
 
 
 def frames_accepted(values):
@@ -477,7 +500,9 @@ def params_file_cases(rng, table, cases=PARAMS_FILE_CASES):
             index % 5]
         if kind == 'wrong type':
             spec = rng.choice(doubles + strings)
-            value = rng.choice(wrong_values if spec.minimum is not None else [1.5, 2, True])
+            value = rng.choice(wrong_values if spec.minimum is not None else
+                               [1.5, 2, 'abc'] if isinstance(spec.default, bool) else
+                               [1.5, 2, True])
             yield kind, yaml.safe_dump({'/**': {'ros__parameters': nested(spec.name, value)}}), \
                 False
         elif kind == 'invalid YAML':
