@@ -45,7 +45,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
 
 Usage: python bench/run.py [--output REPORT.json] [--quick] [--only SECTION]
 (--quick: fewer and shorter repetitions, to check that the benchmark runs, not for figures;
---only axle, --only urdf, --only joints: that section alone, e.g. into bench/records/axle_benchmark.json.)
+--only axle, --only urdf, --only joints: that section alone, e.g. into
+bench/records/axle_benchmark.json.)
 """
 
 import argparse
