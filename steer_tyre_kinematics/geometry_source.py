@@ -28,7 +28,9 @@ into the geometry it solves with, from one of three places:
   has no geometry and ignores its inputs (diagnostics.NO_GEOMETRY).
 
 From a URDF, urdf.py (wheel_from_urdf, axle_from_urdf) derives the geometry parameters and frame
-B; the source adds them, with ``frame_id`` = B, to every parameter change (a pre-set-parameters
+B; the source adds them, with ``frame_id`` = B and the steering joints' names for
+publish_joint_states (``steering_joint_name``, ``left.`` and ``right.``), to every parameter
+change (a pre-set-parameters
 callback), so that ``ros2 param get`` shows them, and refuses a change that sets one of them to
 another value by hand, naming it. The geometry is then built placed in B (kinematics.
 PlacedKingpin, an axle's sides at their wheel centres in B), so that every position the node
