@@ -346,7 +346,7 @@ def test_table_has_a_row_per_figure(quick_run):
     assert len(table.strip().splitlines()) == (
         5 + len(EXECUTOR_CHOICES) + len(report['outputs']['cells']) + len(report['bag']) + 1
         + len(run.axle_rows(report['axle'])) + len(run.urdf_rows(report['urdf']))
-        + len(bench_fleet.table_rows(report['fleet'])))
+        + len(run.joints_rows(report['joints'])) + len(bench_fleet.table_rows(report['fleet'])))
 
 
 RATE_2 = round(1000 * bench_node.SEARCH_FACTOR)
