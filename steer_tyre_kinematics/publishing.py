@@ -126,6 +126,9 @@ SHORTEST_TIMER_PERIOD_S = 0.001
 # more of the outputs than its discovery costs it anyway.
 SUBSCRIBER_COUNT_PERIOD_NS = 10_000_000
 
+# A parameter's text longer than this is logged by its length and its start.
+LOGGED_TEXT_LENGTH = 80
+
 INPUT_RELIABILITY = {
     'reliable': ReliabilityPolicy.RELIABLE,
     'best_effort': ReliabilityPolicy.BEST_EFFORT,
@@ -167,9 +170,15 @@ def parameter_descriptor(spec):
 
 
 def describe_value(spec, value):
-    """Return a parameter value for the logs: with its unit, angles also in degrees."""
+    """
+    Return a parameter value for the logs: with its unit, angles also in degrees.
+
+    A text longer than LOGGED_TEXT_LENGTH (a robot_description) is its length and its start.
+    """
     unit = spec.unit
     if isinstance(value, str):
+        if len(value) > LOGGED_TEXT_LENGTH:
+            return f'{len(value)} characters ({value[:LOGGED_TEXT_LENGTH // 2]!r}...)'
         return repr(value)
     if spec.length:
         return f'{list(value)!r} {unit}'

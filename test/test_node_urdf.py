@@ -234,6 +234,20 @@ def test_inputs_beyond_the_joint_limits_are_ignored_and_counted(parameter_wheel)
     reports.close()
 
 
+def test_a_new_description_parameter_applies_and_is_logged_short(parameter_wheel):
+    wheel, process, client = parameter_wheel
+    other = Wheel('cambered_toed')
+    try:
+        assert client.set_parameters({'robot_description': other.text})[0].successful
+        assert client.get_parameters(list(derived(other.urdf))) == derived(other.urdf)
+        assert_wheel_node_is_the_urdf(client, other)
+    finally:
+        assert client.set_parameters({'robot_description': wheel.text})[0].successful
+    assert_wheel_node_is_the_urdf(client, wheel)
+    assert f'robot_description {len(wheel.text)} characters (' in process.stderr()
+    assert max(map(len, process.stderr().splitlines())) < 2000
+
+
 def test_a_bad_description_parameter_is_refused_with_its_reason(parameter_wheel):
     wheel, _, client = parameter_wheel
     for description, reason in ((wheel.text[:-20], 'not well-formed XML'),
