@@ -64,6 +64,7 @@ TOLERANCE = 1e-12
 # torque) differ by tens of ulp, and rack_force, that torque over a rack rate of some 0.008 m/rad,
 # is thousands of N (one generated geometry of test_node_attack: 1.04e-14).
 RELATIVE_TOLERANCE = 1e-13
+EPS = np.finfo(float).eps
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 OUTPUT_ROWS = {output.topic: output for output in AXLE_OUTPUTS}
 
@@ -73,11 +74,36 @@ def static_wrenches(values):
     return tuple(((0.0, 0.0, values[f'{side}.vertical_load']), None) for side in SIDES)
 
 
+def moment_tolerances(axle, state, wrenches):
+    """
+    Return {topic: absolute tolerance} of the outputs that are moments of the wrenches.
+
+    M_i = u . ((T_i - P_i) x F_i + tau_i) loses the digits of the terms that cancel: 64 eps
+    (abs(F_i) (abs(T_i) + abs(P_i)) + abs(tau_i)), a few times the differences of the two paths
+    over random geometries (a wheel of 3.3 m under 66 kN turns them into 3e-11 N m); the torque
+    and the rack force carry them through the rates.
+    """
+    moments = []
+    for side, wheel, (force, couple) in zip(axle.sides, state.wheels, wrenches):
+        size = np.linalg.norm(force) * (np.linalg.norm(wheel.contact_point[0])
+                                        + np.linalg.norm(side.ground_point))
+        moments.append(64 * EPS * (size + (0.0 if couple is None else np.linalg.norm(couple))))
+    torque = sum(moment * abs(float(rate[0]))
+                 for moment, rate in zip(moments, state.steering_rates))
+    tolerances = {'left/kingpin_moment': moments[0], 'right/kingpin_moment': moments[1],
+                  'steering_wheel_torque': torque}
+    if axle.linkage == 'rack':
+        tolerances['rack_force'] = torque / abs(axle.rack_rate)
+    return tolerances
+
+
 def assert_axle_outputs_match(outputs, values, theta, wrenches=None):
     """Check every output message against the core at theta, computed here on an array."""
     axle = axle_from_parameters(values)
-    expected = axle_quantity_values(axle, solve_axle(axle, np.array([theta])),
-                                    wrenches or static_wrenches(values))
+    wrenches = wrenches or static_wrenches(values)
+    state = solve_axle(axle, np.array([theta]))
+    expected = axle_quantity_values(axle, state, wrenches)
+    tolerances = moment_tolerances(axle, state, wrenches)
     assert set(outputs) == {output.topic for output in advertised_outputs(values,
                                                                           values['linkage'])}
     headers = []
@@ -86,7 +112,7 @@ def assert_axle_outputs_match(outputs, values, theta, wrenches=None):
         np.testing.assert_allclose(
             MESSAGE_TYPES[output.msgtype].read(message),
             output_numbers(output, expected, (1,), AXLE_QUANTITIES)[0], rtol=RELATIVE_TOLERANCE,
-            atol=TOLERANCE, err_msg=topic)
+            atol=max(TOLERANCE, tolerances.get(topic, 0.0)), err_msg=topic)
         if hasattr(message, 'header'):
             headers.append(message.header)
     assert headers and all(header == headers[0] for header in headers)
