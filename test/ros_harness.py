@@ -207,9 +207,9 @@ class RosClient:
     It publishes the subject's inputs (steering_angle, or steering_wheel_angle,
     bicycle_angle_cmd and ackermann_cmd; joint_states; the tyre wrenches), buffers the outputs
     that the node publishes with parameters (over the table's defaults; subscribe_outputs()
-    changes them) in arrival order, each read with a history of output_depth, and calls the node's parameter services. Every wait spins a
-    SingleThreadedExecutor. ``node`` is the rclpy Node, for anything else (graph queries, more
-    publishers).
+    changes them) in arrival order, each read with a history of output_depth, and calls the
+    node's parameter services. Every wait spins a SingleThreadedExecutor. ``node`` is the rclpy
+    Node, for anything else (graph queries, more publishers).
     """
 
     def __init__(self, namespace='/', node_name='steer_tyre_test_client', subject=WHEEL,
