@@ -40,8 +40,9 @@ the steady clock (so they run with use_sim_time before any /clock):
   status of the steering input (diagnostics.py), after diagnostic_updater's conventions.
 
 Per input the node takes the steering input raw and decodes it itself (wire.py; bytes that are
-no message are ignored and counted), and publishes the serialised bytes of each output
-(messages.MESSAGE_TYPES' encoders) on the outputs that have a subscriber, skipping the others
+no message are ignored and counted; so are the tyre wrenches, read best effort), and
+publishes the serialised bytes of each output (messages.MESSAGE_TYPES' encoders) on the outputs
+that have a subscriber, skipping the others
 (/tf is published whenever tf_child_frame is set); it only counts and keeps the latest state,
 the timers do the rest. It logs one INFO line at start-up, one per accepted parameter change
 (old -> new), one per re-subscription of the input and one per jump back of the node clock,

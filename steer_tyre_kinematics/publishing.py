@@ -20,7 +20,8 @@ SteeringNode is a node of one parameter table (parameters.ParameterTable) and on
 all or none; takes its steering input raw (an AngleInput, FLOAT64_INPUT or ACKERMANN_INPUT, on a
 topic of the subclass's, or the position of joint ``steering_joint`` in ``joint_states``) and
 decodes it itself (wire.py), stamping the outputs with its header stamp when it has a non-zero
-one, else with the node clock; checks, counts and expires tyre wrenches; publishes through
+one, else with the node clock; takes tyre wrenches raw too (best effort, WRENCH_QOS), and
+decodes, checks, counts and expires them; publishes through
 OutputPublishers, one pre-serialised publisher per output, skipping those nobody subscribes to;
 and runs the ``markers`` and ``/diagnostics`` timers. A subclass says what its geometry and
 state are: it solves an input in _publish and gives its input (_angle_input) and the pieces of
@@ -98,6 +99,7 @@ from .interface import OUTPUT_QOS_DEPTH
 from .interface import quantity_indices
 from .interface import STEERING_ANGLE_TYPE
 from .interface import TF_TOPIC
+from .interface import TYRE_WRENCH_TYPE
 from .messages import message_class
 from .messages import MESSAGE_TYPES
 from .parameters import ParameterError
@@ -105,6 +107,7 @@ from .tf_publisher import TfPublisher
 from .wire import decode_ackermann_drive_stamped
 from .wire import decode_float64_angle
 from .wire import decode_joint_state
+from .wire import decode_wrench_stamped
 
 # The executor loop wakes at least this often (s), so a signal ends it within this time.
 SPIN_TIMEOUT_S = 1.0
@@ -150,6 +153,14 @@ ACKERMANN_INPUT = AngleInput(AckermannDriveStamped, ACKERMANN_TYPE,
 def input_qos(reliability):
     """Return the QoS of the input subscription for a value of parameter input_qos."""
     return QoSProfile(depth=INPUT_QOS_DEPTH, reliability=INPUT_RELIABILITY[reliability])
+
+
+# The tyre wrenches are read BEST_EFFORT (which matches reliable and best-effort senders), whatever
+# input_qos: only the latest matters, and a reliable reader cannot get past a sample that Fast
+# DDS refuses before the node sees it (an empty, 0-byte one): it waits for it until the sender's
+# history no longer holds it, ignoring every later wrench of that sender meanwhile
+# (test_node_inputs.py). A best-effort reader drops it and takes the next.
+WRENCH_QOS = input_qos('best_effort')
 
 
 def parameter_descriptor(spec):
@@ -655,31 +666,36 @@ class SteeringNode(Node):
         self._publish_stamped(delta, sec, nanosec)
 
     def _subscribe_wrench(self, topic):
-        """Subscribe to tyre wrenches on topic, read by _wrench_in_force(topic, ...)."""
+        """Subscribe to tyre wrenches on topic, raw, read by _wrench_in_force(topic, ...)."""
         self._wrenches[topic] = None
         self.create_subscription(WrenchStamped, topic, partial(self._on_tyre_wrench, topic),
-                                 input_qos(self._values['input_qos']))
+                                 WRENCH_QOS, raw=True)
 
-    def _on_tyre_wrench(self, topic, message):
-        frame_id = self._values['frame_id']
-        if message.header.frame_id not in ('', frame_id):
+    def _on_tyre_wrench(self, topic, data):
+        decoded = decode_wrench_stamped(data)
+        if decoded is None:
+            # A line of its own: throttled apart from the steering input's (_ignore_malformed).
             self.get_logger().warning(
-                f'ignoring a {topic} in frame {message.header.frame_id!r}: it must '
-                f'be in frame_id {frame_id!r} (or have an empty frame_id)',
+                f'ignoring {len(data)} bytes on {topic} that are no tyre wrench '
+                f'({TYRE_WRENCH_TYPE})', throttle_duration_sec=WARNING_THROTTLE_S)
+            self._wrenches_ignored[MALFORMED] += 1
+            return
+        message_frame_id, force, torque = decoded
+        frame_id = self._values['frame_id']
+        if message_frame_id not in (b'', frame_id.encode()):
+            self.get_logger().warning(
+                f'ignoring a {topic} in frame {message_frame_id.decode(errors="replace")!r}: it '
+                f'must be in frame_id {frame_id!r} (or have an empty frame_id)',
                 throttle_duration_sec=WARNING_THROTTLE_S)
             self._wrenches_ignored[WRONG_FRAME] += 1
             return
-        force, torque = message.wrench.force, message.wrench.torque
-        components = (force.x, force.y, force.z, torque.x, torque.y, torque.z)
-        if not all(map(math.isfinite, components)):
+        if not all(map(math.isfinite, force + torque)):
             self.get_logger().warning(
-                f'ignoring a {topic} with a non-finite component: force '
-                f'{components[:3]}, torque {components[3:]}',
-                throttle_duration_sec=WARNING_THROTTLE_S)
+                f'ignoring a {topic} with a non-finite component: force {force}, torque '
+                f'{torque}', throttle_duration_sec=WARNING_THROTTLE_S)
             self._wrenches_ignored[NON_FINITE_COMPONENT] += 1
             return
-        self._wrenches[topic] = (components[:3], components[3:],
-                                 self.get_clock().now().nanoseconds)
+        self._wrenches[topic] = (force, torque, self.get_clock().now().nanoseconds)
 
     def _wrench_in_force(self, topic, static_force):
         """

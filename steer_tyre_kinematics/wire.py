@@ -22,7 +22,8 @@ what it needs here. Plain CDR (XCDR1) only, either byte order: a 4-byte encapsul
 aligned to their size counted after the header. Malformed bytes (too short, an unknown
 representation, a length beyond the data) give None, never an exception; bytes after the
 message are ignored, as rmw_fastrtps ignores them. steer_tyre_bag decodes AckermannDriveStamped
-here too.
+here too. The tyre wrenches (geometry_msgs/msg/WrenchStamped) are decoded here as well: a typed
+subscription that cannot deserialise a sample (an empty one) stops taking any in rclpy 7.1.6.
 """
 
 import struct
@@ -34,6 +35,8 @@ _UINT32 = {order: struct.Struct(order + 'I') for order in BYTE_ORDERS.values()}
 _FLOAT64 = {order: struct.Struct(order + 'd') for order in BYTE_ORDERS.values()}
 _STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in BYTE_ORDERS.values()}
 _FLOAT32 = {order: struct.Struct(order + 'f') for order in BYTE_ORDERS.values()}
+# geometry_msgs/msg/Wrench: force x, y, z, then torque x, y, z, float64 each.
+_WRENCH = {order: struct.Struct(order + '6d') for order in BYTE_ORDERS.values()}
 # ackermann_msgs/msg/AckermannDrive: steering_angle, steering_angle_velocity, speed,
 # acceleration, jerk, float32 each.
 ACKERMANN_DRIVE_SIZE = 5 * 4
@@ -58,6 +61,30 @@ def decode_float64_angle(data):
     return None if value is None else (0, 0, value)
 
 
+def _stamp_and_frame_id(data):
+    """
+    Return (order, body, sec, nanosec, frame_id, offset) of a serialised stamped message.
+
+    The message's std_msgs/msg/Header: order, the struct byte-order character; body, the bytes
+    after the encapsulation header; frame_id, its UTF-8 bytes without the NUL; offset, where the
+    message's next field starts in body, before its alignment. None if malformed.
+    """
+    order = BYTE_ORDERS.get(bytes(data[:2]))
+    if order is None:
+        return None
+    body = memoryview(data)[HEADER_SIZE:]
+    try:
+        sec, nanosec, length = _STAMP_AND_LENGTH[order].unpack_from(body, 0)
+    except struct.error:
+        return None
+    offset = 12 + length
+    if offset > len(body):
+        return None
+    # The length counts the NUL; Fast CDR reads a length of 0 as ''.
+    frame_id = bytes(body[12:offset - 1]) if length else b''
+    return order, body, sec, nanosec, frame_id, offset
+
+
 def decode_joint_state(data):
     """
     Return (sec, nanosec, names, positions) of a serialised sensor_msgs/msg/JointState.
@@ -65,15 +92,13 @@ def decode_joint_state(data):
     names: the UTF-8 bytes of each name, without its NUL; positions: a tuple of floats.
     velocity and effort are checked to be in the data and not returned. None if malformed.
     """
-    order = BYTE_ORDERS.get(bytes(data[:2]))
-    if order is None:
+    header = _stamp_and_frame_id(data)
+    if header is None:
         return None
-    body = memoryview(data)[HEADER_SIZE:]
+    order, body, sec, nanosec, _, offset = header   # frame_id, not used
     size = len(body)
     uint32 = _UINT32[order].unpack_from
     try:
-        sec, nanosec, length = _STAMP_AND_LENGTH[order].unpack_from(body, 0)
-        offset = 12 + length  # frame_id, not used
         names = []
         offset += -offset % 4
         (count,) = uint32(body, offset)
@@ -106,6 +131,24 @@ def decode_joint_state(data):
     return sec, nanosec, names, positions
 
 
+def decode_wrench_stamped(data):
+    """
+    Return (frame_id, force, torque) of a serialised geometry_msgs/msg/WrenchStamped.
+
+    frame_id: the header's UTF-8 bytes, without the NUL; force (N) and torque (N m): tuples of 3
+    floats, in that frame. None if malformed.
+    """
+    header = _stamp_and_frame_id(data)
+    if header is None:
+        return None
+    order, body, _, _, frame_id, offset = header
+    offset += -offset % 8
+    if offset + _WRENCH[order].size > len(body):
+        return None
+    components = _WRENCH[order].unpack_from(body, offset)
+    return frame_id, components[:3], components[3:]
+
+
 def decode_ackermann_drive_stamped(data):
     """
     Return (sec, nanosec, drive.steering_angle) of a serialised AckermannDriveStamped.
@@ -115,15 +158,10 @@ def decode_ackermann_drive_stamped(data):
     left); the other fields of the drive are checked to be in the data and not returned. None if
     malformed.
     """
-    order = BYTE_ORDERS.get(bytes(data[:2]))
-    if order is None:
+    header = _stamp_and_frame_id(data)
+    if header is None:
         return None
-    body = memoryview(data)[HEADER_SIZE:]
-    try:
-        sec, nanosec, length = _STAMP_AND_LENGTH[order].unpack_from(body, 0)
-    except struct.error:
-        return None
-    offset = 12 + length    # frame_id, not used
+    order, body, sec, nanosec, _, offset = header   # frame_id, not used
     offset += -offset % 4
     if offset + ACKERMANN_DRIVE_SIZE > len(body):
         return None

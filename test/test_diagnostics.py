@@ -22,6 +22,7 @@ from steer_tyre_kinematics.diagnostics import Tally
 
 S = 10**9
 NONE_IGNORED = (0,) * len(diagnostics.IGNORE_CAUSES)
+NO_WRENCH_IGNORED = (0,) * len(diagnostics.WRENCH_IGNORE_CAUSES)
 
 
 def ignored(*counts):
@@ -32,7 +33,13 @@ def ignored(*counts):
 START = 1000 * S
 
 
-def tally(seconds, accepted=0, ignored=NONE_IGNORED, wrenches=(0, 0)):
+def non_finite_wrenches(count):
+    """Return the ignored tyre wrench counts by cause: count with a non-finite component."""
+    return tuple(count if cause == diagnostics.NON_FINITE_COMPONENT else 0
+                 for cause in diagnostics.WRENCH_IGNORE_CAUSES)
+
+
+def tally(seconds, accepted=0, ignored=NONE_IGNORED, wrenches=NO_WRENCH_IGNORED):
     return Tally(START + int(seconds * S), accepted, ignored, wrenches)
 
 
@@ -76,7 +83,8 @@ def test_warn_when_the_last_input_is_older_than_the_timeout():
 
 def test_ignored_inputs_warn_with_their_causes_and_count_in_the_rate():
     level, message, values = status(
-        tally(2.0, 10, ignored(3, 0, 1), (0, 2)), tally(1.0, 5, ignored(1, 0, 1), (0, 0)),
+        tally(2.0, 10, ignored(3, 0, 1), non_finite_wrenches(2)),
+        tally(1.0, 5, ignored(1, 0, 1)),
         last_input_s=1.9)
     assert level == diagnostics.WARN
     assert message == ('2 steering inputs ignored since the last report: 2 non-finite angle; '
@@ -86,8 +94,9 @@ def test_ignored_inputs_warn_with_their_causes_and_count_in_the_rate():
     assert values['inputs ignored: joint absent'] == '1'
     assert values['tyre wrenches ignored: non-finite component'] == '2'
     # The next report, with nothing new ignored, is OK again.
-    level, message, _ = status(tally(3.0, 20, ignored(3, 0, 1), (0, 2)),
-                               tally(2.0, 10, ignored(3, 0, 1), (0, 2)), last_input_s=2.9)
+    level, message, _ = status(tally(3.0, 20, ignored(3, 0, 1), non_finite_wrenches(2)),
+                               tally(2.0, 10, ignored(3, 0, 1), non_finite_wrenches(2)),
+                               last_input_s=2.9)
     assert (level, message) == (diagnostics.OK, 'valid steering inputs arriving')
 
 
@@ -101,7 +110,7 @@ def test_several_causes_in_one_message():
 
 @pytest.mark.parametrize('before_ns', [0, START])
 def test_a_clock_that_does_not_run(before_ns):
-    now = Tally(0, 4, NONE_IGNORED, (0, 0))
+    now = Tally(0, 4, NONE_IGNORED, NO_WRENCH_IGNORED)
     level, message, values = input_status(now, now._replace(time_ns=before_ns), 0, 0, 1.0,
                                           False)
     assert level == diagnostics.WARN
@@ -112,7 +121,8 @@ def test_a_clock_that_does_not_run(before_ns):
 
 
 def test_rate_is_unknown_over_the_period_in_which_the_clock_started():
-    values = status(tally(1.0, 5), Tally(0, 0, NONE_IGNORED, (0, 0)), last_input_s=0.9)[2]
+    values = status(tally(1.0, 5), Tally(0, 0, NONE_IGNORED, NO_WRENCH_IGNORED),
+                    last_input_s=0.9)[2]
     assert values['input rate (Hz)'] == 'unknown'
 
 

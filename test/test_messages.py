@@ -15,6 +15,7 @@
 """The node's own CDR: output encoders against rclpy's serialiser, input decoders against it."""
 
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import WrenchStamped
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message
@@ -33,6 +34,7 @@ from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.wire import decode_float64
 from steer_tyre_kinematics.wire import decode_joint_state
+from steer_tyre_kinematics.wire import decode_wrench_stamped
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 # frame_id lengths 0 to 8 cover every padding before the doubles; one is not ASCII.
@@ -112,6 +114,46 @@ def test_malformed_joint_states_give_none():
         assert decoded is None or len(decoded) == 4
 
 
+def wrench_stamped_cdr(frame_id, force, torque, little_endian=True):
+    """Return a geometry_msgs/msg/WrenchStamped's CDR bytes as rosbags serialises it."""
+    types = TYPESTORE.types
+    vector = types['geometry_msgs/msg/Vector3']
+    message = types['geometry_msgs/msg/WrenchStamped'](
+        header=types['std_msgs/msg/Header'](
+            stamp=types['builtin_interfaces/msg/Time'](sec=5, nanosec=6), frame_id=frame_id),
+        wrench=types['geometry_msgs/msg/Wrench'](force=vector(*force), torque=vector(*torque)))
+    return bytes(TYPESTORE.serialize_cdr(message, 'geometry_msgs/msg/WrenchStamped',
+                                         little_endian=little_endian))
+
+
+@pytest.mark.parametrize('little_endian', [True, False])
+@pytest.mark.parametrize('frame_id', ['', 'a', 'abc', 'wheel_body', 'ä_frame'])
+def test_wrench_stamped_decodes_in_either_byte_order(little_endian, frame_id):
+    force, torque = (1.0, -2.5, 3000.0), (0.125, 4.0, -5.0)
+    data = wrench_stamped_cdr(frame_id, force, torque, little_endian)
+    assert decode_wrench_stamped(data) == (frame_id.encode(), force, torque)
+    assert decode_wrench_stamped(data + b'\xff' * 9) == decode_wrench_stamped(data)
+
+
+def test_wrench_stamped_as_rclpy_serialises_it():
+    message = WrenchStamped()
+    message.header.frame_id = 'hub'
+    message.wrench.force.z, message.wrench.torque.x = 4000.0, -1.5
+    assert decode_wrench_stamped(serialize_message(message)) == (
+        b'hub', (0.0, 0.0, 4000.0), (-1.5, 0.0, 0.0))
+
+
+def test_malformed_wrench_stamped_give_none():
+    valid = wrench_stamped_cdr('frame', (1.0, 2.0, 3.0), (4.0, 5.0, 6.0))
+    for length in range(len(valid)):
+        assert decode_wrench_stamped(valid[:length]) is None, length
+    assert decode_wrench_stamped(b'\x00\x02' + valid[2:]) is None  # PL_CDR: not plain CDR
+    for offset in range(4, len(valid) - 3, 4):
+        huge = valid[:offset] + b'\xff\xff\xff\x7f' + valid[offset + 4:]
+        decoded = decode_wrench_stamped(huge)  # never raises
+        assert decoded is None or len(decoded) == 3
+
+
 def test_float64_decodes_in_either_byte_order():
     assert decode_float64(b'\x00\x01\x00\x00' + np.float64(0.5).tobytes()) == 0.5
     assert decode_float64(b'\x00\x00\x00\x00' + np.float64(-2.0).byteswap().tobytes()) == -2.0
@@ -134,6 +176,12 @@ def test_the_node_counts_malformed_input_bytes_as_ignored():
         node._on_joint_state(valid + b'junk')
         node._on_steering_angle(b'\x00\x00\x00\x00' + np.float64(0.1).byteswap().tobytes())
         assert node._accepted == 2 and node._ignored[MALFORMED] == 5
+        wrench = wrench_stamped_cdr('', (1.0, 2.0, 3.0), (4.0, 5.0, 6.0))
+        for data in (b'', wrench[:8], wrench[:-1], b'\x00\x02' + wrench[2:]):
+            node._on_tyre_wrench('tyre_wrench', data)
+        assert node._wrenches_ignored[MALFORMED] == 4 and node._wrenches['tyre_wrench'] is None
+        node._on_tyre_wrench('tyre_wrench', wrench)
+        assert node._wrenches['tyre_wrench'][:2] == ((1.0, 2.0, 3.0), (4.0, 5.0, 6.0))
         node.destroy_node()
     finally:
         rclpy.try_shutdown()

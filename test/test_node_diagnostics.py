@@ -206,6 +206,7 @@ def test_wrenches_ignored_and_in_force(diagnosed_node):
     _, client, reports, _ = diagnosed_node
     assert client.wait_for_wrench_subscriptions()
     before = values_of(reports.next_status())
+    client.wrench_publisher.publish(b'\x00\x01\x00\x00')   # a CDR header, no WrenchStamped
     client.publish_wrench((0.0, 0.0, 3000.0), frame_id='elsewhere')
     client.publish_wrench((math.nan, 0.0, 3000.0))
     warnings = []

@@ -33,6 +33,7 @@ from steer_tyre_kinematics.interface import axle_quantity_values
 from steer_tyre_kinematics.interface import INPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUT_QOS_DEPTH
 from steer_tyre_kinematics.interface import OUTPUTS
+from steer_tyre_kinematics.interface import TYRE_WRENCH_TOPIC
 from steer_tyre_kinematics.parameters import AXLE_DEFAULTS, axle_from_parameters, AXLE_PARAMETERS
 from steer_tyre_kinematics.parameters import AXLE_NODE_PARAMETERS
 from steer_tyre_kinematics.parameters import DEFAULTS, geometry_from_parameters, PARAMETERS
@@ -97,11 +98,12 @@ def test_topic_table(output):
 
 
 def test_topic_table_gives_the_inputs_depth():
-    inputs = [line for line in WHEEL_TOPICS.splitlines()
-              if line.startswith('| `') and line.split('|')[3].strip().startswith('in')]
+    inputs = {line.split('|')[1].strip(): line for line in WHEEL_TOPICS.splitlines()
+              if line.startswith('| `') and line.split('|')[3].strip().startswith('in')}
     assert len(inputs) == 3
-    for line in inputs:
-        assert line.endswith(f'| `input_qos`, depth {INPUT_QOS_DEPTH} |')
+    for topic, line in inputs.items():
+        reliability = 'best effort' if topic == f'`{TYRE_WRENCH_TOPIC}`' else '`input_qos`'
+        assert line.endswith(f'| {reliability}, depth {INPUT_QOS_DEPTH} |')
 
 
 def test_topic_table_lists_the_outputs_in_table_order():
