@@ -103,15 +103,20 @@ def test_joint_state_as_rclpy_serialises_it():
     assert decode_joint_state(serialize_message(message)) == (7, 8, [b'steer'], (0.5,))
 
 
-def test_malformed_joint_states_give_none():
-    valid = joint_state_cdr(['steer'], [0.25], velocity=[1.0])
+def assert_malformed_give_none(decode, valid, fields):
+    """Check decode on every truncation of valid, on PL_CDR and on huge lengths or values."""
     for length in range(len(valid)):
-        assert decode_joint_state(valid[:length]) is None, length
-    assert decode_joint_state(b'\x00\x02' + valid[2:]) is None  # PL_CDR: not plain CDR
+        assert decode(valid[:length]) is None, length
+    assert decode(b'\x00\x02' + valid[2:]) is None  # PL_CDR: not plain CDR
     for offset in range(4, len(valid) - 3, 4):
         huge = valid[:offset] + b'\xff\xff\xff\x7f' + valid[offset + 4:]
-        decoded = decode_joint_state(huge)  # never raises
-        assert decoded is None or len(decoded) == 4
+        decoded = decode(huge)  # never raises
+        assert decoded is None or len(decoded) == fields
+
+
+def test_malformed_joint_states_give_none():
+    assert_malformed_give_none(decode_joint_state,
+                               joint_state_cdr(['steer'], [0.25], velocity=[1.0]), 4)
 
 
 def wrench_stamped_cdr(frame_id, force, torque, little_endian=True):
@@ -144,14 +149,8 @@ def test_wrench_stamped_as_rclpy_serialises_it():
 
 
 def test_malformed_wrench_stamped_give_none():
-    valid = wrench_stamped_cdr('frame', (1.0, 2.0, 3.0), (4.0, 5.0, 6.0))
-    for length in range(len(valid)):
-        assert decode_wrench_stamped(valid[:length]) is None, length
-    assert decode_wrench_stamped(b'\x00\x02' + valid[2:]) is None  # PL_CDR: not plain CDR
-    for offset in range(4, len(valid) - 3, 4):
-        huge = valid[:offset] + b'\xff\xff\xff\x7f' + valid[offset + 4:]
-        decoded = decode_wrench_stamped(huge)  # never raises
-        assert decoded is None or len(decoded) == 3
+    assert_malformed_give_none(decode_wrench_stamped, wrench_stamped_cdr(
+        'frame', (1.0, 2.0, 3.0), (4.0, 5.0, 6.0)), 3)
 
 
 def test_float64_decodes_in_either_byte_order():
