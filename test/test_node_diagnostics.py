@@ -24,6 +24,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from rclpy.time import Time
 from ros_harness import NodeProcess
 from ros_harness import RosClient
 from rosgraph_msgs.msg import Clock
@@ -122,26 +123,42 @@ def test_status_follows_diagnostic_updater_conventions(diagnosed_node):
 
 
 def test_ok_while_valid_inputs_arrive_with_their_rate_and_count(diagnosed_node):
+    """
+    The rate of each report is its inputs counted since the report before over its period.
+
+    Both as the reports say, on the node clock (header stamps, 'inputs accepted'): the test
+    checks the arithmetic on the node's own counts, not how fast this machine sends.
+    """
     _, client, reports, _ = diagnosed_node
-    rate = 40.0
     sent = []
 
     def send():
-        if not sent or time.monotonic() - sent[-1] >= 1.0 / rate:
-            client.publish_angle(0.1)
-            sent.append(time.monotonic())
+        client.publish_angle(0.1)
+        sent.append(None)
     reports.next_status(while_doing=send)
+    start = len(reports.received)
     first = reports.next_status(while_doing=send)
     sent.clear()
-    statuses = [reports.next_status(while_doing=send) for _ in range(4)]
-    for status in statuses:
-        values = values_of(status)
+    for _ in range(4):
+        reports.next_status(while_doing=send)
+    arrays = [array for _, array in reports.received[start:]]
+    checked = 0
+    for before, now in zip(arrays, arrays[1:]):
+        status, values = now.status[0], values_of(now.status[0])
         assert status.level == DiagnosticStatus.OK, status.message
         assert status.message == 'valid steering inputs arriving'
         assert float(values['age of the last input (s)']) < INPUT_TIMEOUT
-        # About 40 Hz: the sender and the timer share two cores with the rest of the suite.
-        assert 10.0 <= float(values['input rate (Hz)']) <= 60.0, values['input rate (Hz)']
-    accepted = int(values_of(statuses[-1])['inputs accepted'])
+        counted = int(values['inputs accepted']) - int(values_of(before.status[0])[
+            'inputs accepted'])
+        elapsed_s = (Time.from_msg(now.header.stamp) -
+                     Time.from_msg(before.header.stamp)).nanoseconds / 1e9
+        # /diagnostics keeps the latest report only: one this reader missed spans two periods.
+        if elapsed_s < 1.5 * PERIOD:
+            assert float(values['input rate (Hz)']) == pytest.approx(
+                counted / elapsed_s, abs=0.051), (values, counted, elapsed_s)
+            checked += 1
+    assert checked >= 2
+    accepted = int(values_of(arrays[-1].status[0])['inputs accepted'])
     # Every input sent after the first of these reports was counted, give or take in flight.
     assert accepted - int(values_of(first)['inputs accepted']) >= len(sent) - 3
 
@@ -228,14 +245,25 @@ def test_wrenches_ignored_and_in_force(diagnosed_node):
         'yes: force (10.0, 20.0, 3000.0) N, couple (1.0, 2.0, 3.0) N m')
 
 
+def report_intervals(reports, count):
+    """Wait for count more reports; return the intervals of their stamps, s (node clock)."""
+    start = len(reports.received)
+    for _ in range(count):
+        reports.next_status()
+    stamps = [Time.from_msg(array.header.stamp).nanoseconds / 1e9
+              for _, array in reports.received[start:]]
+    return [b - a for a, b in zip(stamps, stamps[1:])]
+
+
 def test_period_and_its_run_time_changes(diagnosed_node):
+    """
+    Reports come every diagnostics_period, as their stamps on the node clock show.
+
+    The stamps, not the arrivals: how late this machine delivers them is none of the period's.
+    """
     _, client, reports, _ = diagnosed_node
     reports.next_status()
-    start = len(reports.received)
-    client.spin_for(8 * PERIOD)
-    arrivals = [arrival for arrival, _ in reports.received[start:]]
-    intervals = [b - a for a, b in zip(arrivals, arrivals[1:])]
-    assert len(intervals) >= 4
+    intervals = report_intervals(reports, 6)
     assert 0.7 * PERIOD <= statistics.median(intervals) <= 1.5 * PERIOD, intervals
     try:
         assert all(result.successful for result in client.set_parameters(
@@ -247,11 +275,8 @@ def test_period_and_its_run_time_changes(diagnosed_node):
         assert all(result.successful for result in client.set_parameters(
             {'diagnostics_period': 0.1}))
         reports.next_status()
-        start = len(reports.received)
-        client.spin_for(1.0)
-        arrivals = [arrival for arrival, _ in reports.received[start:]]
-        assert len(arrivals) >= 5
-        assert statistics.median(b - a for a, b in zip(arrivals, arrivals[1:])) <= 0.15
+        intervals = report_intervals(reports, 6)
+        assert statistics.median(intervals) <= 0.15, intervals
     finally:
         client.set_parameters({'diagnostics_period': PERIOD})
 
