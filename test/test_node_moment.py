@@ -38,12 +38,17 @@ TORQUE = (12.0, -7.0, 25.0)
 TOLERANCE = 1e-9
 """N m: the node's float path against the array path here."""
 APPLY_TIMEOUT_S = 10.0
+# s: the node's tyre_wrench_timeout here, 4 times the default: a wrench must stay in force from
+# its arrival to the answer that shows it, however slow this machine is (the expiry tests wait
+# this long on the node clock).
+WRENCH_TIMEOUT_S = 4 * SPECS['tyre_wrench_timeout'].default
 
 
 @pytest.fixture(scope='module')
 def moment_node():
     """Yield the node with the default parameters in /moment, and a client there."""
-    with NodeProcess(namespace=NAMESPACE) as process, RosClient(NAMESPACE) as client:
+    with NodeProcess(namespace=NAMESPACE, parameters={'tyre_wrench_timeout': WRENCH_TIMEOUT_S}) \
+            as process, RosClient(NAMESPACE) as client:
         client.wait_for_node(process)
         assert client.wait_for_wrench_subscriptions(APPLY_TIMEOUT_S)
         yield process, client
@@ -80,7 +85,7 @@ def test_tyre_wrench_topic_is_subscribed(moment_node):
 
 def test_static_vertical_load_by_default(moment_node):
     process, client = moment_node
-    client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.2)  # earlier tests' wrenches
+    client.spin_for(WRENCH_TIMEOUT_S + 0.2)  # earlier tests' wrenches
     for delta in (-0.6, 0.0, 0.52):
         outputs = ask_angle(client, delta)
         assert_outputs_match(outputs, GEOMETRY, delta, DEFAULTS['frame_id'])
@@ -102,7 +107,7 @@ def test_a_wrench_applies_to_the_following_inputs(moment_node, frame_id):
 def test_a_wrench_expires_after_the_timeout(moment_node):
     _, client = moment_node
     apply_wrench(client, FORCE, TORQUE)
-    client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.3)
+    client.spin_for(WRENCH_TIMEOUT_S + 0.3)
     assert ask_angle(client, DELTA).kingpin_moment.data == pytest.approx(
         static_moment(DELTA), abs=TOLERANCE)
 
@@ -113,11 +118,11 @@ def test_a_zero_timeout_never_expires(moment_node):
         {'tyre_wrench_timeout': 0.0}))
     try:
         apply_wrench(client, FORCE, TORQUE)
-        client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.5)
+        client.spin_for(WRENCH_TIMEOUT_S + 0.5)
         assert ask_angle(client, DELTA).kingpin_moment.data == pytest.approx(
             kingpin_moment(GEOMETRY, DELTA, FORCE, TORQUE), abs=TOLERANCE)
     finally:
-        client.set_parameters({'tyre_wrench_timeout': SPECS['tyre_wrench_timeout'].default})
+        client.set_parameters({'tyre_wrench_timeout': WRENCH_TIMEOUT_S})
 
 
 @pytest.mark.parametrize(('frame_id', 'force', 'warning'), [
@@ -127,19 +132,28 @@ def test_a_zero_timeout_never_expires(moment_node):
 ])
 def test_an_invalid_wrench_is_ignored_with_a_warning(moment_node, frame_id, force, warning):
     process, client = moment_node
-    apply_wrench(client, FORCE, TORQUE)
-    client.publish_wrench(force, TORQUE, frame_id)
-    client.spin_for(0.1)
-    # The valid wrench before it stays in force.
-    assert ask_angle(client, DELTA).kingpin_moment.data == pytest.approx(
-        kingpin_moment(GEOMETRY, DELTA, FORCE, TORQUE), abs=TOLERANCE)
-    assert process.wait_for_output(warning)
+    # The valid wrench must not expire while the warning, throttled, comes.
+    assert client.set_parameters({'tyre_wrench_timeout': 0.0})[0].successful
+    try:
+        apply_wrench(client, FORCE, TORQUE)
+        # Sent until a new warning line shows the node took it (an earlier one may throttle it).
+        warnings = process.stderr().count(warning)
+        deadline = time.monotonic() + APPLY_TIMEOUT_S
+        while process.stderr().count(warning) == warnings:
+            assert time.monotonic() < deadline, f'no warning {warning!r}'
+            client.publish_wrench(force, TORQUE, frame_id)
+            client.spin_for(0.25)
+        # The valid wrench before it stays in force.
+        assert ask_angle(client, DELTA).kingpin_moment.data == pytest.approx(
+            kingpin_moment(GEOMETRY, DELTA, FORCE, TORQUE), abs=TOLERANCE)
+    finally:
+        client.set_parameters({'tyre_wrench_timeout': WRENCH_TIMEOUT_S})
     assert process.returncode is None
 
 
 def test_vertical_load_is_runtime_changeable(moment_node):
     _, client = moment_node
-    client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.2)
+    client.spin_for(WRENCH_TIMEOUT_S + 0.2)
     try:
         assert all(result.successful for result in client.set_parameters(
             {'vertical_load': 6500.0}))
@@ -160,7 +174,9 @@ def test_invalid_load_parameters_are_rejected_and_change_nothing(moment_node, na
     spec = SPECS[name]
     assert name in result.reason
     assert str(spec.minimum) in result.reason and str(spec.maximum) in result.reason
-    assert client.get_parameters([name]) == {name: DEFAULTS[name]}
-    client.spin_for(SPECS['tyre_wrench_timeout'].default + 0.2)
+    # This node's values: the defaults but tyre_wrench_timeout.
+    values = dict(DEFAULTS, tyre_wrench_timeout=WRENCH_TIMEOUT_S)
+    assert client.get_parameters([name]) == {name: values[name]}
+    client.spin_for(WRENCH_TIMEOUT_S + 0.2)
     assert ask_angle(client, DELTA).kingpin_moment.data == pytest.approx(
         static_moment(DELTA), abs=TOLERANCE)
