@@ -66,6 +66,8 @@ TOLERANCE = 1e-12
 RELATIVE_TOLERANCE = 1e-13
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 OUTPUT_ROWS = {output.topic: output for output in AXLE_OUTPUTS}
+# warn_until's attempts, one every 0.5 s.
+WARN_ATTEMPTS = 60
 
 
 def static_wrenches(values):
@@ -184,20 +186,19 @@ def test_each_linkage_and_input_give_the_cores_outputs(axle_node, linkage, input
         # Beyond the reach: ignored with a warning (throttled: sent until it comes, as an
         # earlier test may have had one), and the next input answered.
         word = 'bicycle angle' if input_ == 'bicycle' else 'steering-wheel angle'
-        for _ in range(8):
-            client.publish_angle(high + 0.1, AXLE.angle_topic(values))
-            if process.wait_for_output(f'ignoring {word} {high + 0.1} rad: beyond the reach',
-                                       timeout=0.5):
-                break
-        else:
-            pytest.fail(f'no warning of an unreachable {word}')
+        warn_until(process, lambda: client.publish_angle(high + 0.1, AXLE.angle_topic(values)),
+                   f'ignoring {word} {high + 0.1} rad: beyond the reach')
         assert_axle_outputs_match(ask(client, values, 0.2), values, input_theta(values, 0.2))
     finally:
         reconfigure(process, client, {'linkage': 'rack', 'input': 'steering_wheel'})
 
 
-def warn_until(process, send, text, attempts=8):
-    """Call send() until the node warns text (throttled: an earlier test may have had one)."""
+def warn_until(process, send, text, attempts=WARN_ATTEMPTS):
+    """
+    Call send() until the node warns text (throttled: an earlier test may have had one).
+
+    Every 0.5 s, WARN_ATTEMPTS times: a bound on the wait, generous beside the throttle's 2 s.
+    """
     for _ in range(attempts):
         send()
         if process.wait_for_output(text, timeout=0.5):
@@ -281,16 +282,19 @@ def test_each_wheels_tyre_wrench_until_it_expires(axle_node):
     wrenches = (((120.0, -40.0, 3500.0), (1.0, 2.0, 30.0)),
                 ((-80.0, 25.0, 4400.0), (0.0, -1.0, -12.0)))
     try:
-        values = reconfigure(process, client, {'tyre_wrench_timeout': 0.6})
+        # Never expiring while they and the answers travel, however slowly.
+        values = reconfigure(process, client, {'tyre_wrench_timeout': 0.0})
         for topic, (force, torque) in zip(AXLE_TYRE_WRENCH_TOPICS, wrenches):
             client.publish_wrench(force, torque, topic=topic)
-        # One in another frame is ignored; the one before stays in force.
-        client.publish_wrench((0.0, 0.0, 1.0), frame_id='elsewhere', topic='left/tyre_wrench')
-        client.spin_for(0.1)
+        # One in another frame is ignored (sent until its warning comes, throttled); the one
+        # before stays in force.
+        warn_until(process, lambda: client.publish_wrench(
+            (0.0, 0.0, 1.0), frame_id='elsewhere', topic='left/tyre_wrench'),
+            "ignoring a left/tyre_wrench in frame 'elsewhere'")
         assert_axle_outputs_match(ask(client, values, 0.8), values, 0.8, wrenches)
-        client.spin_for(0.7)
+        values = reconfigure(process, client, {'tyre_wrench_timeout': 0.6})
+        client.spin_for(0.7)    # on the node clock: older than the timeout
         assert_axle_outputs_match(ask(client, values, 0.8), values, 0.8)
-        assert process.wait_for_output("ignoring a left/tyre_wrench in frame 'elsewhere'")
     finally:
         reconfigure(process, client, {'tyre_wrench_timeout': AXLE_DEFAULTS['tyre_wrench_timeout']})
 
