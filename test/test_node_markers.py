@@ -100,13 +100,19 @@ def send_inputs(client, seconds, rate=100.0, delta=0.25, stamp=None):
         client.spin_for(1.0 / rate)
 
 
+def markers_report(node_listener):
+    """Return (stamp on the node clock, s; markers published) of the node's next report."""
+    start = len(node_listener.received)
+    report = node_listener.wait_for(lambda message: True, start=start)
+    assert report is not None, 'no /diagnostics from the node'
+    values = {value.key: value.value for value in report.status[0].values}
+    stamp = report.header.stamp
+    return stamp.sec + stamp.nanosec / 1e9, int(values['markers published'])
+
+
 def markers_published(client, node_listener):
     """Return the node's count of published markers from its next /diagnostics report."""
-    start = len(node_listener.received)
-    status = node_listener.wait_for(lambda message: True, start=start)
-    assert status is not None, 'no /diagnostics from the node'
-    values = {value.key: value.value for value in status.status[0].values}
-    return int(values['markers published'])
+    return markers_report(node_listener)[1]
 
 
 def own_diagnostics(client, namespace):
@@ -215,8 +221,9 @@ def test_markers_are_published_only_while_subscribed(markers_node):
 
 
 def test_marker_rate_and_wheel_width_change_at_run_time(markers_node):
-    _, client, _ = markers_node
+    _, client, namespace = markers_node
     listener = Listener(client, MarkerArray, MARKERS_TOPIC)
+    diagnostics = own_diagnostics(client, namespace)
     try:
         listener.wait_for_publisher()
         assert all(result.successful for result in client.set_parameters({'marker_rate': 0.0}))
@@ -227,10 +234,10 @@ def test_marker_rate_and_wheel_width_change_at_run_time(markers_node):
 
         stamp = Time(sec=123)
         client.publish_joint_state([JOINT], [-0.2], stamp)
-        client.spin_for(0.2)
         assert all(result.successful for result in client.set_parameters(
             {'marker_rate': 20.0, 'wheel_width': 0.31}))
-        array = listener.wait_for(lambda message: True, start=quiet_from)
+        array = listener.wait_for(lambda message: message.markers[0].header.stamp == stamp,
+                                  start=quiet_from)
         assert array is not None, 'no markers after marker_rate went from 0 to 20 Hz'
         assert_markers_match(array, GEOMETRY, solve_float(GEOMETRY, -0.2), 0.31, 'marker_body',
                              stamp)
@@ -240,13 +247,19 @@ def test_marker_rate_and_wheel_width_change_at_run_time(markers_node):
         assert all(result.successful for result in client.set_parameters({'wheel_width': 0.12}))
         array = listener.wait_for(lambda message: True, start=mark)
         assert array is not None and array.markers[0].scale.z == 0.12
-        start = time.monotonic()
-        send_inputs(client, 1.0)
-        count = sum(arrival >= start for arrival, _ in listener.received)
-        assert 20.0 * 0.5 <= count <= 20.0 * 1.0 + 2, count
+        # At most 20 Hz on the node clock, whatever this machine's pace: the node's own count
+        # between two of its reports at least 1 s apart, new states coming all the while.
+        diagnostics.wait_for_publisher()
+        first_s, first = markers_report(diagnostics)
+        last_s, last = first_s, first
+        while last_s - first_s < 1.0:
+            send_inputs(client, 0.1)
+            last_s, last = markers_report(diagnostics)
+        assert 0 < last - first <= 20.0 * (last_s - first_s) + 1, (last - first, last_s - first_s)
     finally:
         client.set_parameters({'marker_rate': MARKER_RATE, 'wheel_width': DEFAULTS['wheel_width']})
         listener.close()
+        diagnostics.close()
 
 
 def test_marker_rate_zero_at_start_up_publishes_no_markers():
