@@ -66,7 +66,9 @@ from steer_tyre_kinematics.parameters import WHEEL_TABLE
 
 # Generous, for 2 shared cores: a node process takes about 1 s to start when the machine is idle.
 START_TIMEOUT_S = 20.0
-REPLY_TIMEOUT_S = 5.0
+# A bound on every wait for an answer or a log line, never a measure: generous, so that a slower
+# or loaded machine fails no test by it (a wait ends at its event).
+REPLY_TIMEOUT_S = 30.0
 # A service call is sent again if it has no answer after this many seconds.
 RESEND_S = 1.0
 # wait_for_node: probe every PROBE_INTERVAL_S; after an answer, drop those arriving in
