@@ -31,6 +31,11 @@ Input (relative names), by parameter ``input``:
   or ``frame_id``), until older than ``tyre_wrench_timeout``; else (0, 0, that wheel's
   ``left.vertical_load`` or ``right.vertical_load``).
 
+Geometry: the parameters, or with ``left.urdf_steering_joint`` and ``right.urdf_steering_joint``
+set the vehicle's URDF (robot_description parameter or topic, geometry_source.py): the node then
+sets the geometry parameters and frame_id = B itself, publishes every position in B, and its
+reach of theta is narrowed to the two joints' limits.
+
 Outputs: one message on each published topic of interface.AXLE_OUTPUTS for every valid input,
 in frame A (header frame_id = ``frame_id``): the axle's (steering_wheel_angle, bicycle_angle,
 steering_wheel_torque, rack_force, body_lift, body_roll, ackermann_error) and every wheel output

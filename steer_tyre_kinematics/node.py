@@ -27,6 +27,12 @@ Input (relative names, so ``-r __ns:=/front_left`` and remapping work):
   ``tyre_wrench_timeout`` s on the node's clock (a jump back of the clock drops a wrench
   received after the new time); else the static load (0, 0, ``vertical_load``).
 
+Geometry: the parameters (caster_angle ... static_toe), or with ``urdf_steering_joint`` set the
+vehicle's URDF, from the parameter ``robot_description`` or, while that is empty, the latched
+``robot_description`` topic (geometry_source.py): the node then sets the geometry parameters and
+frame_id = B itself, publishes every position in the URDF's frame B, reads that joint's own
+position in joint_states as delta = joint_sign q, and ignores a delta beyond its limits.
+
 Outputs: one message on each topic of interface.OUTPUTS for every valid input, in frame C
 (header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says; with ``tf_child_frame`` set,
 also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped as the outputs, of the
