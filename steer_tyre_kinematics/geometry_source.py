@@ -188,8 +188,8 @@ class GeometrySource:
         """
         Return the parameter values the URDF of values derives ({} from parameters or none yet).
 
-        named: the parameters a change (or the command line) sets; one of them that the URDF
-        derives, set to another value, is refused. Raises ParameterError with one reason.
+        named: the parameters a change sets; one of them that the URDF derives, set to another
+        value, is refused. Raises ParameterError with one reason.
         """
         joints = self._door.joints
         if not self.selected(values):
@@ -210,6 +210,19 @@ class GeometrySource:
                     f'while {" and ".join(joints)} {"are" if len(joints) > 1 else "is"} set; '
                     f'empty {joints[0]} to set it by hand')
         return derived
+
+    def declared(self, values, given):
+        """
+        Return the derived values of the declared values, and a warning or ''.
+
+        given: the parameters that the params files and the command line set. Those of them the
+        URDF derives, given other values, take the URDF's: the warning names them. Raises
+        ParameterError with one reason.
+        """
+        derived = self.derived(values)
+        replaced = [name for name in derived if name in given and values[name] != derived[name]]
+        return derived, (f'the {self.kind(values)} sets {", ".join(replaced)}: the values given '
+                         'for them are not used' if replaced else '')
 
     def _with_derived(self, parameters):
         """

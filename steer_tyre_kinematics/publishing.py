@@ -452,10 +452,13 @@ class SteeringNode(Node):
         """
         Return the geometry of the declared values, the URDF's derived ones set; None: none yet.
 
-        Raises ParameterError if they give none, or set a value the URDF derives to another.
+        Raises ParameterError if they give none. Values given for derived ones (a params file
+        of every parameter) give way to the URDF's, with a warning naming them.
         """
         try:
-            derived = self._source.derived(self._values, self._parameter_overrides)
+            derived, warning = self._source.declared(self._values, self._parameter_overrides)
+            if warning:
+                self.get_logger().warning(warning)
             result = self.set_parameters_atomically(
                 [Parameter(name, value=value) for name, value in derived.items()]) \
                 if derived else SetParametersResult(successful=True)

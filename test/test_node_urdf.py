@@ -38,6 +38,7 @@ from ros_harness import RosClient
 from ros_harness import run_node
 from std_msgs.msg import String
 from steer_tyre_kinematics import diagnostics
+from steer_tyre_kinematics import urdf_command
 from steer_tyre_kinematics.interface import DIAGNOSTICS_TOPIC
 from steer_tyre_kinematics.interface import MARKERS_TOPIC
 from steer_tyre_kinematics.interface import OUTPUTS
@@ -273,12 +274,6 @@ def test_start_up_with_a_bad_description_exits_1_with_one_line(tmp_path):
         assert len(lines) == 1 and reason in lines[0], completed.stderr
         assert lines[0].startswith('steer_tyre_node: invalid parameters: robot_description '
                                    'parameter: ')
-    completed = run_node(ros_args=params_file(tmp_path, {
-        'robot_description': wheel.text, 'urdf_steering_joint': wheel.joint,
-        'caster_angle': 0.05}))
-    assert completed.returncode == 1
-    assert completed.stderr.strip().startswith(
-        'steer_tyre_node: invalid parameters: caster_angle is set from the URDF')
 
 
 def bad_descriptions(wheel):
@@ -518,3 +513,23 @@ def test_tf_and_markers_are_in_b(tmp_path):
                                        pose.ground_point, rtol=0, atol=POSITION_TOLERANCE)
         transforms.close()
         markers.close()
+
+
+def test_an_imported_params_file_gives_way_to_its_urdf(tmp_path):
+    """steer_tyre_urdf import's params file beside the URDF itself: the URDF's values in force."""
+    wheel = Wheel('steep_cambered')
+    urdf_path, params_path = tmp_path / 'car.urdf', tmp_path / 'imported.yaml'
+    urdf_path.write_text(wheel.text, encoding='utf-8')
+    assert urdf_command.main(['import', str(urdf_path), '--steering-joint', wheel.joint,
+                              '-o', str(params_path)]) == 0
+    extra = params_file(tmp_path, {'robot_description': wheel.text,
+                                   'urdf_steering_joint': wheel.joint})
+    with NodeProcess(namespace='/urdf_imported',
+                     ros_args=('--params-file', str(params_path), *extra)) as process, \
+            RosClient('/urdf_imported') as client:
+        client.wait_for_node(process)
+        assert client.get_parameters(list(derived(wheel.urdf))) == derived(wheel.urdf)
+        assert_wheel_node_is_the_urdf(client, wheel)
+        # Values the file gives that the URDF derives (frame_id: the file's frame C) give way.
+        assert ('the robot_description parameter sets frame_id: the values given for them are '
+                'not used') in process.stderr()
