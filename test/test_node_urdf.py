@@ -24,6 +24,7 @@ geometric parameter set by hand; inputs beyond the joint limits.
 import ast
 from contextlib import contextmanager
 from dataclasses import replace
+import random
 import struct
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -351,6 +352,26 @@ def test_bad_descriptions_on_the_topic_are_ignored_with_one_reason(topic_wheel):
     assert 'ignoring a message on /urdf_topic/robot_description: robot_description topic: ' \
         in process.stderr()
     assert 'Traceback' not in process.stderr()
+
+
+def test_random_bytes_on_the_topic_are_ignored_and_counted(topic_wheel):
+    """Any bytes on robot_description: each one reason, counted; the geometry in force stays."""
+    wheel, process, client, publisher = topic_wheel
+    rng = random.Random('robot_description')
+    reports = NodeReports(client, '/urdf_topic/steer_tyre_kinematics')
+    before = int(values_of(reports.next_status())[IGNORED_KEY])
+    # Truncated or headerless frames (rmw may drop some), then String frames of random bytes,
+    # each waited for: the topic keeps one message (depth 1), as robot_state_publisher's.
+    for _ in range(10):
+        publisher.publish(bytes(rng.randrange(256) for _ in range(rng.randrange(0, 12))))
+    for count in range(1, 21):
+        publisher.publish(cdr_string(bytes(rng.randrange(256)
+                                           for _ in range(rng.randrange(0, 300)))))
+        assert reports.wait_for(lambda message: int(values_of(message.status[0])[IGNORED_KEY])
+                                >= before + count, start=len(reports.received), timeout=10.0)
+    reports.close()
+    assert_wheel_node_is_the_urdf(client, wheel)
+    assert process.returncode is None and 'Traceback' not in process.stderr()
 
 
 def test_inputs_before_any_description_are_ignored_and_counted():
