@@ -24,6 +24,7 @@ geometric parameter set by hand; inputs beyond the joint limits.
 import ast
 from contextlib import contextmanager
 from dataclasses import replace
+import random
 import struct
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -38,6 +39,7 @@ from ros_harness import RosClient
 from ros_harness import run_node
 from std_msgs.msg import String
 from steer_tyre_kinematics import diagnostics
+from steer_tyre_kinematics import urdf_command
 from steer_tyre_kinematics.interface import DIAGNOSTICS_TOPIC
 from steer_tyre_kinematics.interface import MARKERS_TOPIC
 from steer_tyre_kinematics.interface import OUTPUTS
@@ -234,6 +236,20 @@ def test_inputs_beyond_the_joint_limits_are_ignored_and_counted(parameter_wheel)
     reports.close()
 
 
+def test_a_new_description_parameter_applies_and_is_logged_short(parameter_wheel):
+    wheel, process, client = parameter_wheel
+    other = Wheel('cambered_toed')
+    try:
+        assert client.set_parameters({'robot_description': other.text})[0].successful
+        assert client.get_parameters(list(derived(other.urdf))) == derived(other.urdf)
+        assert_wheel_node_is_the_urdf(client, other)
+    finally:
+        assert client.set_parameters({'robot_description': wheel.text})[0].successful
+    assert_wheel_node_is_the_urdf(client, wheel)
+    assert f'robot_description {len(wheel.text)} characters (' in process.stderr()
+    assert max(map(len, process.stderr().splitlines())) < 2000
+
+
 def test_a_bad_description_parameter_is_refused_with_its_reason(parameter_wheel):
     wheel, _, client = parameter_wheel
     for description, reason in ((wheel.text[:-20], 'not well-formed XML'),
@@ -259,12 +275,6 @@ def test_start_up_with_a_bad_description_exits_1_with_one_line(tmp_path):
         assert len(lines) == 1 and reason in lines[0], completed.stderr
         assert lines[0].startswith('steer_tyre_node: invalid parameters: robot_description '
                                    'parameter: ')
-    completed = run_node(ros_args=params_file(tmp_path, {
-        'robot_description': wheel.text, 'urdf_steering_joint': wheel.joint,
-        'caster_angle': 0.05}))
-    assert completed.returncode == 1
-    assert completed.stderr.strip().startswith(
-        'steer_tyre_node: invalid parameters: caster_angle is set from the URDF')
 
 
 def bad_descriptions(wheel):
@@ -342,6 +352,26 @@ def test_bad_descriptions_on_the_topic_are_ignored_with_one_reason(topic_wheel):
     assert 'ignoring a message on /urdf_topic/robot_description: robot_description topic: ' \
         in process.stderr()
     assert 'Traceback' not in process.stderr()
+
+
+def test_random_bytes_on_the_topic_are_ignored_and_counted(topic_wheel):
+    """Any bytes on robot_description: each one reason, counted; the geometry in force stays."""
+    wheel, process, client, publisher = topic_wheel
+    rng = random.Random('robot_description')
+    reports = NodeReports(client, '/urdf_topic/steer_tyre_kinematics')
+    before = int(values_of(reports.next_status())[IGNORED_KEY])
+    # Truncated or headerless frames (rmw may drop some), then String frames of random bytes,
+    # each waited for: the topic keeps one message (depth 1), as robot_state_publisher's.
+    for _ in range(10):
+        publisher.publish(bytes(rng.randrange(256) for _ in range(rng.randrange(0, 12))))
+    for count in range(1, 21):
+        publisher.publish(cdr_string(bytes(rng.randrange(256)
+                                           for _ in range(rng.randrange(0, 300)))))
+        assert reports.wait_for(lambda message: int(values_of(message.status[0])[IGNORED_KEY])
+                                >= before + count, start=len(reports.received), timeout=10.0)
+    reports.close()
+    assert_wheel_node_is_the_urdf(client, wheel)
+    assert process.returncode is None and 'Traceback' not in process.stderr()
 
 
 def test_inputs_before_any_description_are_ignored_and_counted():
@@ -504,3 +534,23 @@ def test_tf_and_markers_are_in_b(tmp_path):
                                        pose.ground_point, rtol=0, atol=POSITION_TOLERANCE)
         transforms.close()
         markers.close()
+
+
+def test_an_imported_params_file_gives_way_to_its_urdf(tmp_path):
+    """steer_tyre_urdf import's params file beside the URDF itself: the URDF's values in force."""
+    wheel = Wheel('steep_cambered')
+    urdf_path, params_path = tmp_path / 'car.urdf', tmp_path / 'imported.yaml'
+    urdf_path.write_text(wheel.text, encoding='utf-8')
+    assert urdf_command.main(['import', str(urdf_path), '--steering-joint', wheel.joint,
+                              '-o', str(params_path)]) == 0
+    extra = params_file(tmp_path, {'robot_description': wheel.text,
+                                   'urdf_steering_joint': wheel.joint})
+    with NodeProcess(namespace='/urdf_imported',
+                     ros_args=('--params-file', str(params_path), *extra)) as process, \
+            RosClient('/urdf_imported') as client:
+        client.wait_for_node(process)
+        assert client.get_parameters(list(derived(wheel.urdf))) == derived(wheel.urdf)
+        assert_wheel_node_is_the_urdf(client, wheel)
+        # Values the file gives that the URDF derives (frame_id: the file's frame C) give way.
+        assert ('the robot_description parameter sets frame_id: the values given for them are '
+                'not used') in process.stderr()
