@@ -78,14 +78,21 @@ AXLE_COLUMNS = tuple(column for output in AXLE_OUTPUTS for column in output.colu
 RANGES = {'kingpin': (-45.0, 45.0, 1.0), 'road_wheel': (-45.0, 45.0, 1.0),
           'steering_wheel': (-540.0, 540.0, 10.0), 'bicycle': (-35.0, 35.0, 1.0)}
 
-# Flag destination -> (parameter name, factor from the flag's unit to the parameter's SI unit).
+# The flags of the wheel's parameters: flag -> (parameter name, factor from the flag's unit to the
+# parameter's SI unit, metavar, help).
 PARAMETER_FLAGS = {
-    'caster': ('caster_angle', math.pi / 180.0),
-    'lean': ('lean_angle', math.pi / 180.0),
-    'offset_x': ('kingpin_offset_x', 1.0),
-    'offset_y': ('kingpin_offset_y', 1.0),
-    'radius': ('wheel_radius', 1.0),
-    'vertical_load': ('vertical_load', 1.0),
+    '--caster': ('caster_angle', math.pi / 180.0, 'DEG', 'caster angle phi, deg'),
+    '--lean': ('lean_angle', math.pi / 180.0, 'DEG', 'lean angle theta, deg'),
+    '--offset-x': ('kingpin_offset_x', 1.0, 'M', 'kingpin offset s_a, m'),
+    '--offset-y': ('kingpin_offset_y', 1.0, 'M', 'kingpin offset s_b, m'),
+    '--radius': ('wheel_radius', 1.0, 'M', 'wheel radius R_w, m'),
+    '--static-camber': ('static_camber', math.pi / 180.0, 'DEG',
+                        'static camber gamma0, deg: the camber at delta = 0'),
+    '--static-toe': ('static_toe', math.pi / 180.0, 'DEG',
+                     'static toe tau0, deg: the road-wheel angle at delta = 0, positive left'),
+    '--vertical-load': ('vertical_load', 1.0, 'N',
+                        'vertical load F_z on the tyre for the kingpin moment, N '
+                        f"(default: the node's, {DEFAULTS['vertical_load']:g})"),
 }
 
 VALIDATION_EXTRA = 'pip install steer_tyre_kinematics[validation]'
@@ -103,14 +110,8 @@ def build_parser():
                     'contact point in frame C (REP-103: x forward, y left, z up).')
     parser.add_argument('--params-file', metavar='YAML',
                         help='ROS 2 params file of the node; flags override its values')
-    parser.add_argument('--caster', type=float, metavar='DEG', help='caster angle phi, deg')
-    parser.add_argument('--lean', type=float, metavar='DEG', help='lean angle theta, deg')
-    parser.add_argument('--offset-x', type=float, metavar='M', help='kingpin offset s_a, m')
-    parser.add_argument('--offset-y', type=float, metavar='M', help='kingpin offset s_b, m')
-    parser.add_argument('--radius', type=float, metavar='M', help='wheel radius R_w, m')
-    parser.add_argument('--vertical-load', type=float, metavar='N',
-                        help='vertical load F_z on the tyre for the kingpin moment, N '
-                             f"(default: the node's, {DEFAULTS['vertical_load']:g})")
+    for flag, (_, _, metavar, help_text) in PARAMETER_FLAGS.items():
+        parser.add_argument(flag, type=float, metavar=metavar, help=help_text)
     parser.add_argument('--input-angle', choices=INPUT_ANGLE_CHOICES,
                         help='what --from, --to and --step sweep: kingpin (delta, the default '
                              'unless the params file says otherwise) or road_wheel (psi, the '
@@ -220,17 +221,28 @@ def values_from_arguments(arguments, wheel=None):
               else dict(DEFAULTS))
     if wheel is not None:
         values.update(wheel.parameters)
-    for flag, (name, factor) in PARAMETER_FLAGS.items():
-        value = getattr(arguments, flag)
+    for flag, (name, factor, _, _) in PARAMETER_FLAGS.items():
+        value = _flag_value(arguments, flag)
         if value is not None:
             reason = SPECS[name].reason_to_reject(value * factor)
             if reason:
-                raise SweepError(f'--{flag.replace("_", "-")} {value!r}: {reason}')
+                raise SweepError(f'{flag} {value!r}: {reason}')
             values[name] = value * factor
     if arguments.input_angle is not None:
         values['input_angle'] = arguments.input_angle
     geometry_from_parameters(values)
     return values
+
+
+def _flag_value(arguments, flag):
+    """Return the value of a PARAMETER_FLAGS flag ('--offset-x') in arguments, None if unset."""
+    return getattr(arguments, flag.removeprefix('--').replace('-', '_'))
+
+
+def _geometry_flags_given(arguments):
+    """Return the PARAMETER_FLAGS flags of the wheel's geometry (not its load) that are set."""
+    return [flag for flag, (name, _, _, _) in PARAMETER_FLAGS.items()
+            if name != 'vertical_load' and _flag_value(arguments, flag) is not None]
 
 
 def urdf_arguments_problem(arguments):
@@ -242,8 +254,7 @@ def urdf_arguments_problem(arguments):
         return f'{", ".join(urdf_flags)} need --urdf' if urdf_flags else None
     if arguments.steering_joint is None:
         return '--urdf needs --steering-joint'
-    geometry_flags = [f'--{flag.replace("_", "-")}' for flag in PARAMETER_FLAGS
-                      if flag != 'vertical_load' and getattr(arguments, flag) is not None]
+    geometry_flags = _geometry_flags_given(arguments)
     geometry_flags += [flag for flag, value in (('--params-file', arguments.params_file),
                                                 ('--axle', arguments.axle)) if value is not None]
     if geometry_flags:
@@ -259,8 +270,7 @@ def axle_arguments_problem(arguments):
     if arguments.axle is None:
         return '--input needs --axle (one wheel sweeps --input-angle)' if arguments.input \
             else None
-    wheel_flags = [f'--{flag.replace("_", "-")}' for flag in PARAMETER_FLAGS
-                   if flag != 'vertical_load' and getattr(arguments, flag) is not None]
+    wheel_flags = _geometry_flags_given(arguments)
     wheel_flags += [flag for flag, value in (('--params-file', arguments.params_file),
                                              ('--input-angle', arguments.input_angle))
                     if value is not None]

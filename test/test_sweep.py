@@ -103,6 +103,21 @@ def test_csv_columns_and_values_equal_solve(capsys, tmp_path):
         assert row[10:13] == pytest.approx(state.contact_point, abs=1e-15)
 
 
+def test_static_camber_and_toe_flags_mount_the_wheel(capsys, tmp_path):
+    output = tmp_path / 'sweep.csv'
+    status, out, err = run_sweep(capsys, '--static-camber', 1.5, '--static-toe', -0.5, '--from',
+                                 -30, '--to', 30, '--step', 10, '--csv', output)
+    assert (status, out, err) == (0, '', '')
+    _, rows = read_csv(output)
+    geometry = KingpinGeometry(**DEFAULT_GEOMETRY, static_camber=math.radians(1.5),
+                               static_toe=math.radians(-0.5))
+    np.testing.assert_allclose(rows, expected_columns(geometry, rows[:, 0]), rtol=0, atol=1e-15)
+    at_centre = rows[3]
+    assert at_centre[0] == 0.0
+    assert at_centre[1] == pytest.approx(math.radians(1.5), abs=1e-15)
+    assert at_centre[15] == pytest.approx(math.radians(-0.5), abs=1e-15)
+
+
 def test_road_wheel_input_sweeps_psi(capsys, tmp_path):
     output = tmp_path / 'sweep.csv'
     status, _, err = run_sweep(capsys, '--input-angle', 'road_wheel', '--from', -40, '--to', 40,
@@ -214,6 +229,7 @@ BAD_INPUTS = {
     'infinite end': ['--to', 'inf'],
     'from after to': ['--from', '10', '--to', '-10'],
     'caster out of range': ['--caster', '100'],
+    'static camber out of range': ['--static-camber', '45'],
     'zero radius': ['--radius', '0'],
     'csv in a missing directory': ['--csv', '{tmp}/missing/sweep.csv'],
     'csv below a file': ['--csv', '{tmp}/existing.csv/sweep.csv'],
@@ -226,6 +242,7 @@ BAD_INPUTS = {
     'axle file with a zero tie rod': ['--axle', '{tmp}/zero_tie_rod.yaml'],
     'axle beyond its reach': ['--axle', '{tmp}/axle.yaml', '--from', '-3000', '--to', '3000'],
     'axle with a wheel flag': ['--axle', '{tmp}/axle.yaml', '--caster', '-3'],
+    'axle with a static toe flag': ['--axle', '{tmp}/axle.yaml', '--static-toe', '1'],
     'axle figures of no load': ['--axle', '{tmp}/unloaded_axle.yaml', '--plot-dir',
                                 '{tmp}/plots'],
     'axle input without axle': ['--input', 'bicycle'],
