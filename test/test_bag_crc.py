@@ -37,6 +37,7 @@ import zlib
 
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import InvalidMagic
+from mcap.exceptions import RecordLengthLimitExceeded
 from mcap.reader import NonSeekingReader
 from mcap.reader import SeekingReader
 from mcap.records import Chunk
@@ -311,7 +312,10 @@ def test_a_byte_flipped_in_a_compressed_file_fails_its_reader(outputs, kind):
         if data == intact:
             continue
         altered += 1
-        with pytest.raises((CRCValidationError, InvalidMagic, *DECOMPRESSION_ERRORS)):
+        # A flip in a record's length field can fail the reader before any CRC: a length beyond
+        # what the reader takes.
+        with pytest.raises((CRCValidationError, InvalidMagic, RecordLengthLimitExceeded,
+                            *DECOMPRESSION_ERRORS)):
             validated_chunks(data)
     assert altered > 0
 

@@ -180,10 +180,14 @@ def test_no_tf_by_default_and_none_once_tf_child_frame_is_emptied():
         client.wait_for_node(process)
         assert tf_publishers_in(client, namespace) == 0
         assert '/tf (' not in process.stderr()
+        matched = listener.subscription.get_publisher_count()    # other nodes' /tf publishers
         (result,) = client.set_parameters({'tf_child_frame': 'off_wheel'})
         assert result.successful
         assert client.spin_until(lambda: tf_publishers_in(client, namespace) == 1, 10.0)
-        client.spin_for(0.2)
+        # The listener's subscription matched to the new /tf publisher, or its first message,
+        # volatile, could be sent before it is.
+        assert client.spin_until(
+            lambda: listener.subscription.get_publisher_count() == matched + 1, 10.0)
         _, message = ask(client, listener, 0.3)
         assert message.transforms[0].child_frame_id == 'off_wheel'
         (result,) = client.set_parameters({'tf_child_frame': ''})
