@@ -45,8 +45,13 @@ topic itself, ``rack_force`` not for the ackermann linkage; a change of ``input`
 ``right.tf_child_frame`` set, also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped
 as the outputs, of that wheel's transforms frame_id -> child frame (the wheel pose in A) and
 child frame -> <child frame>_contact (tf_frames.py), of both wheels when both are set.
+With ``publish_joint_states`` true, one JointState on ``joint_states`` per valid input of both
+steering joints, ``left.steering_joint_name`` then ``right.steering_joint_name`` (with a URDF,
+its joints), each at q = joint_sign delta; with a URDF and ``publish_contact_frames`` true,
+each wheel's tyre contact frame on /tf under its knuckle link, as the wheel node does.
 While the subscribed outputs read nothing but interface.AXLE_STEERING_QUANTITIES (say
-steering_wheel_torque alone) and no wheel goes on /tf, an input solves only the linkage and the
+steering_wheel_torque alone), no wheel goes on /tf and no joint on joint_states, an input solves
+only the linkage and the
 two wheels' contact points (interface.axle_steering_values), not the rest of the wheels' states
 nor the axle's own angles and heights.
 ``markers``: both wheels as the wheel node draws them and the rack and tie rods (LINE_LIST);

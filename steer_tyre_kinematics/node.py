@@ -37,8 +37,16 @@ Outputs: one message on each topic of interface.OUTPUTS for every valid input, i
 (header frame_id = ``frame_id``), as messages.MESSAGE_TYPES says; with ``tf_child_frame`` set,
 also one tf2_msgs/msg/TFMessage on /tf per valid input, stamped as the outputs, of the
 transforms frame_id -> tf_child_frame (the wheel pose) and tf_child_frame ->
-<tf_child_frame>_contact (the tyre contact frame), as tf_frames.py says. Besides, on timers of
-the steady clock (so they run with use_sim_time before any /clock):
+<tf_child_frame>_contact (the tyre contact frame), as tf_frames.py says; with
+``publish_joint_states`` true, one sensor_msgs/msg/JointState on ``joint_states`` per valid
+input, stamped as the outputs: joint ``steering_joint_name`` (with a URDF, its steering joint)
+at q = joint_sign delta (joint_state_publisher.py); with a URDF and ``publish_contact_frames``
+true, on /tf the knuckle link -> ``contact_frame`` (default <wheel link>_contact), the tyre
+contact frame under the link the steering joint turns (tf_frames.knuckle_contact_transform).
+No frame the node publishes may be a link of the URDF, and its input joint none it publishes;
+a message on joint_states that names exactly the joints it publishes is its own and is skipped,
+unwarned and uncounted. Besides, on timers of the steady clock (so they run with use_sim_time
+before any /clock):
 
 * ``markers`` (visualization_msgs/msg/MarkerArray): the wheel, the kingpin, T, T0 and the drift
   arc of the latest state (markers.py), at most ``marker_rate`` Hz and only while subscribed;
