@@ -466,7 +466,7 @@ class SteeringNode(Node):
         frames = []
         for name, wheel in zip(self.CONTACT_FRAMES, self.URDF_DOOR.wheels(urdf)):
             frame = values[name]
-            frames.append((wheel.knuckle_link, frame, f'{name}') if frame else (
+            frames.append((wheel.knuckle_link, frame, name) if frame else (
                 wheel.knuckle_link, default_contact_frame_id(wheel.wheel_link),
                 f'the contact frame of wheel link {wheel.wheel_link!r} ({name} empty)'))
         return tuple(frames)

@@ -26,16 +26,28 @@ from rosbags.typesys import get_typestore
 from rosbags.typesys import Stores
 from steer_tyre_kinematics.kinematics import contact_frame
 from steer_tyre_kinematics.kinematics import KingpinGeometry
+from steer_tyre_kinematics.kinematics import PlacedKingpin
 from steer_tyre_kinematics.kinematics import solve
 from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.messages import tf_message_encoder
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.parameters import geometry_from_parameters
 from steer_tyre_kinematics.tf_frames import frames_problem
+from steer_tyre_kinematics.tf_frames import knuckle_contact_transform
+from steer_tyre_kinematics.tf_frames import knuckle_mount
+from steer_tyre_kinematics.tf_frames import quaternion_from_rotation
+from steer_tyre_kinematics.tf_frames import urdf_frames_problem
 from steer_tyre_kinematics.tf_frames import wheel_frames
 from steer_tyre_kinematics.tf_frames import wheel_transforms
 from steer_tyre_kinematics.tf_frames import wheels_frames_problem
+from steer_tyre_kinematics.urdf import wheel_from_urdf
 from tf2_msgs.msg import TFMessage
+from urdf_cases import base_link
+from urdf_cases import car_urdf
+from urdf_cases import CASES
+from urdf_cases import link_pose
+from urdf_cases import parse
+from urdf_cases import steering_joint
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 GEOMETRIES = [geometry_from_parameters(DEFAULTS), KingpinGeometry(0.2, -0.3, -0.05, 0.04, 0.35),
@@ -178,3 +190,45 @@ def test_tf_message_encoder_needs_one_transform_per_frame_pair():
     encode = tf_message_encoder(wheel_frames('body', 'wheel'))
     with pytest.raises(ValueError):
         encode(0, 0, [((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))])
+
+
+@pytest.mark.parametrize('rotation', [np.eye(3), np.diag([1.0, -1.0, -1.0]),
+                                      np.diag([-1.0, 1.0, -1.0]), np.diag([-1.0, -1.0, 1.0]),
+                                      rotation_matrix((0.6, -0.48, 0.64, 0.0)),
+                                      rotation_matrix((0.1, 0.2, -0.3, 0.927362))])
+def test_quaternion_from_rotation_of_any_rotation(rotation):
+    """Shepperd's four branches: a trace, then each diagonal element the largest."""
+    quaternion = quaternion_from_rotation(rotation)
+    assert quaternion[3] >= 0.0
+    np.testing.assert_allclose(rotation_matrix(quaternion), rotation, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize('case', sorted(CASES))
+def test_knuckle_contact_frame_on_the_urdfs_knuckle_lands_on_t(case):
+    """T_B_K(q) (the URDF's own FK) times knuckle -> contact is (T, q_z(psi)), to 1e-12."""
+    car = CASES[case]
+    text, joint, base = car_urdf(car), steering_joint(car, 'left'), base_link(car)
+    robot, wheel = parse(text), wheel_from_urdf(text, joint)
+    placed = PlacedKingpin(wheel.geometry, wheel.origin)
+    mount = knuckle_mount(wheel.knuckle_pose, placed)
+    for delta in (-0.5, -0.1, 0.0, 0.2, 0.55):
+        state = solve_float(placed, delta)
+        pose = np.linalg.solve(link_pose(robot, base), link_pose(
+            robot, wheel.knuckle_link, {joint: wheel.joint_sign * delta}))
+        translation, rotation = compose((pose[:3, 3], quaternion_from_rotation(pose[:3, :3])),
+                                        knuckle_contact_transform(mount, state))
+        np.testing.assert_allclose(translation, state.contact_point, rtol=0, atol=1e-12)
+        psi = state.road_wheel_angle
+        np.testing.assert_allclose(rotation, [[math.cos(psi), -math.sin(psi), 0.0],
+                                              [math.sin(psi), math.cos(psi), 0.0],
+                                              [0.0, 0.0, 1.0]], rtol=0, atol=1e-12)
+
+
+def test_urdf_frames_problem_names_both():
+    links = frozenset({'base_link', 'wheel'})
+    assert urdf_frames_problem(links, [('contact_frame', 'wheel_contact')]) is None
+    assert urdf_frames_problem(links, [('contact_frame', 'wheel')]).startswith(
+        "contact_frame 'wheel' collides with link 'wheel' of the URDF")
+    assert urdf_frames_problem(links, [('left.contact_frame', 'c'), ('right.contact_frame', 'c')]
+                               ) == ("right.contact_frame 'c' collides with left.contact_frame "
+                                     "'c': a TF frame has one parent")
