@@ -127,6 +127,25 @@ def tf_message_encoder(frames):
     return encode
 
 
+def _joint_state_layout(names):
+    """
+    Return (middle, tail) of a JointState of these names: the bytes between stamp and positions.
+
+    middle: frame_id '' and the names (each string at 4-byte alignment), the position count and
+    the padding to 8; tail: the empty velocity and effort (uint32 count 0 each). Offsets are
+    counted after the encapsulation header, where sec and nanosec take the first 8 bytes.
+    """
+    def aligned(data, size):
+        return data + bytes(-(8 + len(data)) % size)
+    middle = struct.pack('<I', 1) + b'\x00'             # frame_id ''
+    middle = aligned(middle, 4) + struct.pack('<I', len(names))
+    for name in names:
+        encoded = name.encode() + b'\x00'
+        middle = aligned(middle, 4) + struct.pack('<I', len(encoded)) + encoded
+    middle = aligned(aligned(middle, 4) + struct.pack('<I', len(names)), 8)
+    return middle, struct.pack('<II', 0, 0)
+
+
 def joint_state_encoder(names):
     """
     Return encode(sec, nanosec, positions) -> bytes of a sensor_msgs/msg/JointState.
@@ -138,15 +157,7 @@ def joint_state_encoder(names):
     position (uint32 count, padding to 8, the floats), then the empty velocity and effort
     (uint32 count 0 each); everything but the stamp and the positions is packed once, here.
     """
-    def aligned(data, size):
-        return data + bytes(-(8 + len(data)) % size)    # offset counted after sec, nanosec
-    middle = struct.pack('<I', 1) + b'\x00'             # frame_id ''
-    middle = aligned(middle, 4) + struct.pack('<I', len(names))
-    for name in names:
-        encoded = name.encode() + b'\x00'
-        middle = aligned(middle, 4) + struct.pack('<I', len(encoded)) + encoded
-    middle = aligned(aligned(middle, 4) + struct.pack('<I', len(names)), 8)
-    tail = struct.pack('<II', 0, 0)                     # velocity, effort: empty
+    middle, tail = _joint_state_layout(names)
     pack = struct.Struct(f'<4siI{len(middle)}s{len(names)}d{len(tail)}s').pack
     count = len(names)
 
@@ -155,6 +166,23 @@ def joint_state_encoder(names):
             raise ValueError(f'{len(positions)} positions for {count} joints')
         return pack(CDR_LE_HEADER, sec, nanosec, middle, *positions, tail)
     return encode
+
+
+def joint_state_matcher(names):
+    """
+    Return matches(data) -> whether bytes are a JointState that joint_state_encoder(names) wrote.
+
+    Any stamp and positions; the same encapsulation, frame_id, names and empty velocity and
+    effort. A byte comparison, without decoding: how a node tells its own messages from inputs.
+    """
+    middle, tail = _joint_state_layout(names)
+    size = 12 + len(middle) + 8 * len(names) + len(tail)
+    end = 12 + len(middle)
+
+    def matches(data):
+        return len(data) == size and data[12:end] == middle and data[:4] == CDR_LE_HEADER \
+            and data[-len(tail):] == tail
+    return matches
 
 
 def _fill_float64(message, stamp, frame_id, values, indices):

@@ -104,6 +104,7 @@ from .interface import STEERING_ANGLE_TYPE
 from .interface import TF_TOPIC
 from .interface import TYRE_WRENCH_TYPE
 from .joint_state_publisher import JointStatePublisher
+from .messages import joint_state_matcher
 from .messages import message_class
 from .messages import MESSAGE_TYPES
 from .parameters import ParameterError
@@ -373,8 +374,10 @@ class SteeringNode(Node):
         # The /tf publisher while the subclass has transforms to broadcast, else None.
         self._tf_publisher = None
         # The joint_states publisher while publish_joint_states is in force, else None; and
-        # the names it publishes as decode_joint_state gives them (the node's own messages).
-        self._joint_states = self._own_joint_names = None
+        # how the node tells its own messages on joint_states: by their bytes
+        # (messages.joint_state_matcher), else, decoded, by their names (as decode_joint_state
+        # gives them).
+        self._joint_states = self._own_joint_names = self._own_joint_states = None
         self._source = GeometrySource(self, self.TABLE, self.URDF_DOOR, WARNING_THROTTLE_S)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         for spec in self.TABLE.parameters:
@@ -539,7 +542,7 @@ class SteeringNode(Node):
         if not (values['publish_joint_states'] and all(names)):
             if self._joint_states is not None:
                 self._joint_states.destroy()
-            self._joint_states = self._own_joint_names = None
+            self._joint_states = self._own_joint_names = self._own_joint_states = None
             return
         urdf = self._source.urdf
         # q = joint_sign delta in the URDF; without one the joint is taken to point up.
@@ -550,6 +553,7 @@ class SteeringNode(Node):
         else:
             self._joint_states.set_joints(names, signs)
         self._own_joint_names = [name.encode() for name in names]
+        self._own_joint_states = joint_state_matcher(names)
 
     def _declare(self, spec):
         """Declare one parameter; raise ParameterError naming it if its value is refused."""
@@ -792,6 +796,9 @@ class SteeringNode(Node):
         self._publish_stamped(angle, sec, nanosec)
 
     def _on_joint_state(self, data):
+        own = self._own_joint_states
+        if own is not None and own(data):
+            return      # the node's own joint_states (publish_joint_states), not an input
         decoded = decode_joint_state(data)
         if decoded is None:
             self._ignore_malformed(JOINT_STATES_TOPIC, data)

@@ -29,6 +29,7 @@ from steer_tyre_kinematics.interface import quantity_indices
 from steer_tyre_kinematics.interface import quantity_values
 from steer_tyre_kinematics.kinematics import solve_float
 from steer_tyre_kinematics.messages import joint_state_encoder
+from steer_tyre_kinematics.messages import joint_state_matcher
 from steer_tyre_kinematics.messages import message_class
 from steer_tyre_kinematics.messages import MESSAGE_TYPES
 from steer_tyre_kinematics.parameters import DEFAULTS
@@ -82,6 +83,14 @@ def test_joint_state_encoder_gives_the_bytes_of_the_message(names):
                                            [name.encode() for name in names], tuple(positions))
     with pytest.raises(ValueError):
         joint_state_encoder(names)(0, 0, positions + [0.0])
+    # The node's own messages, told by their bytes: any stamp and positions, these names only.
+    matches = joint_state_matcher(names)
+    assert matches(encoded) and matches(joint_state_encoder(names)(0, 7, [1.5] * len(names)))
+    for other in (names + ['x'], names[:-1] + ['y'], ['steering_column']):
+        assert not matches(joint_state_encoder(other)(0, 0, [0.0] * len(other)))
+    with_velocity = JointState(name=names, position=positions, velocity=positions)
+    assert not matches(serialize_message(with_velocity)[:len(encoded)])
+    assert not matches(encoded[:-1]) and not matches(b'\x00\x00' + encoded[2:])
 
 
 def padding_offsets(msgtype, frame_id):
