@@ -235,7 +235,7 @@ def wheel_report(wheel, title):
 
 def _wheel_values(wheel):
     """Return the wheel node's parameter values of a UrdfWheel over its defaults."""
-    values = dict(DEFAULTS, **wheel.parameters)
+    values = dict(DEFAULTS, **wheel.parameters, steering_joint_name=wheel.steering_joint)
     if SPECS['wheel_width'].reason_to_reject(wheel.wheel_width) is None:
         values['wheel_width'] = wheel.wheel_width
     return values
@@ -245,6 +245,8 @@ def _axle_values(axle):
     """Return the axle node's parameter values of a UrdfAxle over its defaults, checked."""
     values = dict(AXLE_DEFAULTS, linkage=AXLE_LINKAGE)
     values.update(axle.parameters)
+    values.update((f'{side}.steering_joint_name', getattr(axle, side).steering_joint)
+                  for side in ('left', 'right'))
     width = min(axle.left.wheel_width, axle.right.wheel_width)
     if AXLE_TABLE.specs['wheel_width'].reason_to_reject(width) is None:
         values['wheel_width'] = width
