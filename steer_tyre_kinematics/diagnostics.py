@@ -74,6 +74,24 @@ class Tally(NamedTuple):
         return self.accepted + sum(self.ignored)
 
 
+def last_input_time(now_ns, before_ns, steady_ns, before_steady_ns, input_steady_ns,
+                    jumped_to_ns):
+    """
+    Return the node clock, ns, at the last valid input, which came between two reports.
+
+    now_ns, before_ns: the node clock at this report and at the one before (0: it stood);
+    steady_ns, before_steady_ns, input_steady_ns: the steady clock at the two reports and at the
+    input; jumped_to_ns: where the node clock last jumped back to (0: never). The input is
+    placed between the two reports by its share of the steady time between them (exact for
+    system time, and for sim time at a steady rate); if the clock started or jumped back since,
+    its age is counted in steady time, from the jump at most.
+    """
+    if 0 < before_ns <= now_ns and steady_ns > before_steady_ns:
+        share = (input_steady_ns - before_steady_ns) / (steady_ns - before_steady_ns)
+        return before_ns + round(min(max(share, 0.0), 1.0) * (now_ns - before_ns))
+    return max(now_ns - (steady_ns - input_steady_ns), jumped_to_ns)
+
+
 def _ignored_since(now, before, causes, what):
     """Return 'n <what> ignored since the last report: k cause, ...', or '' when none were."""
     counts = [(cause, new - old) for cause, new, old in zip(causes, now, before, strict=True)

@@ -211,18 +211,31 @@ class GeometrySource:
                     f'empty {joints[0]} to set it by hand')
         return derived
 
-    def declared(self, values, given):
+    def set_declared(self, values, given):
         """
-        Return the derived values of the declared values, and a warning or ''.
+        Set the node's derived parameters of its declared values (while it declares them).
 
         given: the parameters that the params files and the command line set. Those of them the
-        URDF derives, given other values, take the URDF's: the warning names them. Raises
+        URDF derives, given other values, take the URDF's, with a warning naming them. Raises
         ParameterError with one reason.
         """
         derived = self.derived(values)
         replaced = [name for name in derived if name in given and values[name] != derived[name]]
-        return derived, (f'the {self.kind(values)} sets {", ".join(replaced)}: the values given '
-                         'for them are not used' if replaced else '')
+        if replaced:
+            self._node.get_logger().warning(
+                f'the {self.kind(values)} sets {", ".join(replaced)}: the values given for them '
+                'are not used')
+        if derived:
+            result = self._node.set_parameters_atomically(
+                [Parameter(name, value=value) for name, value in derived.items()])
+            if not result.successful:
+                raise ParameterError(result.reason)
+
+    def warn_without_geometry(self, values):
+        """Warn, throttled, of a steering input ignored before the topic's first description."""
+        self._node.get_logger().warning(
+            f'ignoring a steering input: no geometry yet, from the {self.description(values)}',
+            throttle_duration_sec=self._throttle_s)
 
     def _with_derived(self, parameters):
         """

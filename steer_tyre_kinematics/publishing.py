@@ -80,6 +80,7 @@ from visualization_msgs.msg import MarkerArray
 from .diagnostics import IGNORE_CAUSES
 from .diagnostics import input_status
 from .diagnostics import JOINT_ABSENT
+from .diagnostics import last_input_time
 from .diagnostics import LENGTH_MISMATCH
 from .diagnostics import MALFORMED
 from .diagnostics import NO_GEOMETRY
@@ -456,15 +457,8 @@ class SteeringNode(Node):
         of every parameter) give way to the URDF's, with a warning naming them.
         """
         try:
-            derived, warning = self._source.declared(self._values, self._parameter_overrides)
-            if warning:
-                self.get_logger().warning(warning)
-            result = self.set_parameters_atomically(
-                [Parameter(name, value=value) for name, value in derived.items()]) \
-                if derived else SetParametersResult(successful=True)
+            self._source.set_declared(self._values, self._parameter_overrides)
             self._declaring = False
-            if not result.successful:
-                raise ParameterError(result.reason)
             geometry = self._source.build(self._values)
         except ParameterError as error:
             raise ParameterError(f'invalid parameters: {error}') from None
@@ -649,11 +643,8 @@ class SteeringNode(Node):
     def _publish_stamped(self, angle, sec, nanosec):
         """_publish the input angle at its header stamp, or at the node clock for (0, 0)."""
         if self._geometry is None:
-            self.get_logger().warning(
-                f'ignoring a steering input: no geometry yet, from the '
-                f'{self._source.description(self._values)}',
-                throttle_duration_sec=WARNING_THROTTLE_S)
             self._ignored[NO_GEOMETRY] += 1
+            self._source.warn_without_geometry(self._values)
             return
         if sec == 0 and nanosec == 0:
             sec, nanosec = divmod(self.get_clock().now().nanoseconds, 10**9)
@@ -839,18 +830,10 @@ class SteeringNode(Node):
             # use_sim_time: the wait for a first input starts with the clock.
             self._waiting_since_ns = now.time_ns
         if now.accepted != before.accepted:
-            # The last input came since the report before: place it on the node clock between
-            # the two reports (exact for system time, and for sim time at a steady rate).
-            input_steady_ns = self._last_input_steady_ns
-            if 0 < before.time_ns <= now.time_ns and steady_ns > before_steady_ns:
-                share = (input_steady_ns - before_steady_ns) / (steady_ns - before_steady_ns)
-                self._last_input_ns = before.time_ns + round(
-                    min(max(share, 0.0), 1.0) * (now.time_ns - before.time_ns))
-            else:
-                # The clock started or jumped back since: count the age in steady time, from
-                # the jump at most.
-                self._last_input_ns = max(now.time_ns - (steady_ns - input_steady_ns),
-                                          self._jumped_to_ns)
+            # The last input came since the report before.
+            self._last_input_ns = last_input_time(
+                now.time_ns, before.time_ns, steady_ns, before_steady_ns,
+                self._last_input_steady_ns, self._jumped_to_ns)
         level, message, values = input_status(
             now, before, self._last_input_ns, self._waiting_since_ns,
             self._values['input_timeout'], clock_running,

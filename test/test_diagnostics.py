@@ -135,3 +135,15 @@ def test_a_jump_back_of_the_clock_warns_once():
                        'bag starting over?): input ages restart from the jump')
     level, message, _ = input_status(now, before, START + int(1.9 * S), START, 1.0, True)
     assert (level, message) == (diagnostics.OK, 'valid steering inputs arriving')
+
+
+def test_last_input_time_places_the_input_between_the_reports():
+    # A quarter of the steady time between the reports: a quarter of the node clock's.
+    assert diagnostics.last_input_time(2_000, 1_000, 500, 100, 200, 0) == 1_250
+    # Steady times beyond the reports are clamped to them.
+    assert diagnostics.last_input_time(2_000, 1_000, 500, 100, 900, 0) == 2_000
+    assert diagnostics.last_input_time(2_000, 1_000, 500, 100, 50, 0) == 1_000
+    # The clock started since (before 0) or jumped back (before after now): its age in steady
+    # time, from the jump at most.
+    assert diagnostics.last_input_time(2_000, 0, 500, 100, 200, 0) == 1_700
+    assert diagnostics.last_input_time(2_000, 3_000, 500, 100, 200, 1_900) == 1_900
