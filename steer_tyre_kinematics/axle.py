@@ -710,6 +710,24 @@ def within_reach(axle, theta):
     return _within(theta, axle.reach)
 
 
+def placed_axle(axle, origin):
+    """
+    Return the AxleGeometry of axle with A's origin at origin: its positions in another frame.
+
+    origin: (x, y, z), m, of A's origin in that frame (A's axes), such as a URDF's B. Every
+    position (each C_i's origin, the tie-rod joints) moves by it, so solve_axle's positions, P
+    and the grounds are in that frame; angles, the linkage and the reaches are the same. The
+    reaches are worked out here, as parameters.axle_from_parameters does.
+    """
+    def moved(point):
+        return tuple(p + o for p, o in zip(point, origin))
+    placed = replace(axle, **{side.name: replace(
+        side, origin=moved(side.origin), tie_rod_inner=moved(side.tie_rod_inner),
+        tie_rod_outer=moved(side.tie_rod_outer)) for side in axle.sides})
+    placed.reach, placed.bicycle_angle_reach    # cached properties
+    return placed
+
+
 def reach_within_limits(axle, limits):
     """
     Return (theta_lo, theta_hi), rad: the reach narrowed to where each delta_i is within limits.

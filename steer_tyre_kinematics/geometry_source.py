@@ -31,7 +31,8 @@ From a URDF, urdf.py (wheel_from_urdf, axle_from_urdf) derives the geometry para
 B; the source adds them, with ``frame_id`` = B, to every parameter change (a pre-set-parameters
 callback), so that ``ros2 param get`` shows them, and refuses a change that sets one of them to
 another value by hand, naming it. The geometry is then built placed in B (kinematics.
-PlacedKingpin, an axle's sides at their wheel centres in B), so that every position the node
+PlacedKingpin; the axle of urdf.axle_geometry, as the tools build it, moved by A's origin in B:
+axle.placed_axle), so that every position the node
 publishes or draws (W, T, T0, P and the ground of the jacking height, the markers, the /tf
 transforms from frame_id = B) is in B, through the same code as from parameters. The steering
 joints' limits (as delta) bound the inputs the node takes (``steering_limits``).
@@ -42,7 +43,6 @@ change fails with it, a topic message is ignored with a throttled warning and co
 done once per description and selection (the last one is kept), never per input.
 """
 
-from dataclasses import replace
 from typing import NamedTuple
 
 from rclpy.parameter import Parameter
@@ -51,14 +51,15 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from std_msgs.msg import String
 
+from .axle import placed_axle
 from .axle import SIDES
 from .interface import ROBOT_DESCRIPTION_QOS_DEPTH
 from .interface import ROBOT_DESCRIPTION_TOPIC
 from .interface import ROBOT_DESCRIPTION_TYPE
 from .kinematics import PlacedKingpin
-from .parameters import axle_from_parameters
 from .parameters import ParameterError
 from .urdf import axle_from_urdf
+from .urdf import axle_geometry
 from .urdf import UrdfError
 from .urdf import wheel_from_urdf
 from .wire import decode_string
@@ -98,24 +99,6 @@ def _axle_read(description, values):
                           values['urdf_base_frame'] or None)
 
 
-def _placed_axle(urdf, values):
-    """
-    Return the axle.AxleGeometry of values (the URDF's derived ones among them), placed in B.
-
-    Each side at its URDF wheel centre in B, its tie rods (parameters, in A) moved by A's
-    origin in B; the reaches are worked out here, as axle_from_parameters does.
-    """
-    axle = axle_from_parameters(values)
-    shift = urdf.origin
-    sides = [replace(side, origin=wheel.origin,
-                     tie_rod_inner=tuple(map(sum, zip(side.tie_rod_inner, shift))),
-                     tie_rod_outer=tuple(map(sum, zip(side.tie_rod_outer, shift))))
-             for side, wheel in zip(axle.sides, (urdf.left, urdf.right))]
-    placed = replace(axle, left=sides[0], right=sides[1])
-    placed.reach, placed.bicycle_angle_reach    # cached properties
-    return placed
-
-
 WHEEL_DOOR = UrdfDoor(('urdf_steering_joint',),
                       ('urdf_steering_joint', 'urdf_wheel_link', 'urdf_base_frame'), _wheel_read,
                       lambda wheel, values: PlacedKingpin(wheel.geometry, wheel.origin),
@@ -123,7 +106,9 @@ WHEEL_DOOR = UrdfDoor(('urdf_steering_joint',),
 AXLE_DOOR = UrdfDoor(tuple(f'{side}.urdf_steering_joint' for side in SIDES),
                      tuple(f'{side}.{name}' for side in SIDES
                            for name in ('urdf_steering_joint', 'urdf_wheel_link'))
-                     + ('urdf_base_frame',), _axle_read, _placed_axle,
+                     + ('urdf_base_frame',), _axle_read,
+                     # urdf.axle_geometry: A midway between the wheel centres, as the tools have.
+                     lambda axle, values: placed_axle(axle_geometry(axle, values), axle.origin),
                      lambda axle: (axle.left, axle.right))
 
 

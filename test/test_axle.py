@@ -638,3 +638,26 @@ def test_rack_steering_rate_is_the_derivative_of_rack_steering_angle():
     assert rack_steering_rate(side, 0.01) == pytest.approx(float(numeric[np.argmin(
         np.abs(racks - 0.01))]), rel=0.2)
     assert math.isnan(rack_steering_rate(side, 1.01 * high))
+
+
+def test_a_placed_axle_moves_every_position_and_keeps_every_angle():
+    axle = axle_from_parameters(AXLE_DEFAULTS)
+    origin = (1.2, -0.3, 0.45)
+    placed = axle_module.placed_axle(axle, origin)
+    # The reaches are worked out again, in the moved positions: the same to round-off.
+    assert placed.reach == pytest.approx(axle.reach, rel=1e-12)
+    assert placed.bicycle_angle_reach == pytest.approx(axle.bicycle_angle_reach, rel=1e-12)
+    wrenches = [((0.0, 0.0, 4000.0), None)] * 2
+    for theta in (-5.0, 0.0, 3.0):
+        here, there = solve_axle(axle, theta), solve_axle(placed, theta)
+        assert here.steering_angles == pytest.approx(there.steering_angles, abs=1e-12)
+        for wheel, moved in zip(here.wheels, there.wheels):
+            for name in ('wheel_center', 'contact_point', 'original_contact_point'):
+                np.testing.assert_allclose(np.add(getattr(wheel, name), origin),
+                                           getattr(moved, name), rtol=0, atol=1e-12)
+            for name in ('camber', 'road_wheel_angle', 'contact_drift', 'jacking_height'):
+                assert getattr(moved, name) == pytest.approx(getattr(wheel, name), abs=1e-12)
+        values, moved_values = (axle_quantity_values(geometry, state, wrenches) for geometry, state
+                                in ((axle, here), (placed, there)))
+        torque = AXLE_QUANTITIES.index('steering_wheel_torque')
+        assert moved_values[torque] == pytest.approx(values[torque], abs=1e-9)
