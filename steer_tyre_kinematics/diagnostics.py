@@ -35,12 +35,18 @@ UNREACHABLE_ANGLE = 'road-wheel angle beyond reach'
 # The axle node's (axle_node.py) inputs beyond the linkage's reach.
 UNREACHABLE_STEERING_WHEEL_ANGLE = 'steering-wheel angle beyond reach'
 UNREACHABLE_BICYCLE_ANGLE = 'bicycle angle beyond reach'
+# A kingpin angle beyond the limits of the URDF's steering joint (geometry from a URDF).
+BEYOND_JOINT_LIMITS = 'beyond the joint limits'
 # Bytes on the input topic that do not decode as its message type (the node takes them raw).
 MALFORMED = 'malformed message'
+# An input before the node has a geometry: from the robot_description topic, none yet.
+NO_GEOMETRY = 'no geometry yet'
 IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
-                 UNREACHABLE_ANGLE, MALFORMED)
+                 UNREACHABLE_ANGLE, BEYOND_JOINT_LIMITS, MALFORMED, NO_GEOMETRY)
+# The axle's reach is narrowed to its URDF joints' limits: an input beyond them is unreachable.
 AXLE_IGNORE_CAUSES = (NON_FINITE_ANGLE, LENGTH_MISMATCH, JOINT_ABSENT, NON_FINITE_POSITION,
-                      UNREACHABLE_STEERING_WHEEL_ANGLE, UNREACHABLE_BICYCLE_ANGLE, MALFORMED)
+                      UNREACHABLE_STEERING_WHEEL_ANGLE, UNREACHABLE_BICYCLE_ANGLE, MALFORMED,
+                      NO_GEOMETRY)
 # Why a tyre_wrench is ignored, in the order the node checks (MALFORMED: the node takes them raw
 # too).
 WRONG_FRAME = 'wrong frame'
@@ -66,6 +72,24 @@ class Tally(NamedTuple):
     def received(self):
         """Return the steering inputs received, valid or not."""
         return self.accepted + sum(self.ignored)
+
+
+def last_input_time(now_ns, before_ns, steady_ns, before_steady_ns, input_steady_ns,
+                    jumped_to_ns):
+    """
+    Return the node clock, ns, at the last valid input, which came between two reports.
+
+    now_ns, before_ns: the node clock at this report and at the one before (0: it stood);
+    steady_ns, before_steady_ns, input_steady_ns: the steady clock at the two reports and at the
+    input; jumped_to_ns: where the node clock last jumped back to (0: never). The input is
+    placed between the two reports by its share of the steady time between them (exact for
+    system time, and for sim time at a steady rate); if the clock started or jumped back since,
+    its age is counted in steady time, from the jump at most.
+    """
+    if 0 < before_ns <= now_ns and steady_ns > before_steady_ns:
+        share = (input_steady_ns - before_steady_ns) / (steady_ns - before_steady_ns)
+        return before_ns + round(min(max(share, 0.0), 1.0) * (now_ns - before_ns))
+    return max(now_ns - (steady_ns - input_steady_ns), jumped_to_ns)
 
 
 def _ignored_since(now, before, causes, what):
