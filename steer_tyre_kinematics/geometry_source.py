@@ -30,10 +30,10 @@ into the geometry it solves with, from one of three places:
 From a URDF, urdf.py (wheel_from_urdf, axle_from_urdf) derives the geometry parameters and frame
 B; the source adds them, with ``frame_id`` = B and the steering joints' names for
 publish_joint_states (``steering_joint_name``, ``left.`` and ``right.``), to every parameter
-change (a pre-set-parameters
-callback), so that ``ros2 param get`` shows them, and refuses a change that sets one of them to
+change (a pre-set-parameters callback), so that ``ros2 param get`` shows them, and refuses a change that sets one of them to
 another value by hand, naming it. The geometry is then built placed in B (kinematics.
-PlacedKingpin, an axle's sides at their wheel centres in B), so that every position the node
+PlacedKingpin; the axle of urdf.axle_geometry, as the tools build it, moved by A's origin in B:
+axle.placed_axle), so that every position the node
 publishes or draws (W, T, T0, P and the ground of the jacking height, the markers, the /tf
 transforms from frame_id = B) is in B, through the same code as from parameters. The steering
 joints' limits (as delta) bound the inputs the node takes (``steering_limits``).
@@ -44,7 +44,6 @@ change fails with it, a topic message is ignored with a throttled warning and co
 done once per description and selection (the last one is kept), never per input.
 """
 
-from dataclasses import replace
 from typing import NamedTuple
 
 from rclpy.parameter import Parameter
@@ -53,14 +52,15 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from std_msgs.msg import String
 
+from .axle import placed_axle
 from .axle import SIDES
 from .interface import ROBOT_DESCRIPTION_QOS_DEPTH
 from .interface import ROBOT_DESCRIPTION_TOPIC
 from .interface import ROBOT_DESCRIPTION_TYPE
 from .kinematics import PlacedKingpin
-from .parameters import axle_from_parameters
 from .parameters import ParameterError
 from .urdf import axle_from_urdf
+from .urdf import axle_geometry
 from .urdf import UrdfError
 from .urdf import wheel_from_urdf
 from .wire import decode_string
@@ -102,24 +102,6 @@ def _axle_read(description, values):
                           values['urdf_base_frame'] or None)
 
 
-def _placed_axle(urdf, values):
-    """
-    Return the axle.AxleGeometry of values (the URDF's derived ones among them), placed in B.
-
-    Each side at its URDF wheel centre in B, its tie rods (parameters, in A) moved by A's
-    origin in B; the reaches are worked out here, as axle_from_parameters does.
-    """
-    axle = axle_from_parameters(values)
-    shift = urdf.origin
-    sides = [replace(side, origin=wheel.origin,
-                     tie_rod_inner=tuple(map(sum, zip(side.tie_rod_inner, shift))),
-                     tie_rod_outer=tuple(map(sum, zip(side.tie_rod_outer, shift))))
-             for side, wheel in zip(axle.sides, (urdf.left, urdf.right))]
-    placed = replace(axle, left=sides[0], right=sides[1])
-    placed.reach, placed.bicycle_angle_reach    # cached properties
-    return placed
-
-
 WHEEL_DOOR = UrdfDoor(('urdf_steering_joint',),
                       ('urdf_steering_joint', 'urdf_wheel_link', 'urdf_base_frame'), _wheel_read,
                       lambda wheel, values: PlacedKingpin(wheel.geometry, wheel.origin),
@@ -127,7 +109,9 @@ WHEEL_DOOR = UrdfDoor(('urdf_steering_joint',),
 AXLE_DOOR = UrdfDoor(tuple(f'{side}.urdf_steering_joint' for side in SIDES),
                      tuple(f'{side}.{name}' for side in SIDES
                            for name in ('urdf_steering_joint', 'urdf_wheel_link'))
-                     + ('urdf_base_frame',), _axle_read, _placed_axle,
+                     + ('urdf_base_frame',), _axle_read,
+                     # urdf.axle_geometry: A midway between the wheel centres, as the tools have.
+                     lambda axle, values: placed_axle(axle_geometry(axle, values), axle.origin),
                      lambda axle: (axle.left, axle.right),
                      tuple(f'{side}.steering_joint_name' for side in SIDES))
 
@@ -222,18 +206,31 @@ class GeometrySource:
                     f'empty {joints[0]} to set it by hand')
         return derived
 
-    def declared(self, values, given):
+    def set_declared(self, values, given):
         """
-        Return the derived values of the declared values, and a warning or ''.
+        Set the node's derived parameters of its declared values (while it declares them).
 
         given: the parameters that the params files and the command line set. Those of them the
-        URDF derives, given other values, take the URDF's: the warning names them. Raises
+        URDF derives, given other values, take the URDF's, with a warning naming them. Raises
         ParameterError with one reason.
         """
         derived = self.derived(values)
         replaced = [name for name in derived if name in given and values[name] != derived[name]]
-        return derived, (f'the {self.kind(values)} sets {", ".join(replaced)}: the values given '
-                         'for them are not used' if replaced else '')
+        if replaced:
+            self._node.get_logger().warning(
+                f'the {self.kind(values)} sets {", ".join(replaced)}: the values given for them '
+                'are not used')
+        if derived:
+            result = self._node.set_parameters_atomically(
+                [Parameter(name, value=value) for name, value in derived.items()])
+            if not result.successful:
+                raise ParameterError(result.reason)
+
+    def warn_without_geometry(self, values):
+        """Warn, throttled, of a steering input ignored before the topic's first description."""
+        self._node.get_logger().warning(
+            f'ignoring a steering input: no geometry yet, from the {self.description(values)}',
+            throttle_duration_sec=self._throttle_s)
 
     def _with_derived(self, parameters):
         """
