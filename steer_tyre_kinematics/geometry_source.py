@@ -27,16 +27,16 @@ into the geometry it solves with, from one of three places:
   latest valid message, so a new description takes effect at run time. Before the first, the node
   has no geometry and ignores its inputs (diagnostics.NO_GEOMETRY).
 
-From a URDF, urdf.py (wheel_from_urdf, axle_from_urdf) derives the geometry parameters and frame
-B; the source adds them, with ``frame_id`` = B and the steering joints' names for
-publish_joint_states (``steering_joint_name``, ``left.`` and ``right.``), to every parameter
-change (a pre-set-parameters callback), so that ``ros2 param get`` shows them, and refuses a
-change that sets one of them to another value by hand, naming it. The geometry is then built placed in B (kinematics.
-PlacedKingpin; the axle of urdf.axle_geometry, as the tools build it, moved by A's origin in B:
-axle.placed_axle), so that every position the node
-publishes or draws (W, T, T0, P and the ground of the jacking height, the markers, the /tf
-transforms from frame_id = B) is in B, through the same code as from parameters. The steering
-joints' limits (as delta) bound the inputs the node takes (``steering_limits``).
+From a URDF, urdf.py (wheel_from_urdf, axle_from_urdf) derives the geometry parameters and frame B;
+the source adds them, with ``frame_id`` = B and the steering joints' names for publish_joint_states
+(``steering_joint_name``, ``left.`` and ``right.``), to every parameter change (a
+pre-set-parameters callback), so that ``ros2 param get`` shows them, and refuses a change that sets
+one of them to another value by hand, naming it. The geometry is then built placed in B
+(kinematics.PlacedKingpin; the axle of urdf.axle_geometry, as the tools build it, moved by A's
+origin in B: axle.placed_axle), so that every position the node publishes or draws (W, T, T0, P and
+the ground of the jacking height, the markers, the /tf transforms from frame_id = B) is in B,
+through the same code as from parameters. The steering joints' limits (as delta) bound the inputs
+the node takes (``steering_limits``).
 
 A description that does not parse or does not fit (urdf.UrdfError) is one reason: a parameter
 change fails with it, a topic message is ignored with a throttled warning and counted on
