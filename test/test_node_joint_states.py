@@ -19,7 +19,7 @@ joint_states and contact frames out, both nodes, against the URDF's own forward 
 The node's joint positions, put into the URDF's kinematics (urdf_cases: urdf_parser_py and
 numpy, not the package's urdf.py), give its wheel poses; its contact frame, hung on the FK's
 knuckle pose, lands on contact_point with z up and x at psi. On the project's test URDFs and on
-an export (config/axle.urdf). The node never takes its own joint_states for input; frames that
+the exports config/front_left.urdf and config/axle.urdf. The node never takes its own joint_states for input; frames that
 would fight the URDF's, and joint names that would feed the node its own messages, are refused
 naming both.
 """
@@ -39,6 +39,7 @@ from steer_tyre_kinematics.parameters import AXLE_DEFAULTS
 from steer_tyre_kinematics.parameters import DEFAULTS
 from steer_tyre_kinematics.tf_frames import quaternion_from_rotation
 from steer_tyre_kinematics.urdf import axle_from_urdf
+from steer_tyre_kinematics.urdf import wheel_from_urdf
 from test_node_diagnostics import values_of
 from test_node_markers import Listener
 from test_node_tf import transform_of
@@ -62,6 +63,20 @@ ROOT = Path(__file__).resolve().parents[1]
 # links with decoys, prefixes, a base_footprint root, a steering joint whose child is the wheel.
 WHEEL_CASES = ('paper', 'steep_cambered', 'axis_down_upside_down',
                'hinge_decoys_offset_cylinders', 'footprint_prismatic_visual')
+
+
+# The export of the wheel's own params file (steer_tyre_urdf export config/front_left.yaml).
+EXPORTED_WHEEL = 'export config/front_left.urdf'
+
+
+class ExportedWheel(Wheel):
+    """config/front_left.urdf as a test_node_urdf.Wheel: its URDF, joint, wheel link and B."""
+
+    def __init__(self):
+        self.text = (ROOT / 'config' / 'front_left.urdf').read_text(encoding='utf-8')
+        self.robot = parse(self.text)
+        self.joint, self.link, self.base = 'steering_joint', 'wheel', 'wheel_body'
+        self.urdf = wheel_from_urdf(self.text, self.joint)
 
 
 def knuckle_in_base(robot, base, joint, q):
@@ -126,10 +141,10 @@ def wheel_node(tmp_path_factory):
         yield process, client
 
 
-@pytest.mark.parametrize('case', WHEEL_CASES)
+@pytest.mark.parametrize('case', WHEEL_CASES + (EXPORTED_WHEEL,))
 def test_wheel_node_joint_states_and_contact_frame_are_the_urdfs(wheel_node, case):
     process, client = wheel_node
-    wheel = Wheel(case)
+    wheel = ExportedWheel() if case == EXPORTED_WHEEL else Wheel(case)
     result = client.set_parameters_atomically({'robot_description': wheel.text,
                                                'urdf_steering_joint': wheel.joint})
     assert result.successful, result.reason
