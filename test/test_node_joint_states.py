@@ -16,12 +16,12 @@
 """
 joint_states and contact frames out, both nodes, against the URDF's own forward kinematics.
 
-The node's joint positions, put into the URDF's kinematics (urdf_cases: urdf_parser_py and
-numpy, not the package's urdf.py), give its wheel poses; its contact frame, hung on the FK's
-knuckle pose, lands on contact_point with z up and x at psi. On the project's test URDFs and on
-the exports config/front_left.urdf and config/axle.urdf. The node never takes its own joint_states for input; frames that
-would fight the URDF's, and joint names that would feed the node its own messages, are refused
-naming both.
+The node's joint positions, put into the URDF's kinematics (urdf_cases: urdf_parser_py and numpy,
+not the package's urdf.py), give its wheel poses; its contact frame, hung on the FK's knuckle pose,
+lands on contact_point with z up and x at psi. On the project's test URDFs and on the exports
+config/front_left.urdf and config/axle.urdf. The node never takes its own joint_states for input;
+frames that would fight the URDF's, and joint names that would feed the node its own messages, are
+refused naming both.
 """
 
 from pathlib import Path
