@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- The default car's steered front axle: steer_tyre_urdf export config/axle.yaml -->
-<!-- Written by: python -m steer_tyre_kinematics.parameters config -->
+<!-- The default car's steered front axle, steer_tyre_urdf export config/axle.yaml -->
+<!-- Written by python -m steer_tyre_kinematics.parameters config -->
 <robot name="front_axle">
   <link name="front_axle"/>
   <joint name="left_steering_joint" type="revolute">

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- The default car's steered front axle as a xacro macro: steer_tyre_urdf export config/axle.yaml (xacro) -->
-<!-- Written by: python -m steer_tyre_kinematics.parameters config -->
+<!-- The default car's steered front axle as a xacro macro, steer_tyre_urdf export config/axle.yaml (xacro) -->
+<!-- Written by python -m steer_tyre_kinematics.parameters config -->
 <robot xmlns:xacro="http://www.ros.org/wiki/xacro">
   <xacro:macro name="steer_tyre_axle" params="parent prefix:=''">
     <joint name="${prefix}left_steering_joint" type="revolute">

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- The default front-left wheel: steer_tyre_urdf export config/front_left.yaml -->
-<!-- Written by: python -m steer_tyre_kinematics.parameters config -->
+<!-- The default front-left wheel, steer_tyre_urdf export config/front_left.yaml -->
+<!-- Written by python -m steer_tyre_kinematics.parameters config -->
 <robot name="wheel_body">
   <link name="wheel_body"/>
   <joint name="steering_joint" type="revolute">

@@ -778,10 +778,13 @@ def _document(body, comment, names, macro=None, default_prefix=''):
     Return the URDF document of body's lines, or (macro: its name) the xacro macro of them.
 
     comment: lines written first as XML comments, each '--' (which a comment cannot hold) as
-    '- -'; default_prefix: the macro's default prefix.
+    '- -' and each ': ' as ' - ', so that the text passes ROS's ``-p robot_description:="$(cat
+    ROBOT.urdf)"``, which parses the value as YAML (': ' would make it a mapping);
+    default_prefix: the macro's default prefix.
     """
     lines = ['<?xml version="1.0" encoding="utf-8"?>']
-    lines.extend(f'<!-- {line.replace("--", "- -")} -->' for line in comment.splitlines())
+    lines.extend(f'<!-- {line.replace("--", "- -").replace(": ", " - ")} -->'
+                 for line in comment.splitlines())
     if macro is None:
         lines.append(f'<robot name="{names.root}">')
         lines.append(f'  <link name="{names.root}"/>')
@@ -887,4 +890,4 @@ def config_descriptions():
         command = f'steer_tyre_urdf export config/{params_file}{" (xacro)" if xacro else ""}'
         yield file_name, description_from_parameters(
             values, table is AXLE_TABLE, xacro=xacro,
-            comment=f'{what}: {command}\nWritten by: {CONFIG_COMMAND}')
+            comment=f'{what}, {command}\nWritten by {CONFIG_COMMAND}')

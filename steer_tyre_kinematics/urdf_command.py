@@ -350,7 +350,7 @@ def run_export(arguments, command):
         raise UrdfCommandError(str(error)) from None
     text = description_from_parameters(
         values, axle, arguments.prefix, arguments.xacro,
-        f"{'Axle' if axle else 'Wheel'} of {arguments.params}.\nWritten by: {command}")
+        f"{'Axle' if axle else 'Wheel'} of {arguments.params}.\nWritten by {command}")
     if not arguments.output:
         return [text.rstrip('\n')]
     try:

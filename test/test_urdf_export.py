@@ -23,6 +23,7 @@ from types import SimpleNamespace
 from documentation import PAGES
 import numpy as np
 import pytest
+import rclpy
 from steer_tyre_kinematics import urdf_command
 from steer_tyre_kinematics.axle import solve_axle
 from steer_tyre_kinematics.files import find_executable
@@ -164,6 +165,27 @@ def test_the_default_axles_urdf_gives_the_cores_poses():
         assert link.visuals and not link.collisions and link.inertial is None
         assert robot.parent_map[name][0] == f'{name}_joint'
         assert robot.joint_map[f'{name}_joint'].type == 'fixed'
+
+
+@pytest.mark.parametrize('name', ['axle.urdf', 'front_left.urdf'])
+def test_an_export_passes_as_a_ros_args_parameter_value(name):
+    """-p robot_description:="$(cat ROBOT.urdf)", as robot_state_publisher is started by hand."""
+    text = (CONFIG / name).read_text(encoding='utf-8')
+    context = rclpy.Context()
+    # rcl parses the value as YAML: a ': ' in a comment would make it a mapping, refused.
+    rclpy.init(args=['--ros-args', '-p', f'robot_description:={text}'], context=context)
+    try:
+        node = rclpy.create_node('export_probe', context=context,
+                                 automatically_declare_parameters_from_overrides=True)
+        value = node.get_parameter('robot_description').value
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
+    assert isinstance(value, str)
+    # Folded onto one line as a YAML plain scalar; the same links and joints.
+    robot, folded = parse(text), parse(value)
+    assert sorted(robot.link_map) == sorted(folded.link_map)
+    assert sorted(robot.joint_map) == sorted(folded.joint_map)
 
 
 def assert_wheel_poses(text, values):
