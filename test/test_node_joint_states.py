@@ -30,6 +30,7 @@ import numpy as np
 import pytest
 from ros_harness import AXLE
 from ros_harness import NodeProcess
+from ros_harness import REPLY_TIMEOUT_S
 from ros_harness import RosClient
 from sensor_msgs.msg import JointState
 from steer_tyre_kinematics import diagnostics
@@ -96,6 +97,17 @@ def assert_contact_frame(entry, robot, base, joint, q, contact_point, psi):
     np.testing.assert_allclose(rotation, heading, rtol=0, atol=ANGLE_TOLERANCE)
 
 
+def wait_until_matched(client, listener):
+    """Spin until a Listener matches every publisher its topic has, the node's among them."""
+    topic = listener.subscription.topic_name
+
+    def matched():
+        publishers = client.node.get_publishers_info_by_topic(topic)
+        return (any(info.node_name == client.subject.node_name for info in publishers)
+                and listener.subscription.get_publisher_count() >= len(publishers))
+    assert client.spin_until(matched, REPLY_TIMEOUT_S), f'no publisher of {topic} matched'
+
+
 class Streams:
     """The client's listeners of the node's joint_states and /tf, kept per message."""
 
@@ -104,12 +116,16 @@ class Streams:
                                keep=lambda message: names is None or message.name == names)
         self.tf = Listener(client, TFMessage, TF_TOPIC)
         self.client = client
+        # Volatile topics: an input answered before a listener matches the node's new publisher
+        # would be missed.
+        for listener in (self.joints, self.tf):
+            wait_until_matched(client, listener)
 
     def following(self, start):
         """Wait for the joint_states and /tf message after index start of each; return both."""
         joints_start, tf_start = start
         assert self.client.spin_until(lambda: len(self.joints.received) > joints_start
-                                      and len(self.tf.received) > tf_start, 5.0)
+                                      and len(self.tf.received) > tf_start, REPLY_TIMEOUT_S)
         return self.joints.received[joints_start][1], self.tf.received[tf_start][1]
 
     def mark(self):
