@@ -72,7 +72,10 @@ import rclpy  # noqa: E402
 from rclpy.serialization import serialize_message  # noqa: E402
 from relay_node import RelayNode  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
 from steer_tyre_kinematics.files import find_executable  # noqa: E402
+from steer_tyre_kinematics.interface import JOINT_STATES_TOPIC  # noqa: E402
+from steer_tyre_kinematics.interface import STEERING_ANGLE_TOPIC  # noqa: E402
 from steer_tyre_kinematics.node import SteerTyreNode  # noqa: E402
 from steer_tyre_kinematics.parameters import EXECUTOR_CHOICES  # noqa: E402
 from steer_tyre_kinematics.urdf import wheel_from_urdf  # noqa: E402
@@ -94,6 +97,9 @@ SEARCH_LIMIT_HZ = 20000.0
 # The sender keeps a rate if it sends at least this share of it.
 SENDER_KEPT_RATE = 0.97
 CALLBACK_INPUTS = 20000
+# The wheel node's inputs: the position of joint JOINT on joint_states (steering_joint JOINT,
+# every cell but measure_joints' second) or steering_angle (Float64, steering_joint empty).
+STEERING_INPUTS = (JOINT_STATES_TOPIC, STEERING_ANGLE_TOPIC)
 # The sender's wait for the acknowledgement of its last inputs, s (steering_sender.py).
 SENDER_ACK_TIMEOUT_S = 10.0
 # measure_outputs(): the subscribed sets of outputs, and the subjects that publish nothing.
@@ -117,6 +123,11 @@ def start_python(script, *arguments):
     """Start a script of bench/ with this Python, stdout piped."""
     return subprocess.Popen([sys.executable, str(BENCH / script), *map(str, arguments)],
                             stdout=subprocess.PIPE, text=True)
+
+
+def steering_joint_arguments(steering_input):
+    """Return the ROS arguments that put the wheel node's input on steering_input, a topic."""
+    return ('-p', f'steering_joint:={JOINT}') if steering_input == JOINT_STATES_TOPIC else ()
 
 
 def thread_cpu_ns(pid):
@@ -153,18 +164,20 @@ class SubjectProcess:
     /bench_<subject> (/bench_<subject>_profile with the profile) unless told another, its stderr
     where told (a file), else this process's; on Fast DDS' defaults, or with the package's
     profile, config/fastdds.xml, for middleware 'profile' (middleware_environment); ros_args:
-    more ROS arguments (a params file).
+    more ROS arguments (a params file); steering_input: the wheel node's input topic, of
+    STEERING_INPUTS (the axle node's is joint_states).
     """
 
     def __init__(self, subject, executor, namespace=None, stderr=None, middleware='default',
-                 ros_args=()):
+                 ros_args=(), steering_input=JOINT_STATES_TOPIC):
         self.namespace = namespace or f'/bench_{subject}' + (
             '' if middleware == 'default' else f'_{middleware}')
         ros_args = ['--ros-args', '-r', f'__ns:={self.namespace}', '-p', f'executor:={executor}',
                     *ros_args]
         if subject in ('node', 'axle'):
             program = 'steer_tyre_node' if subject == 'node' else 'steer_axle_node'
-            command = [find_executable(program), *ros_args, '-p', f'steering_joint:={JOINT}']
+            command = [find_executable(program), *ros_args,
+                       *steering_joint_arguments(steering_input)]
         elif subject == 'relay':
             command = [sys.executable, str(BENCH / 'relay_node.py'), *ros_args]
         else:
@@ -192,7 +205,8 @@ class SubjectProcess:
 
 
 def run_trial(subject, rate, duration, subscribed='all', table='wheel',
-              ack_timeout=SENDER_ACK_TIMEOUT_S, receiver='python'):
+              ack_timeout=SENDER_ACK_TIMEOUT_S, receiver='python',
+              steering_input=JOINT_STATES_TOPIC):
     """
     Return the figures of one trial of subject (a running SubjectProcess) at rate, Hz.
 
@@ -202,7 +216,9 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
     input got one. With none subscribed there is no latency, and lost is None: sender_acked and
     the CPU remain. ack_timeout: s, how long the sender waits for the acknowledgement of its
     last inputs before it exits. receiver: 'python' (rclpy) or 'native' (C on rcl), as
-    output_receiver.py takes it.
+    output_receiver.py takes it. steering_input: the topic the sender sends on, of
+    STEERING_INPUTS; on steering_angle (Float64, no stamp) the node stamps its outputs by its
+    clock, so that all of them are timed by their order.
     """
     with tempfile.TemporaryDirectory(prefix='bench_node_') as directory:
         record_path = Path(directory) / 'record.json'
@@ -213,7 +229,7 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
             if read_line(receiver, START_TIMEOUT_S) != 'ready':
                 raise RuntimeError('output_receiver did not get ready')
             sender = start_python('steering_sender.py', subject.namespace, rate, duration,
-                                  stamps_path, ack_timeout)
+                                  stamps_path, ack_timeout, steering_input)
             if read_line(sender, START_TIMEOUT_S) != 'sending':
                 raise RuntimeError('steering_sender did not start sending')
             cpu_start, main_start = subject.cpu_ns(), subject.main_thread_cpu_ns()
@@ -230,10 +246,18 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
             receiver.wait(timeout=20)
         record = json.loads(record_path.read_text())
         send_stamps = json.loads(stamps_path.read_text())
+    stamped, ordered = record['arrivals'], record.get('ordered_arrivals', {})
+    counts = record['counts']
+    if steering_input != JOINT_STATES_TOPIC:
+        # The node's stamps are its own, in the order of the inputs.
+        ordered = {**ordered, **{topic: [arrival for _, arrival in sorted(pairs)]
+                                 for topic, pairs in stamped.items()}}
+        counts = {**counts, **{topic: len(pairs) for topic, pairs in stamped.items()}}
+        stamped = {}
     # Latency: the last of the outputs of an input to arrive, minus its send stamp.
-    arrivals = [dict(pairs) for pairs in record['arrivals'].values()]
-    arrivals += [dict(zip(send_stamps, times)) for times in
-                 record.get('ordered_arrivals', {}).values() if len(times) == len(send_stamps)]
+    arrivals = [dict(pairs) for pairs in stamped.values()]
+    arrivals += [dict(zip(send_stamps, times)) for times in ordered.values()
+                 if len(times) == len(send_stamps)]
     subscribed_count = len(record['arrivals']) + len(record['counts'])
     stamps = set.intersection(*(set(by_stamp) for by_stamp in arrivals)) if arrivals else set()
     latencies_us = np.array([max(by_stamp[stamp] for by_stamp in arrivals) - stamp
@@ -242,8 +266,7 @@ def run_trial(subject, rate, duration, subscribed='all', table='wheel',
     # sender that paused sends the inputs it missed back to back when it resumes.
     gaps_ms = np.diff(np.sort(np.fromiter(stamps, dtype=np.int64, count=len(stamps)))) / 1e6
     send_gaps_ms = np.diff(np.array(send_stamps, dtype=np.int64)) / 1e6
-    delivered = min([*([len(stamps)] if record['arrivals'] else []), *record['counts'].values()],
-                    default=None)
+    delivered = min([*([len(stamps)] if stamped else []), *counts.values()], default=None)
     return {
         'rate_hz': rate,
         'subscribed': subscribed_count,
@@ -302,24 +325,31 @@ def highest_lossless_rate(subject, start_rate, duration):
     return best, False
 
 
-def callback_us(node_class, inputs=CALLBACK_INPUTS, ros_args=()):
+def callback_us(node_class, inputs=CALLBACK_INPUTS, ros_args=(),
+                steering_input=JOINT_STATES_TOPIC):
     """
-    Return the in-process time of one JointState input callback, us, without subscribers.
+    Return the in-process time of one input callback, us, without subscribers.
 
-    ros_args: more ROS arguments of the node (a params file).
+    ros_args: more ROS arguments of the node (a params file); steering_input: the input topic,
+    of STEERING_INPUTS (steering_angle: the wheel node only).
     """
-    rclpy.init(args=['--ros-args', '-p', f'steering_joint:={JOINT}', *ros_args])
+    rclpy.init(args=['--ros-args', *steering_joint_arguments(steering_input), *ros_args])
     try:
         node = node_class()
-        messages = [JointState(name=[JOINT], position=[-0.7 + 1.4 * i / inputs])
-                    for i in range(inputs)]
-        for message in messages:
-            message.header.stamp.sec = 1
+        angles = [-0.7 + 1.4 * i / inputs for i in range(inputs)]
+        if steering_input == JOINT_STATES_TOPIC:
+            messages = [JointState(name=[JOINT], position=[angle]) for angle in angles]
+            for message in messages:
+                message.header.stamp.sec = 1
+            callback = node._on_joint_state
+        else:
+            messages = [Float64(data=angle) for angle in angles]
+            callback = node._on_steering_angle
         if node_class is SteerTyreNode:  # it takes its input raw
             messages = [serialize_message(message) for message in messages]
         start = time.perf_counter()
         for message in messages:
-            node._on_joint_state(message)
+            callback(message)
         seconds = time.perf_counter() - start
         node.destroy_node()
     finally:
@@ -536,7 +566,8 @@ def urdf_cell_parameters():
             'urdf': {'robot_description': BENCH_URDF, 'urdf_steering_joint': JOINT}}
 
 
-def measure_pair(cell_parameters, label, rate, duration, repeats, executor, ack_timeout):
+def measure_pair(cell_parameters, label, rate, duration, repeats, executor, ack_timeout,
+                 steering_input=JOINT_STATES_TOPIC):
     """
     Return (trials, ratios, callbacks) of the wheel node in two cells of parameters, interleaved.
 
@@ -545,7 +576,7 @@ def measure_pair(cell_parameters, label, rate, duration, repeats, executor, ack_
     /bench_<label>_<cell>), the two trials of a repetition in an order that turns from one
     repetition to the next. ratios: per repetition, the second cell's CPU per input over the
     first's; callbacks: per cell, each repetition's in-process time of the input callback,
-    without DDS (callback_us).
+    without DDS (callback_us). steering_input: the node's input topic, of STEERING_INPUTS.
     """
     cells = tuple(cell_parameters)
     trials = {cell: [] for cell in cells}
@@ -560,11 +591,14 @@ def measure_pair(cell_parameters, label, rate, duration, repeats, executor, ack_
             arguments[cell] = ('--params-file', str(path))
         for repetition in range(repeats):
             processes = {cell: SubjectProcess('node', executor, f'/bench_{label}_{cell}',
-                                              ros_args=arguments[cell]) for cell in cells}
+                                              ros_args=arguments[cell],
+                                              steering_input=steering_input)
+                         for cell in cells}
             try:
                 order = cells if repetition % 2 == 0 else cells[::-1]
                 for cell in order:
-                    trial = run_trial(processes[cell], rate, duration, ack_timeout=ack_timeout)
+                    trial = run_trial(processes[cell], rate, duration, ack_timeout=ack_timeout,
+                                      steering_input=steering_input)
                     trials[cell].append(trial)
                     print(f'  {label} {executor} {cell:10s} {rate:.0f} Hz: lost {trial["lost"]}, '
                           f'cpu {trial["cpu_us_per_input"]:.1f} us/input (main thread '
@@ -575,7 +609,8 @@ def measure_pair(cell_parameters, label, rate, duration, repeats, executor, ack_
             ratios.append(trials[cells[1]][-1]['cpu_us_per_input']
                           / trials[cells[0]][-1]['cpu_us_per_input'])
             for cell in order:
-                callbacks[cell].append(callback_us(SteerTyreNode, ros_args=arguments[cell]))
+                callbacks[cell].append(callback_us(SteerTyreNode, ros_args=arguments[cell],
+                                                   steering_input=steering_input))
     return trials, ratios, callbacks
 
 
@@ -604,7 +639,8 @@ def measure_urdf(rate=1000, duration=30.0, repeats=2, executor='events',
 
 # measure_joints(): BENCH_URDF with its steering joint renamed, so that the input joint JOINT
 # (the sender's, on joint_states) is not the joint the node publishes there; the cells without
-# and with publish_joint_states (and so with the node's own message back on its input topic).
+# and with publish_joint_states, for each of STEERING_INPUTS (on joint_states the node's own
+# message comes back on its input topic; on steering_angle it does not).
 JOINTS_URDF_JOINT = f'{JOINT}_knuckle'
 JOINTS_URDF = BENCH_URDF.replace(f'<joint name="{JOINT}" ', f'<joint name="{JOINTS_URDF_JOINT}" ')
 JOINTS_CELLS = ('without', 'with')
@@ -619,21 +655,27 @@ def joints_cell_parameters():
 def measure_joints(rate=1000, duration=30.0, repeats=2, executor='events',
                    ack_timeout=SENDER_ACK_TIMEOUT_S):
     """
-    Return the wheel node's CPU per input without and with publish_joint_states.
+    Return the wheel node's CPU per input without and with publish_joint_states, per input.
 
-    measure_pair of JOINTS_CELLS, the input on joint_states as in every node cell: with
-    publish_joint_states the node also encodes and publishes one JointState per input, and
-    takes it back on its input subscription, where its names tell it apart (skipped). The
-    ratio is with over without, the median over repetitions of the two in one repetition; the
-    callbacks in process (callback_us, without DDS) as measure_urdf's.
+    'inputs': {input topic: its figures} of STEERING_INPUTS, each a measure_pair of
+    JOINTS_CELLS. With publish_joint_states the node also encodes and publishes one JointState
+    per input; with its input on joint_states (as in every other node cell) it also takes that
+    message back on its input subscription, where its bytes tell it apart (skipped), which on
+    steering_angle (Float64) it does not. The ratio is with over without, the median over
+    repetitions of the two in one repetition; the callbacks in process (callback_us, without
+    DDS) as measure_urdf's.
     """
-    trials, ratios, callbacks = measure_pair(joints_cell_parameters(), 'joints', rate,
-                                             duration, repeats, executor, ack_timeout)
-    return {'executor': executor, 'rate_hz': rate, 'duration_s': duration,
+    inputs = {}
+    for steering_input in STEERING_INPUTS:
+        trials, ratios, callbacks = measure_pair(
+            joints_cell_parameters(), f'joints_{steering_input}', rate, duration, repeats,
+            executor, ack_timeout, steering_input)
+        inputs[steering_input] = {
             'cells': {cell: summarise(trials[cell]) for cell in JOINTS_CELLS},
             'callback_us': {cell: statistics.median(callbacks[cell]) for cell in JOINTS_CELLS},
             'cpu_ratio_with_to_without': statistics.median(ratios),
             'cpu_ratios_per_repetition': ratios}
+    return {'executor': executor, 'rate_hz': rate, 'duration_s': duration, 'inputs': inputs}
 
 
 def main():

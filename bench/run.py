@@ -34,7 +34,8 @@ repetitions; the floors are measured in the same run, interleaved with what they
   parameter) against the same geometry from its parameters, interleaved
   (bench_node.measure_urdf);
 * joints: at 1 kHz, steer_tyre_node with a URDF geometry with publish_joint_states against
-  without, interleaved (bench_node.measure_joints);
+  without, interleaved, with its input on joint_states and on steering_angle
+  (bench_node.measure_joints);
 * bag tool: steer_tyre_bag on a 10^6-message Float64 bag against reading it and writing the
   output topics with rosbags and no kinematics, for mcap each --compression of the chunks
   against none, in time and in output size, and steer_tyre_bag --axle on as many
@@ -296,17 +297,21 @@ def urdf_rows(urdf):
 
 
 def joints_rows(joints):
-    """Return the printed rows of the joints section: publish_joint_states on and off."""
-    cells = joints['cells']
-    return [f"node, joints   {joints['rate_hz']:.0f} Hz, {joints['duration_s']:g} s x "
-            f"{cells['with']['repetitions']}: cpu {cells['with']['cpu_us_per_input']:.1f} us "
-            'per input with publish_joint_states, '
-            f"{cells['without']['cpu_us_per_input']:.1f} us without: paired ratio "
-            f"{joints['cpu_ratio_with_to_without']:.3f} (target <= "
-            f"{TARGETS['joints_cpu_ratio']}); lost {cells['with']['lost']} and "
-            f"{cells['without']['lost']}",
-            f"node, joints   callback in process: {joints['callback_us']['with']:.2f} us with "
-            f"publish_joint_states, {joints['callback_us']['without']:.2f} us without"]
+    """Return the printed rows of the joints section: publish_joint_states on and off by input."""
+    rows = []
+    for steering_input, figures in joints['inputs'].items():
+        cells, callbacks = figures['cells'], figures['callback_us']
+        rows += [f"node, joints   input on {steering_input}, {joints['rate_hz']:.0f} Hz, "
+                 f"{joints['duration_s']:g} s x {cells['with']['repetitions']}: cpu "
+                 f"{cells['with']['cpu_us_per_input']:.1f} us per input with "
+                 f"publish_joint_states, {cells['without']['cpu_us_per_input']:.1f} us without: "
+                 f"paired ratio {figures['cpu_ratio_with_to_without']:.3f} (target <= "
+                 f"{TARGETS['joints_cpu_ratio']}); lost {cells['with']['lost']} and "
+                 f"{cells['without']['lost']}",
+                 f'node, joints   input on {steering_input}, callback in process: '
+                 f"{callbacks['with']:.2f} us with publish_joint_states, "
+                 f"{callbacks['without']:.2f} us without"]
+    return rows
 
 
 # --only SECTION: what measures it, and its printed rows.

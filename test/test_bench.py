@@ -169,15 +169,23 @@ def test_axle_cells_are_beside_the_wheel_node_with_their_ratios(quick_run):
 def test_joints_cells_differ_by_publish_joint_states_alone(quick_run):
     report, printed, _ = quick_run
     joints, settings = report['joints'], run.QUICK['joints']
-    assert list(joints['cells']) == list(bench_node.JOINTS_CELLS)
-    for name, cell in joints['cells'].items():
-        assert cell['repetitions'] == settings['repeats']
-        assert cell['lost'] == 0 and cell['cpu_us_per_input'] > 0.0
-        assert joints['callback_us'][name] > 0.0
-    ratio = joints['cells']['with']['cpu_us_per_input'] / joints['cells']['without'][
-        'cpu_us_per_input']
-    assert joints['cpu_ratio_with_to_without'] == ratio
-    assert all(row in printed for row in run.joints_rows(joints))
+    assert list(joints['inputs']) == list(bench_node.STEERING_INPUTS)
+    for figures in joints['inputs'].values():
+        assert list(figures['cells']) == list(bench_node.JOINTS_CELLS)
+        for name, cell in figures['cells'].items():
+            assert cell['repetitions'] == settings['repeats']
+            assert cell['lost'] == 0 and cell['cpu_us_per_input'] > 0.0
+            # Every input timed, on steering_angle by the order of its outputs.
+            assert cell['p50_us'] is not None
+            assert figures['callback_us'][name] > 0.0
+        ratio = figures['cells']['with']['cpu_us_per_input'] / figures['cells']['without'][
+            'cpu_us_per_input']
+        assert figures['cpu_ratio_with_to_without'] == ratio
+    rows = run.joints_rows(joints)
+    assert len(rows) == 2 * len(bench_node.STEERING_INPUTS)
+    assert all(row in printed for row in rows)
+    assert all(sum(f'input on {name}, ' in row for row in rows) == 2
+               for name in bench_node.STEERING_INPUTS)
     parameters = bench_node.joints_cell_parameters()
     assert parameters['with'] == dict(parameters['without'], publish_joint_states=True)
     # The input joint (the sender's) is not the one the node publishes.
