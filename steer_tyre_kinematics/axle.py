@@ -86,10 +86,10 @@ from .kinematics import _FIELD_SHAPES
 from .kinematics import _heading_turn
 from .kinematics import _heading_vector
 from .kinematics import _solve_chunk
-from .kinematics import _steering_terms
 from .kinematics import contact_point_float
 from .kinematics import kingpin_moment_at
 from .kinematics import KingpinGeometry
+from .kinematics import PlacedTerms
 from .kinematics import solve_float
 from .kinematics import steering_angle_from_road_wheel_angle
 from .kinematics import WheelState
@@ -132,13 +132,13 @@ def _real(name, value, low=-math.inf, high=math.inf, unit='', low_open=False):
 
 
 @dataclass(frozen=True)
-class AxleSide:
+class AxleSide(PlacedTerms):
     """
     One side of the axle: the wheel's kingpin geometry in its own C, placed in A.
 
-    Duck-types what of a KingpinGeometry kinematics.kingpin_moment_at, the markers and the solve
-    of one wheel read (kingpin_axis, ground_point in A, wheel_radius and the steering terms), so
-    that the wheel's code works on it in frame A.
+    Has what of a KingpinGeometry kinematics.kingpin_moment_at, the markers and the solve of one
+    wheel read (kinematics.PlacedTerms: kingpin_axis, ground_point in A, wheel_radius and the
+    steering terms), so that the wheel's code works on it in frame A.
 
     Attributes
     ----------
@@ -170,22 +170,6 @@ class AxleSide:
                                                          getattr(self, field_name)))
 
     @cached_property
-    def kingpin_axis(self):
-        """Kingpin unit vector u, the same in A as in C_i (eq. 2)."""
-        return self.kingpin.kingpin_axis
-
-    @cached_property
-    def wheel_radius(self):
-        """R_w, m."""
-        return self.kingpin.wheel_radius
-
-    @cached_property
-    def ground_point(self):
-        """P, m, in A: where the kingpin axis meets the ground (eq. 3)."""
-        (p_x, p_y, p_z), (o_x, o_y, o_z) = self.kingpin.ground_point, self.origin
-        return (p_x + o_x, p_y + o_y, p_z + o_z)
-
-    @cached_property
     def knuckle(self):
         """
         Return the KingpinGeometry of the knuckle: the wheel's without static camber and toe.
@@ -196,13 +180,6 @@ class AxleSide:
         if self.kingpin.mounting is None:
             return self.kingpin
         return replace(self.kingpin, static_camber=0.0, static_toe=0.0)
-
-    @cached_property
-    def _terms(self):
-        """Return the kingpin's _SteeringTerms, positions in A, for solve_float(side, delta)."""
-        kingpin = self.kingpin
-        return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
-                               self.origin, kingpin.mounting)
 
     @cached_property
     def _heading_terms(self):

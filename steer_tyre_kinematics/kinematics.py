@@ -191,8 +191,46 @@ def wheel_mounting(static_camber, static_toe):
         quaternion_product((0.0, 0.0, half_sin_t, half_cos_t), (half_sin_c, 0.0, 0.0, half_cos_c)))
 
 
+class PlacedTerms:
+    """
+    What solve and the moments read of a kingpin placed in another frame, positions in it.
+
+    The base of PlacedKingpin and axle.AxleSide, which hold ``kingpin`` (a KingpinGeometry in its
+    frame C) and ``origin`` ((x, y, z), m: C's origin in the frame the positions are wanted in,
+    with C's axes). Each is cached, as the kingpin's: it is read per input, at an attribute's
+    cost.
+    """
+
+    @cached_property
+    def kingpin_axis(self):
+        """Kingpin unit vector u, the same as in C (eq. 2)."""
+        return self.kingpin.kingpin_axis
+
+    @cached_property
+    def wheel_radius(self):
+        """R_w, m."""
+        return self.kingpin.wheel_radius
+
+    @cached_property
+    def ground_point(self):
+        """P, m, in the placed frame: C's ground_point plus origin (eq. 3)."""
+        return tuple(p + o for p, o in zip(self.kingpin.ground_point, self.origin))
+
+    @cached_property
+    def _road_wheel_terms(self):
+        """Return the kingpin's _RoadWheelTerms: the road-wheel angle is the same in any frame."""
+        return self.kingpin._road_wheel_terms
+
+    @cached_property
+    def _terms(self):
+        """Return the kingpin's _SteeringTerms, positions in the placed frame."""
+        kingpin = self.kingpin
+        return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
+                               self.origin, kingpin.mounting)
+
+
 @dataclass(frozen=True)
-class PlacedKingpin:
+class PlacedKingpin(PlacedTerms):
     """
     A wheel's KingpinGeometry placed in another frame, such as a URDF's base frame B.
 
@@ -223,34 +261,6 @@ class PlacedKingpin:
             raise ValueError(f'origin must be 3 finite real numbers (x, y, z) in m, got '
                              f'{self.origin!r}')
         object.__setattr__(self, 'origin', tuple(float(c) for c in origin))
-
-    # Cached, as the kingpin's: each is read per input, at an attribute's cost.
-    @cached_property
-    def kingpin_axis(self):
-        """Kingpin unit vector u, the same as in C (eq. 2)."""
-        return self.kingpin.kingpin_axis
-
-    @cached_property
-    def wheel_radius(self):
-        """R_w, m."""
-        return self.kingpin.wheel_radius
-
-    @cached_property
-    def ground_point(self):
-        """P, m, in the placed frame: C's ground_point plus origin (eq. 3)."""
-        return tuple(p + o for p, o in zip(self.kingpin.ground_point, self.origin))
-
-    @cached_property
-    def _road_wheel_terms(self):
-        """Return the kingpin's _RoadWheelTerms: the road-wheel angle is the same in any frame."""
-        return self.kingpin._road_wheel_terms
-
-    @cached_property
-    def _terms(self):
-        """Return the kingpin's _SteeringTerms, positions in the placed frame."""
-        kingpin = self.kingpin
-        return _steering_terms(kingpin.kingpin_axis, kingpin.ground_point, kingpin.wheel_radius,
-                               self.origin, kingpin.mounting)
 
 
 class WheelState(NamedTuple):
