@@ -86,6 +86,7 @@ from .kinematics import _FIELD_SHAPES
 from .kinematics import _heading_turn
 from .kinematics import _heading_vector
 from .kinematics import _solve_chunk
+from .kinematics import _vector
 from .kinematics import contact_point_float
 from .kinematics import kingpin_moment_at
 from .kinematics import KingpinGeometry
@@ -105,20 +106,6 @@ ACKERMANN_PERCENTAGE_MIN_ANGLE = math.radians(0.5)
 # Newton iterations of the rack's inverse; each is safeguarded by bisection. 60 bisections alone
 # shrink a bracket of 100 rad below 1e-16 rad.
 _INVERSE_ITERATIONS = 60
-
-
-def _vector(name, value):
-    """Return value as a tuple of 3 finite floats, or raise ValueError naming the field."""
-    try:
-        components = tuple(value)
-    except TypeError:
-        raise ValueError(f'{name} must be 3 real numbers (x, y, z) in m, got {value!r}') from None
-    if len(components) != 3 or not all(
-            isinstance(c, (int, float)) and not isinstance(c, bool) for c in components):
-        raise ValueError(f'{name} must be 3 real numbers (x, y, z) in m, got {value!r}')
-    if not all(math.isfinite(c) for c in components):
-        raise ValueError(f'{name} must be finite, got {value!r}')
-    return tuple(float(c) for c in components)
 
 
 def _real(name, value, low=-math.inf, high=math.inf, unit='', low_open=False):

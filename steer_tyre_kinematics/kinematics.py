@@ -191,6 +191,20 @@ def wheel_mounting(static_camber, static_toe):
         quaternion_product((0.0, 0.0, half_sin_t, half_cos_t), (half_sin_c, 0.0, 0.0, half_cos_c)))
 
 
+def _vector(name, value):
+    """Return value as a tuple of 3 finite floats, or raise ValueError naming the field."""
+    try:
+        components = tuple(value)
+    except TypeError:
+        raise ValueError(f'{name} must be 3 real numbers (x, y, z) in m, got {value!r}') from None
+    if len(components) != 3 or not all(
+            isinstance(c, (int, float)) and not isinstance(c, bool) for c in components):
+        raise ValueError(f'{name} must be 3 real numbers (x, y, z) in m, got {value!r}')
+    if not all(math.isfinite(c) for c in components):
+        raise ValueError(f'{name} must be finite, got {value!r}')
+    return tuple(float(c) for c in components)
+
+
 class PlacedTerms:
     """
     What solve and the moments read of a kingpin placed in another frame, positions in it.
@@ -255,12 +269,7 @@ class PlacedKingpin(PlacedTerms):
         if not isinstance(self.kingpin, KingpinGeometry):
             raise ValueError(f'kingpin must be a KingpinGeometry, got '
                              f'{type(self.kingpin).__name__}')
-        origin = tuple(self.origin)
-        if len(origin) != 3 or not all(isinstance(c, (int, float)) and not isinstance(c, bool)
-                                       and math.isfinite(c) for c in origin):
-            raise ValueError(f'origin must be 3 finite real numbers (x, y, z) in m, got '
-                             f'{self.origin!r}')
-        object.__setattr__(self, 'origin', tuple(float(c) for c in origin))
+        object.__setattr__(self, 'origin', _vector('origin', self.origin))
 
 
 class WheelState(NamedTuple):
